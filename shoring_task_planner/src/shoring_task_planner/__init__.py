@@ -1,0 +1,1 @@
+"""STRIPS task planner of the shoring robot (ROS-free library)."""

@@ -1,0 +1,125 @@
+"""``plan PROBLEM.yaml``: plan one problem from the command line and print the plan and its counts.
+
+Exit status: 0 a plan was found, 1 no plan within the bound (or the search ran
+away or hit a cap), 2 bad input.
+"""
+
+import argparse
+import json
+import sys
+
+from .problem_io import ProblemFileError, load_problem
+from .search import SEARCHES, SearchLimits, SearchOptions
+from .terms import format_term
+from .verifiers import VERIFIERS, make_verifier
+
+EXIT_FOUND, EXIT_NO_PLAN, EXIT_BAD_INPUT = 0, 1, 2
+
+
+def build_parser():
+    parser = argparse.ArgumentParser(
+        prog="plan", description="Plan a STRIPS problem the way the thesis's Prolog planner does."
+    )
+    parser.add_argument("problem", help="problem file (YAML)")
+    parser.add_argument("--search", choices=sorted(SEARCHES), default="dfs")
+    parser.add_argument(
+        "--opt",
+        default="length,toggle,action",
+        help="comma-separated optimizations: length, toggle, action; 'none' for none "
+        "(default: all)",
+    )
+    parser.add_argument("--verifier", choices=VERIFIERS, default="none")
+    parser.add_argument(
+        "--max-length",
+        type=int,
+        metavar="N",
+        help="the literal length bound Max (plans of up to N+1 actions); default: the problem's",
+    )
+    parser.add_argument("--max-seconds", type=float, help="stop the search after this long")
+    parser.add_argument(
+        "--max-depth",
+        type=int,
+        default=SearchLimits.max_depth,
+        help="depth at which an unbounded search counts as running away (default: %(default)s)",
+    )
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    return parser
+
+
+def result_to_dict(problem, result, verifier_name):
+    plan = [format_term(a) for a in result.plan]
+    return {
+        "problem": problem.name,
+        "status": result.status,
+        "found": result.found,
+        "plan": plan,
+        "length": len(plan),
+        "planning_steps": result.planning_steps,
+        "geometric_checks": result.geometric_checks,
+        "rejected": result.rejected,
+        "seconds": round(result.seconds, 6),
+        "length_bound": result.length_bound,
+        "search": result.search,
+        "optimizations": list(result.options.names()),
+        "verifier": verifier_name,
+        "message": result.message,
+        "iterations": [
+            {
+                "length_bound": it.length_bound,
+                "planning_steps": it.planning_steps,
+                "found": it.found,
+                "seconds": round(it.seconds, 6),
+            }
+            for it in result.iterations
+        ],
+    }
+
+
+def format_report(summary):
+    lines = [
+        f"problem {summary['problem']}: search {summary['search']}, optimizations "
+        f"{','.join(summary['optimizations']) or 'none'}, verifier {summary['verifier']}, "
+        f"length bound {summary['length_bound']}",
+    ]
+    if summary["found"]:
+        lines.append(f"plan ({summary['length']} actions):")
+        lines += [f"  {i:3d}  {action}" for i, action in enumerate(summary["plan"], start=1)]
+    else:
+        lines.append(f"no plan ({summary['status']}): {summary['message']}")
+    for it in summary["iterations"]:
+        lines.append(
+            f"  bound {it['length_bound']:3d}: {it['planning_steps']:>12,} steps"
+            f"  {'plan found' if it['found'] else 'no plan'}"
+        )
+    lines.append(f"planning steps:   {summary['planning_steps']:,}")
+    lines.append(
+        f"geometric checks: {summary['geometric_checks']:,} ({summary['rejected']:,} rejected)"
+    )
+    lines.append(f"time:             {summary['seconds']:.3f} s")
+    return "\n".join(lines)
+
+
+def main(argv=None):
+    args = build_parser().parse_args(argv)
+    try:
+        options = SearchOptions.parse(args.opt)
+        problem = load_problem(args.problem)
+        verifier = make_verifier(args.verifier, problem)
+    except ProblemFileError as error:
+        print(f"plan: {error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except ValueError as error:
+        print(f"plan: {error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    if args.max_length is not None and args.max_length < 0:
+        print(f"plan: --max-length must be at least 0, got {args.max_length}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    limits = SearchLimits(max_depth=args.max_depth, max_seconds=args.max_seconds)
+    result = SEARCHES[args.search](
+        problem, options, verifier, length_bound=args.max_length, limits=limits
+    )
+    summary = result_to_dict(problem, result, args.verifier)
+    print(json.dumps(summary) if args.json else format_report(summary))
+    if not result.found and not args.json:
+        print(f"plan: no plan: {result.message}", file=sys.stderr)
+    return EXIT_FOUND if result.found else EXIT_NO_PLAN

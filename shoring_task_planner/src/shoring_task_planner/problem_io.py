@@ -1,0 +1,241 @@
+"""Problem files (YAML): loading and validation with errors that name the file, line and key.
+
+Schema (docs in ../../README.md, examples in ../../problems/)::
+
+    name: shoring_table6_1_variant4        # optional, default: the file name
+    description: free text                 # optional
+    domain: shoring | logistics            # required
+    length_bound: auto | N                 # the literal Max of listing 5.19
+                                           # (shoring: auto = 4N + N/k; logistics: required)
+    tower:                                 # shoring only, required there
+      blocks: [a, b, c, d]                 #   unique lower-case names
+      height: 2                            #   levels of the goal tower, >= 1
+      blocks_per_level: 2                  #   k: 2 shoring tower, 3 Jenga tower
+      robot_positions: 4                   #   manipulation positions around the tower
+      grab_positions: 2                    #   robot positions per block at the heap
+      robot_start: position(tower,n,1)     #   where the robot starts
+    init: [atom, ...]                      # logistics: required; shoring: replaces the
+                                           # generated state of listings 5.1-5.4
+    goal: [atom, ...]                      # logistics only: atoms that must hold
+"""
+
+import os
+
+import yaml
+
+from .domains import logistics, shoring
+from .strips import DomainError, Problem
+from .terms import TermSyntaxError, format_term, parse_atom
+
+
+class ProblemFileError(ValueError):
+    """Bad problem input; ``str()`` reads ``FILE:LINE: key 'K': what is wrong``."""
+
+    def __init__(self, source, message, key=None, line=None):
+        self.source, self.key, self.line, self.reason = source, key, line, message
+        where = f"{source}:{line}" if line else source
+        key_part = f" key '{key}':" if key else ""
+        super().__init__(f"{where}:{key_part} {message}")
+
+
+class _Document:
+    """Parsed YAML plus the line of every key and list item, for error messages."""
+
+    def __init__(self, text, source):
+        self.source = source
+        try:
+            node = yaml.compose(text, Loader=yaml.SafeLoader)
+            self.data = yaml.safe_load(text)
+        except yaml.YAMLError as error:
+            mark = getattr(error, "problem_mark", None)
+            line = mark.line + 1 if mark else None
+            problem = getattr(error, "problem", None) or str(error)
+            raise ProblemFileError(source, f"YAML does not parse: {problem}", line=line) from None
+        self.lines = {}
+        if node is not None:
+            self._index(node, ())
+        if not isinstance(self.data, dict):
+            raise ProblemFileError(source, "the file must hold a mapping of keys (name, domain, ...)")
+
+    def _index(self, node, path):
+        self.lines[path] = node.start_mark.line + 1
+        if isinstance(node, yaml.MappingNode):
+            seen = set()
+            for key_node, value_node in node.value:
+                key = key_node.value
+                dotted = ".".join(str(p) for p in path + (key,))
+                if key in seen:
+                    raise ProblemFileError(
+                        self.source, "appears twice", dotted, key_node.start_mark.line + 1
+                    )
+                seen.add(key)
+                self._index(value_node, path + (key,))
+                self.lines[path + (key,)] = key_node.start_mark.line + 1
+        elif isinstance(node, yaml.SequenceNode):
+            for i, item in enumerate(node.value):
+                self._index(item, path + (i,))
+
+    def error(self, path, message):
+        key = ".".join(str(p) for p in path) if path else None
+        line = self.lines.get(tuple(path))
+        while line is None and path:
+            path = path[:-1]
+            line = self.lines.get(tuple(path))
+        return ProblemFileError(self.source, message, key, line)
+
+    def get(self, path, required=True, default=None):
+        value = self.data
+        for depth, part in enumerate(path):
+            if not isinstance(value, dict):
+                raise self.error(path[:depth], "must be a mapping")
+            if part not in value:
+                if required:
+                    raise self.error(path, "missing key")
+                return default
+            value = value[part]
+        return value
+
+    def check_keys(self, path, allowed):
+        mapping = self.get(path) if path else self.data
+        if not isinstance(mapping, dict):
+            raise self.error(path, "must be a mapping")
+        for key in mapping:
+            if key not in allowed:
+                raise self.error(
+                    tuple(path) + (key,), f"unknown key (allowed: {', '.join(sorted(allowed))})"
+                )
+
+    def integer(self, path, minimum, required=True, default=None):
+        value = self.get(path, required, default)
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise self.error(path, f"must be an integer, got {value!r}")
+        if value < minimum:
+            raise self.error(path, f"must be at least {minimum}, got {value}")
+        return value
+
+    def atoms(self, path, domain):
+        items = self.get(path)
+        if not isinstance(items, list) or not items:
+            raise self.error(path, "must be a non-empty list of atoms such as block(a,heap,0,0)")
+        atoms = []
+        for i, text in enumerate(items):
+            item_path = tuple(path) + (i,)
+            if not isinstance(text, str):
+                raise self.error(item_path, f"must be an atom written as text, got {text!r}")
+            try:
+                atom = parse_atom(text)
+                domain.check_atom(atom, "atom")
+            except (TermSyntaxError, DomainError) as error:
+                raise self.error(item_path, str(error)) from None
+            atoms.append(atom)
+        return tuple(atoms)
+
+
+TOP_KEYS = {"name", "description", "domain", "length_bound", "tower", "init", "goal"}
+TOWER_KEYS = {
+    "blocks",
+    "height",
+    "blocks_per_level",
+    "robot_positions",
+    "grab_positions",
+    "robot_start",
+}
+
+
+def _name_list(doc, path):
+    names = doc.get(path)
+    if not isinstance(names, list) or not names:
+        raise doc.error(path, "must be a non-empty list of block names")
+    seen = set()
+    for i, name in enumerate(names):
+        if not isinstance(name, str) or not name[:1].islower() or not name.isidentifier():
+            raise doc.error(
+                tuple(path) + (i,), f"block name must be a lower-case identifier, got {name!r}"
+            )
+        if name in seen:
+            raise doc.error(tuple(path) + (i,), f"block {name!r} is named twice")
+        seen.add(name)
+    return tuple(names)
+
+
+def _length_bound(doc, required):
+    value = doc.get(("length_bound",), required=required, default="auto")
+    if value == "auto" and not required:
+        return None
+    return doc.integer(("length_bound",), 0)
+
+
+def _shoring(doc, name):
+    doc.check_keys(("tower",), TOWER_KEYS)
+    if doc.get(("goal",), required=False) is not None:
+        raise doc.error(("goal",), "a shoring goal is given by tower.height, not by atoms")
+    blocks = _name_list(doc, ("tower", "blocks"))
+    height = doc.integer(("tower", "height"), 1)
+    per_level = doc.integer(("tower", "blocks_per_level"), 1, required=False, default=2)
+    positions = doc.integer(
+        ("tower", "robot_positions"), 1, required=False, default=2 * per_level
+    )
+    grab = doc.integer(("tower", "grab_positions"), 1, required=False, default=2)
+    start_text = doc.get(("tower", "robot_start"), required=False, default="position(tower,n,1)")
+    try:
+        start = shoring.parse_robot_start(str(start_text))
+    except (TermSyntaxError, ValueError) as error:
+        raise doc.error(("tower", "robot_start"), str(error)) from None
+    if len(blocks) < height * per_level:
+        raise doc.error(
+            ("tower", "blocks"),
+            f"a tower of {height} levels with {per_level} blocks per level needs "
+            f"{height * per_level} blocks, only {len(blocks)} are named",
+        )
+    spec = shoring.TowerSpec(blocks, height, per_level, positions, grab, start)
+    init = None
+    if doc.get(("init",), required=False) is not None:
+        init = doc.atoms(("init",), shoring.domain(per_level, grab))
+    return shoring.problem(spec, name=name, init=init, length_bound=_length_bound(doc, False))
+
+
+def _logistics(doc, name):
+    if doc.get(("tower",), required=False) is not None:
+        raise doc.error(("tower",), "only shoring problems have a tower")
+    domain = logistics.domain()
+    init = doc.atoms(("init",), domain)
+    goal = doc.atoms(("goal",), domain)
+    return Problem(
+        name=name, domain=domain, init=init, goal=goal, length_bound=_length_bound(doc, True)
+    )
+
+
+DOMAINS = {"shoring": _shoring, "logistics": _logistics}
+
+
+def load_problem_text(text, source="<string>"):
+    doc = _Document(text, source)
+    doc.check_keys((), TOP_KEYS)
+    domain = doc.get(("domain",))
+    if domain not in DOMAINS:
+        raise doc.error(("domain",), f"unknown domain {domain!r} (known: {', '.join(DOMAINS)})")
+    default_name = os.path.splitext(os.path.basename(source))[0]
+    name = str(doc.get(("name",), required=False, default=default_name))
+    try:
+        return DOMAINS[domain](doc, name)
+    except DomainError as error:
+        raise ProblemFileError(source, str(error)) from None
+
+
+def load_problem(path):
+    """Load and validate a problem file; raises :class:`ProblemFileError`."""
+    try:
+        with open(path, encoding="utf-8") as stream:
+            text = stream.read()
+    except OSError as error:
+        raise ProblemFileError(path, f"cannot read the file: {error.strerror}") from None
+    return load_problem_text(text, path)
+
+
+def describe(problem):
+    """A short human summary of a problem."""
+    lines = [f"problem {problem.name} (domain {problem.domain.name})"]
+    lines.append(f"  initial state: {len(problem.init)} atoms")
+    lines.append(f"  goal: {', '.join(format_term(g) for g in problem.goal)}")
+    lines.append(f"  length bound: {problem.length_bound}")
+    return "\n".join(lines)
