@@ -126,7 +126,13 @@ class _Document:
                 atom = parse_atom(text)
                 domain.check_atom(atom, "atom")
             except (TermSyntaxError, DomainError) as error:
-                raise self.error(item_path, str(error)) from None
+                hint = ""
+                if text.count("(") != text.count(")"):
+                    hint = (
+                        " (YAML splits a [flow, list] at commas: write one atom per line"
+                        " as '- atom', or quote it)"
+                    )
+                raise self.error(item_path, f"{error}{hint}") from None
             atoms.append(atom)
         return tuple(atoms)
 

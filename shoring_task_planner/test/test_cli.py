@@ -1,0 +1,82 @@
+"""The plan command: output, JSON keys and exit status."""
+
+import json
+
+import pytest
+from conftest import problem_path
+
+from shoring_task_planner.cli import main
+
+
+def _run(capsys, *args):
+    status = main(list(args))
+    out, err = capsys.readouterr()
+    return status, out, err
+
+
+def test_plans_the_demo_tower(capsys):
+    status, out, _ = _run(capsys, problem_path("shoring_table6_1_variant4.yaml"), "--verifier", "thesis")
+    assert status == 0
+    assert "plan (18 actions)" in out and "planning steps:   92" in out
+
+
+def test_json_has_the_documented_keys(capsys):
+    status, out, _ = _run(
+        capsys, problem_path("shoring_table6_1_variant4.yaml"), "--verifier", "thesis", "--json"
+    )
+    summary = json.loads(out)
+    assert status == 0
+    assert summary["plan"][0] == "moveTo(heap,a,1)"
+    assert summary["length"] == 18
+    assert summary["planning_steps"] == 92
+    assert summary["geometric_checks"] == 31
+    assert summary["seconds"] >= 0
+
+
+def test_no_plan_within_bound_exits_1_and_names_the_bound(capsys):
+    status, out, err = _run(capsys, problem_path("logistics_table6_3_variant3.yaml"), "--max-length", "5")
+    assert status == 1
+    assert "length bound 5" in err
+
+
+def test_iterative_deepening_reports_every_bound(capsys):
+    status, out, _ = _run(
+        capsys, problem_path("logistics_table6_3_variant3.yaml"), "--search", "id", "--json"
+    )
+    summary = json.loads(out)
+    assert status == 0 and summary["planning_steps"] == 1_343_142
+    assert [it["length_bound"] for it in summary["iterations"]] == list(range(1, 10))
+
+
+def test_runaway_exits_1(capsys):
+    status, _, err = _run(
+        capsys,
+        problem_path("shoring_table6_1_variant3.yaml"),
+        "--opt",
+        "none",
+        "--verifier",
+        "thesis",
+        "--max-depth",
+        "200",
+    )
+    assert status == 1 and "depth reached 200" in err
+
+
+@pytest.mark.parametrize(
+    "args, fragment",
+    [
+        (["/no/such/file.yaml"], "cannot read"),
+        ([problem_path("shoring_table6_1_variant4.yaml"), "--opt", "lenght"], "unknown optimization"),
+        ([problem_path("shoring_table6_1_variant4.yaml"), "--max-length", "-1"], "at least 0"),
+    ],
+)
+def test_bad_input_exits_2(capsys, args, fragment):
+    status, _, err = _run(capsys, *args)
+    assert status == 2 and fragment in err
+
+
+def test_bad_problem_file_exits_2_with_key(capsys, tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("domain: shoring\ntower:\n  blocks: [a, a]\n  height: 1\n")
+    status, _, err = _run(capsys, str(bad))
+    assert status == 2 and "tower.blocks.1" in err and "named twice" in err
