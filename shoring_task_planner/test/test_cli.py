@@ -15,7 +15,9 @@ def _run(capsys, *args):
 
 
 def test_plans_the_demo_tower(capsys):
-    status, out, _ = _run(capsys, problem_path("shoring_table6_1_variant4.yaml"), "--verifier", "thesis")
+    status, out, _ = _run(
+        capsys, problem_path("shoring_table6_1_variant4.yaml"), "--verifier", "thesis"
+    )
     assert status == 0
     assert "plan (18 actions)" in out and "planning steps:   92" in out
 
@@ -34,7 +36,9 @@ def test_json_has_the_documented_keys(capsys):
 
 
 def test_no_plan_within_bound_exits_1_and_names_the_bound(capsys):
-    status, out, err = _run(capsys, problem_path("logistics_table6_3_variant3.yaml"), "--max-length", "5")
+    status, out, err = _run(
+        capsys, problem_path("logistics_table6_3_variant3.yaml"), "--max-length", "5"
+    )
     assert status == 1
     assert "length bound 5" in err
 
@@ -66,7 +70,10 @@ def test_runaway_exits_1(capsys):
     "args, fragment",
     [
         (["/no/such/file.yaml"], "cannot read"),
-        ([problem_path("shoring_table6_1_variant4.yaml"), "--opt", "lenght"], "unknown optimization"),
+        (
+            [problem_path("shoring_table6_1_variant4.yaml"), "--opt", "lenght"],
+            "unknown optimization",
+        ),
         ([problem_path("shoring_table6_1_variant4.yaml"), "--max-length", "-1"], "at least 0"),
     ],
 )

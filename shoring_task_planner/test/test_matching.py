@@ -43,7 +43,13 @@ def _random_shoring_atoms(rng):
 PREDICATE_MAKERS = [
     lambda r, n: ("position", r.choice(["tower", "heap"]), r.choice(n + ["n"]), r.randint(1, 3)),
     lambda r, n: ("possiblePos", r.choice(["tower", "heap"]), r.choice(n + ["n"]), r.randint(1, 3)),
-    lambda r, n: ("block", r.choice(n), r.choice(["heap", "grab", "tower"]), r.randint(0, 2), r.randint(0, 2)),
+    lambda r, n: (
+        "block",
+        r.choice(n),
+        r.choice(["heap", "grab", "tower"]),
+        r.randint(0, 2),
+        r.randint(0, 2),
+    ),
     lambda r, n: ("free", r.randint(0, 3), r.randint(1, 2)),
     lambda r, n: ("direction", r.randint(0, 3), r.randint(0, 2)),
     lambda r, n: ("possibleDir", r.randint(1, 2)),

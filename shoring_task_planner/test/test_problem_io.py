@@ -27,9 +27,11 @@ def test_good_file_with_defaults():
 
 
 def test_every_shipped_problem_loads():
-    for name in [f"shoring_table6_1_variant{i}.yaml" for i in range(1, 5)] + [
-        f"logistics_table6_3_variant{i}.yaml" for i in range(1, 4)
-    ] + ["jenga_two_levels.yaml"]:
+    for name in (
+        [f"shoring_table6_1_variant{i}.yaml" for i in range(1, 5)]
+        + [f"logistics_table6_3_variant{i}.yaml" for i in range(1, 4)]
+        + ["jenga_two_levels.yaml"]
+    ):
         assert load_problem(problem_path(name)).name == name[:-5]
 
 
@@ -44,7 +46,10 @@ def test_missing_domain():
 
 
 def test_unknown_predicate_names_the_item_and_line():
-    text = "domain: logistics\nlength_bound: 3\ninit:\n  - pos(city1,1)\n  - pakage(a,city1,1)\ngoal: ['pos(city1,1)']\n"
+    text = (
+        "domain: logistics\nlength_bound: 3\ninit:\n  - pos(city1,1)\n"
+        "  - pakage(a,city1,1)\ngoal: ['pos(city1,1)']\n"
+    )
     error = _error(text)
     assert error.key == "init.1" and error.line == 5
     assert "unknown predicate 'pakage'" in str(error)

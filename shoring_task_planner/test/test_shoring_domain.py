@@ -42,7 +42,9 @@ def test_initial_state_follows_listings_5_1_to_5_4():
     ]
 
 
-@pytest.mark.parametrize("k, height, expected", [(2, 1, 9), (2, 2, 18), (2, 3, 27), (3, 2, 26), (3, 1, 13)])
+@pytest.mark.parametrize(
+    "k, height, expected", [(2, 1, 9), (2, 2, 18), (2, 3, 27), (3, 2, 26), (3, 1, 13)]
+)
 def test_ideal_length_is_eq_5_9_generalised(k, height, expected):
     blocks = tuple(f"b{i}" for i in range(k * height))
     assert shoring.TowerSpec(blocks, height, blocks_per_level=k).ideal_length() == expected
@@ -123,7 +125,9 @@ def test_variant_4_plan_is_listing_5_13_with_the_rule_of_6_1():
     assert result.geometric_checks == 31 and result.rejected == 7
 
 
-@pytest.mark.parametrize("position, placed", [(1, (1, 1)), (2, (2, 1)), (3, (1, 2)), (4, (2, 2)), (6, (2, 3))])
+@pytest.mark.parametrize(
+    "position, placed", [(1, (1, 1)), (2, (2, 1)), (3, (1, 2)), (4, (2, 2)), (6, (2, 3))]
+)
 def test_placement_rule_positions(position, placed):
     assert shoring.slot_reachable_from(position) == placed
 

@@ -13,7 +13,13 @@ from shoring_task_planner.terms import (
 
 
 def test_pattern_with_variables_and_anonymous():
-    assert parse_pattern("block(A,tower,LEVEL,_)") == ("block", Var("A"), "tower", Var("LEVEL"), ANONYMOUS)
+    assert parse_pattern("block(A,tower,LEVEL,_)") == (
+        "block",
+        Var("A"),
+        "tower",
+        Var("LEVEL"),
+        ANONYMOUS,
+    )
 
 
 def test_successor_of_a_number_folds_to_an_integer():

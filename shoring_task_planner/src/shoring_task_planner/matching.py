@@ -105,7 +105,9 @@ class _Emitter:
             if isinstance(base, Var) and base.name is None:
                 continue
             if isinstance(base, Var) and base.name not in self.bound:
-                binds.append(f"v_{base.name} = {item} - {depth}" if depth else f"v_{base.name} = {item}")
+                binds.append(
+                    f"v_{base.name} = {item} - {depth}" if depth else f"v_{base.name} = {item}"
+                )
                 self.bound.add(base.name)
                 local.add(base.name)
                 continue

@@ -55,7 +55,9 @@ class _Document:
         if node is not None:
             self._index(node, ())
         if not isinstance(self.data, dict):
-            raise ProblemFileError(source, "the file must hold a mapping of keys (name, domain, ...)")
+            raise ProblemFileError(
+                source, "the file must hold a mapping of keys (name, domain, ...)"
+            )
 
     def _index(self, node, path):
         self.lines[path] = node.start_mark.line + 1
@@ -178,9 +180,7 @@ def _shoring(doc, name):
     blocks = _name_list(doc, ("tower", "blocks"))
     height = doc.integer(("tower", "height"), 1)
     per_level = doc.integer(("tower", "blocks_per_level"), 1, required=False, default=2)
-    positions = doc.integer(
-        ("tower", "robot_positions"), 1, required=False, default=2 * per_level
-    )
+    positions = doc.integer(("tower", "robot_positions"), 1, required=False, default=2 * per_level)
     grab = doc.integer(("tower", "grab_positions"), 1, required=False, default=2)
     start_text = doc.get(("tower", "robot_start"), required=False, default="position(tower,n,1)")
     try:

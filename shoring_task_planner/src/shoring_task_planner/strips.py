@@ -12,8 +12,8 @@ Applying an operator deletes its delete list (an item that is absent is
 skipped) and puts the add list in front: ``append(Add, Remainder, NewState)``.
 """
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Mapping, Tuple
 
 from .terms import Var, format_term, is_ground, parse_pattern, variables_of
 
@@ -27,10 +27,10 @@ class Operator:
     """A STRIPS operator schema. ``head`` is the action term, e.g. ``moveTo(PLACE,POS,ID)``."""
 
     head: tuple
-    positive: Tuple[tuple, ...]
-    negative: Tuple[tuple, ...]
-    delete: Tuple[tuple, ...]
-    add: Tuple[tuple, ...]
+    positive: tuple[tuple, ...]
+    negative: tuple[tuple, ...]
+    delete: tuple[tuple, ...]
+    add: tuple[tuple, ...]
 
     @classmethod
     def from_text(cls, head, positive, negative, delete, add):
@@ -59,7 +59,9 @@ class Operator:
                             f"operator {format_term(self.head)}: variable {var!r} in {part} "
                             f"item {format_term(pattern)} is not bound by a positive precondition"
                         )
-                if part != "head" and any(isinstance(a, Var) and a.name is None for a in pattern[1:]):
+                if part != "head" and any(
+                    isinstance(a, Var) and a.name is None for a in pattern[1:]
+                ):
                     raise DomainError(
                         f"operator {format_term(self.head)}: {part} item {format_term(pattern)} "
                         "may not contain '_'"
@@ -71,7 +73,7 @@ class Domain:
     """Operators in their selection order, and the predicates (name -> arity) a state may hold."""
 
     name: str
-    operators: Tuple[Operator, ...]
+    operators: tuple[Operator, ...]
     predicates: Mapping[str, int]
 
     def __post_init__(self):
@@ -108,9 +110,9 @@ class Problem:
 
     name: str
     domain: Domain
-    init: Tuple[tuple, ...]
-    goal: Tuple[tuple, ...]
-    goal_negative: Tuple[tuple, ...] = ()
+    init: tuple[tuple, ...]
+    goal: tuple[tuple, ...]
+    goal_negative: tuple[tuple, ...] = ()
     length_bound: int = None
     parameters: Mapping[str, object] = field(default_factory=dict)
 

@@ -15,7 +15,6 @@ variable, digits are integers, anything else is a constant::
 
 import re
 from dataclasses import dataclass
-from typing import Union
 
 
 class TermSyntaxError(ValueError):
@@ -26,7 +25,7 @@ class TermSyntaxError(ValueError):
 class Var:
     """A variable of a schema; ``name`` is None for the anonymous variable ``_``."""
 
-    name: Union[str, None]
+    name: str | None
 
     def __repr__(self):
         return self.name or "_"
@@ -54,7 +53,9 @@ def _tokens(text):
     while pos < len(text):
         match = _TOKEN.match(text, pos)
         if not match:
-            raise TermSyntaxError(f"unexpected character {text[pos]!r} at column {pos + 1} in {text!r}")
+            raise TermSyntaxError(
+                f"unexpected character {text[pos]!r} at column {pos + 1} in {text!r}"
+            )
         kind = match.lastgroup
         out.append((kind, match.group(kind), match.start(kind)))
         pos = match.end()
@@ -105,7 +106,11 @@ class _Parser:
             return int(token)
         if kind != "name":
             raise self.fail("expected an argument")
-        if token == "succ" and self.index + 1 < len(self.tokens) and self.tokens[self.index + 1][1] == "(":
+        if (
+            token == "succ"
+            and self.index + 1 < len(self.tokens)
+            and self.tokens[self.index + 1][1] == "("
+        ):
             self.take()
             self.take("(")
             inner = self.argument()

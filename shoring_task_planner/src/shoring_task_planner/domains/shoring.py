@@ -88,7 +88,8 @@ def operators(blocks_per_level=2, grab_positions=2):
     )
     finish_level = _op(  # listing 5.11, one block(_,tower,LEVEL,n) per slot
         "finishLevel(LEVEL)",
-        ["constructing(LEVEL)", "position(tower,_,_)"] + [f"block(_,tower,LEVEL,{n})" for n in slots],
+        ["constructing(LEVEL)", "position(tower,_,_)"]
+        + [f"block(_,tower,LEVEL,{n})" for n in slots],
         ["free(LEVEL,_)", "block(_,grab,_,_)"],
         ["constructing(LEVEL)"],
         ["done(LEVEL)", "constructing(succ(LEVEL))"]

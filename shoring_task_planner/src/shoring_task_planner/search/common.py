@@ -1,8 +1,8 @@
 """What every search takes and returns: options, limits, verdicts, results."""
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable, Optional, Tuple
 
 from ..matching import compile_condition, compile_operator
 
@@ -47,8 +47,8 @@ class SearchLimits:
     """
 
     max_depth: int = 2000
-    max_seconds: Optional[float] = None
-    max_steps: Optional[int] = None
+    max_seconds: float | None = None
+    max_steps: int | None = None
 
 
 @dataclass(frozen=True)
@@ -77,14 +77,14 @@ class Iteration:
 @dataclass(frozen=True)
 class SearchResult:
     status: str  # "found", "exhausted" (no plan within the bound), "runaway" or "capped"
-    plan: Tuple[tuple, ...]
+    plan: tuple[tuple, ...]
     planning_steps: int
     geometric_checks: int
     seconds: float
-    length_bound: Optional[int]
+    length_bound: int | None
     search: str
     options: SearchOptions
-    iterations: Tuple[Iteration, ...] = ()
+    iterations: tuple[Iteration, ...] = ()
     message: str = ""
     rejected: int = 0  # candidate actions the verifier turned down
     extra: dict = field(default_factory=dict)

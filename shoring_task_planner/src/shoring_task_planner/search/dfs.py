@@ -57,7 +57,9 @@ class _Run:
             if self._solve(self.compiled.initial, 0):
                 status = "found"
             elif self.bound is not None:
-                message = f"no plan with at most {self.bound + 1} actions (length bound {self.bound})"
+                message = (
+                    f"no plan with at most {self.bound + 1} actions (length bound {self.bound})"
+                )
             else:
                 message = "no plan: the search space is exhausted"
         except Stop as stop:
@@ -106,7 +108,9 @@ class _Run:
                 if action == second_last:
                     continue
                 self.checks += 1
-                if verifier is not None and not _feasible(verifier(State(compiled.domain, table), action)):
+                if verifier is not None and not _feasible(
+                    verifier(State(compiled.domain, table), action)
+                ):
                     self.rejected += 1
                     continue
                 plan.append(action)

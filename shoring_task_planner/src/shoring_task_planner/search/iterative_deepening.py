@@ -41,7 +41,9 @@ def iterative_deepening(
         checks += result.geometric_checks
         rejected += result.rejected
         iterations.append(
-            Iteration(bound, result.planning_steps, result.geometric_checks, result.found, result.seconds)
+            Iteration(
+                bound, result.planning_steps, result.geometric_checks, result.found, result.seconds
+            )
         )
         if result.status != "exhausted":
             break

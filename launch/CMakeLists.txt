@@ -1,0 +1,10 @@
+cmake_minimum_required(VERSION 3.0.2)
+project(shoring_bringup)
+
+find_package(catkin REQUIRED)
+
+catkin_package()
+
+# Launch files and parameter files are used from the source tree (roslaunch finds them by
+# package name). Install them once there are some:
+# install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -1,0 +1,16 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>shoring_bringup</name>
+  <version>0.0.0</version>
+  <description>
+    System launch files and parameters of the shoring robot (world description, planner,
+    grounding, navigation, arm, drivers or simulation).
+  </description>
+  <maintainer email="shoring@example.org">Shoring maintainers</maintainer>
+  <license>BSD</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+
+  <exec_depend>roslaunch</exec_depend>
+  <exec_depend>shoring_task_planner</exec_depend>
+</package>

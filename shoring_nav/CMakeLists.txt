@@ -1,0 +1,7 @@
+cmake_minimum_required(VERSION 3.0.2)
+project(shoring_nav)
+
+# Placeholder package: it has no code yet (see README.md).
+find_package(catkin REQUIRED)
+
+catkin_package()

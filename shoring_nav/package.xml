@@ -1,0 +1,13 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>shoring_nav</name>
+  <version>0.0.0</version>
+  <description>
+    Costmap navigation of the mobile base (C++).
+    Placeholder: nothing is built yet.
+  </description>
+  <maintainer email="shoring@example.org">Shoring maintainers</maintainer>
+  <license>BSD</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+</package>

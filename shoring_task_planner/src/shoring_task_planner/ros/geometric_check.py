@@ -1,0 +1,57 @@
+"""The ROS geometric check as a planner verifier: one GeometricCheck goal per candidate action."""
+
+import threading
+
+import actionlib
+import rospy
+
+from shoring_msgs.msg import GeometricCheckAction, GeometricCheckGoal
+
+from ..search import Verdict
+from ..terms import format_term
+from .conversions import action_to_msg, state_to_msg
+
+
+class GeometricCheckUnavailable(RuntimeError):
+    """The GeometricCheck server did not come up or did not answer in time."""
+
+
+class GeometricCheckVerifier:
+    """Callable (state, action) -> Verdict backed by a shoring_msgs/GeometricCheck server.
+
+    Goals are sent one at a time (a lock serialises callers); ``execute`` is always
+    false: the planner only asks whether an action is feasible.
+    """
+
+    def __init__(self, action_name, answer_timeout_s=30.0):
+        self.action_name = action_name
+        self.answer_timeout_s = answer_timeout_s
+        self._client = actionlib.SimpleActionClient(action_name, GeometricCheckAction)
+        self._lock = threading.Lock()
+
+    def wait_for_server(self, timeout_s):
+        if not self._client.wait_for_server(rospy.Duration(timeout_s)):
+            raise GeometricCheckUnavailable(
+                f"geometric check server {self.action_name} is not available "
+                f"(waited {timeout_s:g} s)"
+            )
+
+    def __call__(self, state, action):
+        goal = GeometricCheckGoal(
+            state=state_to_msg(state), action=action_to_msg(action), execute=False
+        )
+        with self._lock:
+            self._client.send_goal(goal)
+            if not self._client.wait_for_result(rospy.Duration(self.answer_timeout_s)):
+                self._client.cancel_goal()
+                raise GeometricCheckUnavailable(
+                    f"geometric check server {self.action_name} gave no answer within "
+                    f"{self.answer_timeout_s:g} s for {format_term(action)}"
+                )
+            result = self._client.get_result()
+        if result is None:
+            raise GeometricCheckUnavailable(
+                f"geometric check server {self.action_name} returned no result for "
+                f"{format_term(action)} (state {self._client.get_goal_status_text()!r})"
+            )
+        return Verdict(result.feasible, result.reason, result.cost)

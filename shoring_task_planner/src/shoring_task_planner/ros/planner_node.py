@@ -1,0 +1,158 @@
+"""The planner node: plans the problem given by parameters and publishes the plan (latched).
+
+Parameters (private):
+  ~problem_file (str)            problem YAML (see the package README); or
+  ~problem (dict)                the same schema inline, e.g. loaded with rosparam
+  ~search (str, "dfs")           dfs | id
+  ~optimizations (str, "length,toggle,action")
+  ~max_length (int, -1)          literal length bound Max; -1: the problem's own
+  ~max_seconds (float, 0)        stop planning after this long; 0: no limit
+  ~geometric_check_action (str, "")  GeometricCheck action server; empty: plan offline
+  ~offline_verifier (str, "thesis")  verifier without a server: thesis | none
+  ~server_wait_s (float, 5.0)    how long to wait for the server to come up
+  ~answer_timeout_s (float, 30.0)  how long to wait for one check
+  ~plan_on_start (bool, true)
+Topics: ~plan (shoring_msgs/Plan, latched). Services: ~replan (std_srvs/Trigger).
+"""
+
+import threading
+
+import rospy
+import yaml
+from std_srvs.srv import Trigger, TriggerResponse
+
+from shoring_msgs.msg import Plan
+
+from ..problem_io import ProblemFileError, load_problem, load_problem_text
+from ..search import SEARCHES, SearchLimits, SearchOptions
+from ..terms import format_term
+from ..verifiers import make_verifier
+from .conversions import result_to_plan_msg
+from .geometric_check import GeometricCheckUnavailable, GeometricCheckVerifier
+
+
+class PlannerConfigError(ValueError):
+    """A parameter of the node is missing or wrong; the message names it."""
+
+
+def load_problem_from_parameters(params):
+    if params.get("problem_file"):
+        return load_problem(params["problem_file"])
+    if params.get("problem"):
+        return load_problem_text(yaml.safe_dump(params["problem"]), "~problem")
+    raise PlannerConfigError("set ~problem_file (a problem YAML) or ~problem (the same inline)")
+
+
+class PlannerNode:
+    def __init__(self, params):
+        self.params = params
+        self.search = params.get("search", "dfs")
+        if self.search not in SEARCHES:
+            raise PlannerConfigError(
+                f"~search: unknown search {self.search!r} ({', '.join(SEARCHES)})"
+            )
+        try:
+            self.options = SearchOptions.parse(params.get("optimizations", "length,toggle,action"))
+        except ValueError as error:
+            raise PlannerConfigError(f"~optimizations: {error}") from None
+        self.problem = load_problem_from_parameters(params)
+        self.plan_pub = rospy.Publisher("~plan", Plan, queue_size=1, latch=True)
+        self.replan_srv = rospy.Service("~replan", Trigger, self._on_replan)
+        self._lock = threading.Lock()
+
+    @classmethod
+    def from_parameters(cls):
+        return cls(rospy.get_param("~"))
+
+    def _verifier(self):
+        """The verifier and its name: the ROS server if configured, else the offline rule."""
+        action = self.params.get("geometric_check_action", "")
+        if action:
+            verifier = GeometricCheckVerifier(
+                action, float(self.params.get("answer_timeout_s", 30.0))
+            )
+            verifier.wait_for_server(float(self.params.get("server_wait_s", 5.0)))
+            rospy.loginfo("planner: every candidate action goes to the geometric check %s", action)
+            return verifier, "geometric_check"
+        name = self.params.get("offline_verifier", "thesis")
+        rospy.loginfo(
+            "planner: no geometric check server configured (~geometric_check_action); "
+            "planning offline with the %r verifier",
+            name,
+        )
+        return make_verifier(name, self.problem), f"{name} (offline)"
+
+    def plan(self):
+        with self._lock:
+            return self._plan()
+
+    def _plan(self):
+        rospy.loginfo(
+            "planner: problem %s, search %s, optimizations %s, length bound %s",
+            self.problem.name,
+            self.search,
+            ",".join(self.options.names()) or "none",
+            self.problem.length_bound,
+        )
+        try:
+            verifier, verifier_name = self._verifier()
+        except (GeometricCheckUnavailable, ValueError) as error:
+            return self._publish_failure(str(error))
+        max_length = int(self.params.get("max_length", -1))
+        max_seconds = float(self.params.get("max_seconds", 0.0)) or None
+        try:
+            result = SEARCHES[self.search](
+                self.problem,
+                self.options,
+                verifier,
+                length_bound=None if max_length < 0 else max_length,
+                limits=SearchLimits(max_seconds=max_seconds),
+                progress=self._progress,
+            )
+        except GeometricCheckUnavailable as error:
+            return self._publish_failure(str(error))
+        msg = result_to_plan_msg(result, verifier_name, rospy.Time.now())
+        self.plan_pub.publish(msg)
+        if result.found:
+            rospy.loginfo(
+                "planner: plan of %d actions after %d planning steps and %d geometric checks "
+                "(%d rejected) in %.3f s: %s",
+                len(result.plan),
+                result.planning_steps,
+                result.geometric_checks,
+                result.rejected,
+                result.seconds,
+                " ".join(format_term(a) for a in result.plan),
+            )
+        else:
+            rospy.logwarn("planner: no plan (%s): %s", result.status, result.message)
+        return msg
+
+    def _progress(self, steps, checks, depth):
+        rospy.loginfo(
+            "planner: %d planning steps, %d geometric checks, depth %d", steps, checks, depth
+        )
+
+    def _publish_failure(self, message):
+        rospy.logerr("planner: %s", message)
+        msg = Plan(found=False, message=message, search=self.search, length_bound=-1)
+        msg.header.stamp = rospy.Time.now()
+        msg.optimizations = list(self.options.names())
+        self.plan_pub.publish(msg)
+        return msg
+
+    def _on_replan(self, _request):
+        msg = self.plan()
+        return TriggerResponse(success=msg.found, message=msg.message or f"{msg.length} actions")
+
+
+def main():
+    rospy.init_node("planner")
+    try:
+        node = PlannerNode.from_parameters()
+    except (PlannerConfigError, ProblemFileError) as error:
+        rospy.logfatal("planner: %s", error)
+        raise SystemExit(2) from None
+    if rospy.get_param("~plan_on_start", True):
+        node.plan()
+    rospy.spin()

@@ -1,0 +1,31 @@
+cmake_minimum_required(VERSION 3.0.2)
+project(shoring_msgs)
+
+find_package(catkin REQUIRED COMPONENTS
+  actionlib_msgs
+  message_generation
+  std_msgs
+)
+
+add_message_files(
+  FILES
+  AbstractAction.msg
+  AbstractState.msg
+  Atom.msg
+  Plan.msg
+)
+
+add_action_files(
+  FILES
+  GeometricCheck.action
+)
+
+generate_messages(
+  DEPENDENCIES
+  actionlib_msgs
+  std_msgs
+)
+
+catkin_package(
+  CATKIN_DEPENDS actionlib_msgs message_runtime std_msgs
+)

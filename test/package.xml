@@ -1,0 +1,17 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>shoring_tests</name>
+  <version>0.0.0</version>
+  <description>
+    System tests across the shoring packages (rostest launch files that start several nodes).
+  </description>
+  <maintainer email="shoring@example.org">Shoring maintainers</maintainer>
+  <license>BSD</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+
+  <test_depend>rostest</test_depend>
+  <test_depend>shoring_bringup</test_depend>
+  <test_depend>shoring_msgs</test_depend>
+  <test_depend>shoring_task_planner</test_depend>
+</package>
