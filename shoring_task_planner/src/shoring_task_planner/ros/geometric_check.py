@@ -4,12 +4,19 @@ import threading
 
 import actionlib
 import rospy
+from actionlib_msgs.msg import GoalStatus
 
 from shoring_msgs.msg import GeometricCheckAction, GeometricCheckGoal
 
 from ..search import Verdict
 from ..terms import format_term
 from .conversions import action_to_msg, state_to_msg
+
+_STATUS_NAMES = {
+    value: name
+    for name, value in vars(GoalStatus).items()
+    if name.isupper() and isinstance(value, int)
+}
 
 
 class GeometricCheckUnavailable(RuntimeError):
@@ -48,10 +55,15 @@ class GeometricCheckVerifier:
                     f"geometric check server {self.action_name} gave no answer within "
                     f"{self.answer_timeout_s:g} s for {format_term(action)}"
                 )
+            status = self._client.get_state()
             result = self._client.get_result()
-        if result is None:
-            raise GeometricCheckUnavailable(
-                f"geometric check server {self.action_name} returned no result for "
-                f"{format_term(action)} (state {self._client.get_goal_status_text()!r})"
-            )
-        return Verdict(result.feasible, result.reason, result.cost)
+        if status == GoalStatus.SUCCEEDED and result is not None:
+            return Verdict(result.feasible, result.reason, result.cost)
+        if status == GoalStatus.ABORTED:
+            # The server tried and could not plan the action: infeasible, with its reason.
+            reason = (result.reason if result is not None else "") or "aborted by the server"
+            return Verdict(False, reason, 0.0)
+        raise GeometricCheckUnavailable(
+            f"geometric check server {self.action_name} did not judge {format_term(action)}: "
+            f"goal {_STATUS_NAMES.get(status, status)} ({self._client.get_goal_status_text()!r})"
+        )
