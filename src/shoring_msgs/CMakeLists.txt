@@ -15,6 +15,12 @@ add_message_files(
   Plan.msg
 )
 
+add_service_files(
+  FILES
+  GetAbstractState.srv
+  SetAbstractState.srv
+)
+
 add_action_files(
   FILES
   GeometricCheck.action

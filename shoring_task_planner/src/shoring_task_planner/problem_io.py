@@ -21,99 +21,19 @@ Schema (docs in ../../README.md, examples in ../../problems/)::
 
 import os
 
-import yaml
-
 from .domains import logistics, shoring
 from .strips import DomainError, Problem
 from .terms import TermSyntaxError, format_term, parse_atom
+from .yamldoc import YamlDocument, YamlFileError, read_text
 
 
-class ProblemFileError(ValueError):
+class ProblemFileError(YamlFileError):
     """Bad problem input; ``str()`` reads ``FILE:LINE: key 'K': what is wrong``."""
 
-    def __init__(self, source, message, key=None, line=None):
-        self.source, self.key, self.line, self.reason = source, key, line, message
-        where = f"{source}:{line}" if line else source
-        key_part = f" key '{key}':" if key else ""
-        super().__init__(f"{where}:{key_part} {message}")
 
-
-class _Document:
-    """Parsed YAML plus the line of every key and list item, for error messages."""
-
+class _Document(YamlDocument):
     def __init__(self, text, source):
-        self.source = source
-        try:
-            node = yaml.compose(text, Loader=yaml.SafeLoader)
-            self.data = yaml.safe_load(text)
-        except yaml.YAMLError as error:
-            mark = getattr(error, "problem_mark", None)
-            line = mark.line + 1 if mark else None
-            problem = getattr(error, "problem", None) or str(error)
-            raise ProblemFileError(source, f"YAML does not parse: {problem}", line=line) from None
-        self.lines = {}
-        if node is not None:
-            self._index(node, ())
-        if not isinstance(self.data, dict):
-            raise ProblemFileError(
-                source, "the file must hold a mapping of keys (name, domain, ...)"
-            )
-
-    def _index(self, node, path):
-        self.lines[path] = node.start_mark.line + 1
-        if isinstance(node, yaml.MappingNode):
-            seen = set()
-            for key_node, value_node in node.value:
-                key = key_node.value
-                dotted = ".".join(str(p) for p in path + (key,))
-                if key in seen:
-                    raise ProblemFileError(
-                        self.source, "appears twice", dotted, key_node.start_mark.line + 1
-                    )
-                seen.add(key)
-                self._index(value_node, path + (key,))
-                self.lines[path + (key,)] = key_node.start_mark.line + 1
-        elif isinstance(node, yaml.SequenceNode):
-            for i, item in enumerate(node.value):
-                self._index(item, path + (i,))
-
-    def error(self, path, message):
-        key = ".".join(str(p) for p in path) if path else None
-        line = self.lines.get(tuple(path))
-        while line is None and path:
-            path = path[:-1]
-            line = self.lines.get(tuple(path))
-        return ProblemFileError(self.source, message, key, line)
-
-    def get(self, path, required=True, default=None):
-        value = self.data
-        for depth, part in enumerate(path):
-            if not isinstance(value, dict):
-                raise self.error(path[:depth], "must be a mapping")
-            if part not in value:
-                if required:
-                    raise self.error(path, "missing key")
-                return default
-            value = value[part]
-        return value
-
-    def check_keys(self, path, allowed):
-        mapping = self.get(path) if path else self.data
-        if not isinstance(mapping, dict):
-            raise self.error(path, "must be a mapping")
-        for key in mapping:
-            if key not in allowed:
-                raise self.error(
-                    tuple(path) + (key,), f"unknown key (allowed: {', '.join(sorted(allowed))})"
-                )
-
-    def integer(self, path, minimum, required=True, default=None):
-        value = self.get(path, required, default)
-        if isinstance(value, bool) or not isinstance(value, int):
-            raise self.error(path, f"must be an integer, got {value!r}")
-        if value < minimum:
-            raise self.error(path, f"must be at least {minimum}, got {value}")
-        return value
+        super().__init__(text, source, ProblemFileError)
 
     def atoms(self, path, domain):
         items = self.get(path)
@@ -230,12 +150,7 @@ def load_problem_text(text, source="<string>"):
 
 def load_problem(path):
     """Load and validate a problem file; raises :class:`ProblemFileError`."""
-    try:
-        with open(path, encoding="utf-8") as stream:
-            text = stream.read()
-    except OSError as error:
-        raise ProblemFileError(path, f"cannot read the file: {error.strerror}") from None
-    return load_problem_text(text, path)
+    return load_problem_text(read_text(path, ProblemFileError), path)
 
 
 def describe(problem):

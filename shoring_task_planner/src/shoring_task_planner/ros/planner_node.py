@@ -18,7 +18,6 @@ Topics: ~plan (shoring_msgs/Plan, latched). Services: ~replan (std_srvs/Trigger)
 import threading
 
 import rospy
-import yaml
 from std_srvs.srv import Trigger, TriggerResponse
 
 from shoring_msgs.msg import Plan
@@ -27,6 +26,7 @@ from ..problem_io import ProblemFileError, load_problem, load_problem_text
 from ..search import SEARCHES, SearchLimits, SearchOptions
 from ..terms import format_term
 from ..verifiers import make_verifier
+from ..yamldoc import load_from_parameters
 from .conversions import result_to_plan_msg
 from .geometric_check import GeometricCheckUnavailable, GeometricCheckVerifier
 
@@ -36,11 +36,10 @@ class PlannerConfigError(ValueError):
 
 
 def load_problem_from_parameters(params):
-    if params.get("problem_file"):
-        return load_problem(params["problem_file"])
-    if params.get("problem"):
-        return load_problem_text(yaml.safe_dump(params["problem"]), "~problem")
-    raise PlannerConfigError("set ~problem_file (a problem YAML) or ~problem (the same inline)")
+    problem = load_from_parameters(params, "problem", load_problem, load_problem_text)
+    if problem is None:
+        raise PlannerConfigError("set ~problem_file (a problem YAML) or ~problem (the same inline)")
+    return problem
 
 
 class PlannerNode:

@@ -1,0 +1,136 @@
+"""YAML input files with errors that name the file, the line and the key.
+
+:class:`YamlDocument` parses a file once for its data and once for the line of every
+key and list item, so that a validator can say ``world.yaml:12: key 'tower.pose':
+must be a list of 3 numbers``.
+"""
+
+import yaml
+
+
+class YamlFileError(ValueError):
+    """Bad input in a YAML file; ``str()`` reads ``FILE:LINE: key 'K': what is wrong``."""
+
+    def __init__(self, source, message, key=None, line=None):
+        self.source, self.key, self.line, self.reason = source, key, line, message
+        where = f"{source}:{line}" if line else source
+        key_part = f" key '{key}':" if key else ""
+        super().__init__(f"{where}:{key_part} {message}")
+
+
+class YamlDocument:
+    """Parsed YAML plus the line of every key and list item, for error messages.
+
+    Errors are raised as ``error_class`` (a subclass of :class:`YamlFileError`).
+    """
+
+    def __init__(self, text, source, error_class=YamlFileError):
+        self.source = source
+        self.error_class = error_class
+        try:
+            node = yaml.compose(text, Loader=yaml.SafeLoader)
+            self.data = yaml.safe_load(text)
+        except yaml.YAMLError as error:
+            mark = getattr(error, "problem_mark", None)
+            line = mark.line + 1 if mark else None
+            problem = getattr(error, "problem", None) or str(error)
+            raise error_class(source, f"YAML does not parse: {problem}", line=line) from None
+        self.lines = {}
+        if node is not None:
+            self._index(node, ())
+        if not isinstance(self.data, dict):
+            raise error_class(source, "the file must hold a mapping of keys")
+
+    def _index(self, node, path):
+        self.lines[path] = node.start_mark.line + 1
+        if isinstance(node, yaml.MappingNode):
+            seen = set()
+            for key_node, value_node in node.value:
+                key = key_node.value
+                dotted = ".".join(str(p) for p in path + (key,))
+                if key in seen:
+                    raise self.error_class(
+                        self.source, "appears twice", dotted, key_node.start_mark.line + 1
+                    )
+                seen.add(key)
+                self._index(value_node, path + (key,))
+                self.lines[path + (key,)] = key_node.start_mark.line + 1
+        elif isinstance(node, yaml.SequenceNode):
+            for i, item in enumerate(node.value):
+                self._index(item, path + (i,))
+
+    def error(self, path, message):
+        key = ".".join(str(p) for p in path) if path else None
+        line = self.lines.get(tuple(path))
+        while line is None and path:
+            path = path[:-1]
+            line = self.lines.get(tuple(path))
+        return self.error_class(self.source, message, key, line)
+
+    def get(self, path, required=True, default=None):
+        value = self.data
+        for depth, part in enumerate(path):
+            if isinstance(part, int) and isinstance(value, list):
+                if part >= len(value):
+                    if required:
+                        raise self.error(path[:depth], f"has no item {part}")
+                    return default
+                value = value[part]
+                continue
+            if not isinstance(value, dict):
+                raise self.error(path[:depth], "must be a mapping")
+            if part not in value:
+                if required:
+                    raise self.error(path, "missing key")
+                return default
+            value = value[part]
+        return value
+
+    def check_keys(self, path, allowed):
+        mapping = self.get(path) if path else self.data
+        if not isinstance(mapping, dict):
+            raise self.error(path, "must be a mapping")
+        for key in mapping:
+            if key not in allowed:
+                raise self.error(
+                    tuple(path) + (key,), f"unknown key (allowed: {', '.join(sorted(allowed))})"
+                )
+
+    def number(self, path, minimum=None, required=True, default=None, exclusive=False):
+        """A float (an int is accepted); ``minimum`` is inclusive unless ``exclusive``."""
+        value = self.get(path, required, default)
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise self.error(path, f"must be a number, got {value!r}")
+        if minimum is not None and (value <= minimum if exclusive else value < minimum):
+            relation = "greater than" if exclusive else "at least"
+            raise self.error(path, f"must be {relation} {minimum:g}, got {value:g}")
+        return float(value)
+
+    def integer(self, path, minimum, required=True, default=None):
+        value = self.get(path, required, default)
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise self.error(path, f"must be an integer, got {value!r}")
+        if value < minimum:
+            raise self.error(path, f"must be at least {minimum}, got {value}")
+        return value
+
+
+def read_text(path, error_class=YamlFileError):
+    """The text of ``path``; an unreadable file raises ``error_class`` naming it."""
+    try:
+        with open(path, encoding="utf-8") as stream:
+            return stream.read()
+    except OSError as error:
+        raise error_class(path, f"cannot read the file: {error.strerror}") from None
+
+
+def load_from_parameters(params, name, load_file, load_text):
+    """A node's input from ``~<name>_file`` (a path) or ``~<name>`` (the same schema inline).
+
+    Returns None when neither parameter is set, so the node can name both in its error.
+    """
+    if params.get(f"{name}_file"):
+        return load_file(params[f"{name}_file"])
+    if params.get(name):
+        return load_text(yaml.safe_dump(params[name]), f"~{name}")
+    return None
