@@ -5,6 +5,5 @@ find_package(catkin REQUIRED)
 
 catkin_package()
 
-# Launch files and parameter files are used from the source tree (roslaunch finds them by
-# package name). Install them once there are some:
-# install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+# Launch files are used from the source tree (roslaunch finds them by package name).
+install(FILES planning.launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

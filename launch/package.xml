@@ -12,5 +12,6 @@
   <buildtool_depend>catkin</buildtool_depend>
 
   <exec_depend>roslaunch</exec_depend>
+  <exec_depend>shoring_grounding</exec_depend>
   <exec_depend>shoring_task_planner</exec_depend>
 </package>

@@ -11,6 +11,6 @@ if(CATKIN_ENABLE_TESTING)
   # --- rostest system tests -------------------------------------------------------------
   # One line per launch file, relative to this directory; results land in catkin's test
   # results dir and are counted by `make test`. Example:
-  # add_rostest(system/plan_and_check.test)
+  add_rostest(system/plan_grounds_to_frames.test)
   # --- end of rostest system tests ------------------------------------------------------
 endif()

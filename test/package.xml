@@ -12,6 +12,8 @@
 
   <test_depend>rostest</test_depend>
   <test_depend>shoring_bringup</test_depend>
+  <test_depend>shoring_grounding</test_depend>
   <test_depend>shoring_msgs</test_depend>
+  <test_depend>tf2_ros</test_depend>
   <test_depend>shoring_task_planner</test_depend>
 </package>

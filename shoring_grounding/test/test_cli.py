@@ -56,11 +56,21 @@ def test_unknown_atoms_exit_2(capsys, args, fragment):
     assert status == 2 and fragment in err
 
 
-def test_bad_world_file_exits_2_with_the_key(capsys, tmp_path):
+@pytest.mark.parametrize(
+    "old, new, key",
+    [
+        ("[0.10, 0.60, 0.10]", "[0.10, -0.60, 0.10]", "block_size_m"),
+        ("area: tower_area", "area: nowhere", "tower.area"),
+        ("- [0.0, -0.8, 0.0]", "- [0.05, -1.3, 0.0]", "heap.slots.1"),
+        ("pose: [3.0, 3.0, -0.7853981633974483]", "pose: [5.9, 3.0, 0.0]", "tower.pose"),
+    ],
+)
+def test_bad_world_file_exits_2_with_the_key(capsys, tmp_path, old, new, key):
+    # negative size, unknown area, overlapping heap slots, a tower that does not fit its area
     bad = tmp_path / "world.yaml"
-    bad.write_text(open(WORLD).read().replace("area: tower_area", "area: nowhere"))
+    bad.write_text(open(WORLD).read().replace(old, new, 1))
     status = pose_main([str(bad), "mpos(t1,1)"])
-    assert status == 2 and "tower.area" in capsys.readouterr().err
+    assert status == 2 and f"key '{key}'" in capsys.readouterr().err
 
 
 def test_bad_state_file_exits_2(capsys, tmp_path):
