@@ -31,7 +31,11 @@ export PYTHONNOUSERSITE := 1
 export PYTHONDONTWRITEBYTECODE := 1
 export ROS_HOME := $(WS)/ros_home
 export ROS_LOG_DIR := $(WS)/ros_home/log
-export ROS_HOSTNAME ?= localhost
+# Nodes talk over loopback by address, so tests need no working name lookup (a minimal
+# machine may even lack /etc/hosts); a ROS_HOSTNAME or ROS_IP of the caller wins.
+ifeq ($(origin ROS_HOSTNAME)$(origin ROS_IP),undefinedundefined)
+export ROS_IP := 127.0.0.1
+endif
 export DEBIAN_FRONTEND := noninteractive
 
 CATKIN_CONFIG_ARGS := --init --source-space $(ROOT) \
