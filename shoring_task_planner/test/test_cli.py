@@ -82,8 +82,26 @@ def test_bad_input_exits_2(capsys, args, fragment):
     assert status == 2 and fragment in err
 
 
-def test_bad_problem_file_exits_2_with_key(capsys, tmp_path):
+GOOD_TOWER = "domain: shoring\ntower:\n  blocks: [a, b, c, d]\n  height: 2\n"
+LOGISTICS = "domain: logistics\nlength_bound: 3\ninit:\n  - pos(c,1)\ngoal:\n  - pos(c,1)\n"
+
+
+@pytest.mark.parametrize(
+    "text, fragment",
+    [
+        (GOOD_TOWER.replace("  height: 2\n", ""), "key 'tower.height': missing key"),
+        (
+            LOGISTICS.replace("  - pos(c,1)\ngoal", "  - pakage(c,1)\ngoal"),
+            "unknown predicate 'pakage'",
+        ),
+        (GOOD_TOWER.replace("height: 2", "height: 0"), "key 'tower.height': must be at least 1"),
+        (GOOD_TOWER.replace("[a, b, c, d]", "[a, b, a, d]"), "block 'a' is named twice"),
+        (GOOD_TOWER.replace("[a, b, c, d]", "[a, b, c, d"), "YAML does not parse"),
+    ],
+    ids=["missing key", "unknown predicate", "zero levels", "block twice", "bad YAML"],
+)
+def test_bad_problem_file_exits_2_naming_file_and_problem(capsys, tmp_path, text, fragment):
     bad = tmp_path / "bad.yaml"
-    bad.write_text("domain: shoring\ntower:\n  blocks: [a, a]\n  height: 1\n")
+    bad.write_text(text)
     status, _, err = _run(capsys, str(bad))
-    assert status == 2 and "tower.blocks.1" in err and "named twice" in err
+    assert status == 2 and fragment in err and str(bad) in err
