@@ -27,5 +27,6 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/planner_offline.test)
   add_rostest(test/planner_geometric_check.test)
   add_rostest(test/planner_dead_server.test)
+  add_rostest(test/planner_server_dies.test)
   # --- end of rostest lines -------------------------------------------------------------
 endif()

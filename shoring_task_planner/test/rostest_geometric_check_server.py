@@ -4,6 +4,7 @@
 ~action_name (str, "geometric_check"): the action server name
 ~reject (list of str): Prolog patterns, e.g. "putFirst(_,1,_,1)" (level 1, direction 1)
 ~thesis_rule (bool): also apply the placement rule of thesis 6.1 to put actions
+~die_after (int, 0): shut the node down after answering this many goals (0: never)
 Sets ~checked (int), the number of goals answered so far.
 """
 
@@ -23,6 +24,7 @@ class RejectingServer:
         self.patterns = [parse_pattern(p) for p in rospy.get_param("~reject", [])]
         self.rule = shoring.ThesisPlacementRule() if rospy.get_param("~thesis_rule", True) else None
         self.checked = 0
+        self.die_after = rospy.get_param("~die_after", 0)
         self.server = actionlib.SimpleActionServer(
             rospy.get_param("~action_name", "geometric_check"),
             GeometricCheckAction,
@@ -47,6 +49,9 @@ class RejectingServer:
             result.feasible, result.reason = verdict.feasible, verdict.reason
         self.checked += 1
         rospy.set_param("~checked", self.checked)
+        if self.die_after and self.checked > self.die_after:
+            rospy.signal_shutdown(f"told to stop after {self.die_after} goals")
+            return  # the goal stays unanswered, as with a crashed server
         self.server.set_succeeded(result)
 
 
