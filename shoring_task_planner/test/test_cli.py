@@ -105,3 +105,13 @@ def test_bad_problem_file_exits_2_naming_file_and_problem(capsys, tmp_path, text
     bad.write_text(text)
     status, _, err = _run(capsys, str(bad))
     assert status == 2 and fragment in err and str(bad) in err
+
+
+def test_cache_checks_reports_the_calls_that_reached_the_verifier(capsys):
+    args = [problem_path("shoring_table6_1_variant3.yaml"), "--opt", "length,toggle"]
+    _, out, _ = _run(capsys, *args, "--verifier", "thesis", "--cache-checks", "--json")
+    summary = json.loads(out)
+    assert summary["planning_steps"] == 347_912 and summary["geometric_checks"] == 78_373
+    assert summary["verifier_calls"] == 190
+    _, out, _ = _run(capsys, *args, "--verifier", "thesis", "--json")
+    assert json.loads(out)["verifier_calls"] == 78_373

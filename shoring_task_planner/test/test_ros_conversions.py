@@ -49,7 +49,7 @@ def test_plan_message_carries_the_result():
     assert msg.found and msg.length == 18 and msg.length_bound == 18
     assert msg.action_strings[0] == "moveTo(heap,a,1)"
     assert msg.actions[3].name == "putFirst" and msg.actions[3].args == ["a", "1", "1", "1"]
-    assert (msg.planning_steps, msg.geometric_checks) == (92, 31)
+    assert (msg.planning_steps, msg.geometric_checks, msg.verifier_calls) == (92, 31, 31)
     assert msg.optimizations == ["length", "toggle", "action"]
 
 

@@ -81,3 +81,20 @@ def test_rejecting_a_tower_position_turns_the_first_level():
     assert result.found and len(result.plan) == 18
     assert puts[0][2:] == (1, 1, 2)  # level 1, slot 1, direction 2
     assert puts[1][2:] == (2, 1, 1)
+
+
+def test_caching_verifier_asks_each_distinct_pair_once_and_keeps_the_counts():
+    from shoring_task_planner.verifiers import CachingVerifier
+
+    problem = load_problem(problem_path("shoring_table6_1_variant3.yaml"))
+    asked, rule = [], shoring.ThesisPlacementRule()
+
+    def counting_rule(state, action):
+        asked.append((state.as_set(), action))
+        return rule(state, action)
+
+    cached = CachingVerifier(counting_rule)
+    result = SEARCHES["dfs"](problem, SearchOptions.parse("length,toggle"), cached)
+    assert result.planning_steps == 347_912  # the thesis's count does not change
+    assert cached.calls == len(asked) == len(set(asked)) == 190
+    assert cached.hits + cached.calls == result.geometric_checks == 78_373

@@ -11,7 +11,7 @@ import sys
 from .problem_io import ProblemFileError, load_problem
 from .search import SEARCHES, SearchLimits, SearchOptions
 from .terms import format_term
-from .verifiers import VERIFIERS, make_verifier
+from .verifiers import VERIFIERS, CachingVerifier, make_verifier
 
 EXIT_FOUND, EXIT_NO_PLAN, EXIT_BAD_INPUT = 0, 1, 2
 
@@ -42,11 +42,17 @@ def build_parser():
         default=SearchLimits.max_depth,
         help="depth at which an unbounded search counts as running away (default: %(default)s)",
     )
+    parser.add_argument(
+        "--cache-checks",
+        action="store_true",
+        help="answer a repeated (state, action) check from memory (counts stay the thesis's)",
+    )
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     return parser
 
 
-def result_to_dict(problem, result, verifier_name):
+def result_to_dict(problem, result, verifier_name, verifier_calls=None):
+    """The JSON summary; ``verifier_calls`` is how many checks reached the verifier."""
     plan = [format_term(a) for a in result.plan]
     return {
         "problem": problem.name,
@@ -57,6 +63,7 @@ def result_to_dict(problem, result, verifier_name):
         "planning_steps": result.planning_steps,
         "geometric_checks": result.geometric_checks,
         "rejected": result.rejected,
+        "verifier_calls": result.geometric_checks if verifier_calls is None else verifier_calls,
         "seconds": round(result.seconds, 6),
         "length_bound": result.length_bound,
         "search": result.search,
@@ -93,7 +100,8 @@ def format_report(summary):
         )
     lines.append(f"planning steps:   {summary['planning_steps']:,}")
     lines.append(
-        f"geometric checks: {summary['geometric_checks']:,} ({summary['rejected']:,} rejected)"
+        f"geometric checks: {summary['geometric_checks']:,} ({summary['rejected']:,} rejected, "
+        f"{summary['verifier_calls']:,} reached the verifier)"
     )
     lines.append(f"time:             {summary['seconds']:.3f} s")
     return "\n".join(lines)
@@ -115,10 +123,15 @@ def main(argv=None):
         print(f"plan: --max-length must be at least 0, got {args.max_length}", file=sys.stderr)
         return EXIT_BAD_INPUT
     limits = SearchLimits(max_depth=args.max_depth, max_seconds=args.max_seconds)
+    if args.cache_checks and verifier is not None:
+        verifier = CachingVerifier(verifier)
     result = SEARCHES[args.search](
         problem, options, verifier, length_bound=args.max_length, limits=limits
     )
-    summary = result_to_dict(problem, result, args.verifier)
+    calls = verifier.calls if isinstance(verifier, CachingVerifier) else None
+    if verifier is None:
+        calls = 0
+    summary = result_to_dict(problem, result, args.verifier, calls)
     print(json.dumps(summary) if args.json else format_report(summary))
     if not result.found and not args.json:
         print(f"plan: no plan: {result.message}", file=sys.stderr)

@@ -7,6 +7,8 @@ which the thesis planned without geometry. The ROS geometric check (an action
 client of shoring_msgs/GeometricCheck) lives in the planner node.
 """
 
+import threading
+
 from .domains.shoring import ThesisPlacementRule
 
 VERIFIERS = ("none", "thesis")
@@ -21,3 +23,35 @@ def make_verifier(name, problem):
             return ThesisPlacementRule()
         return None
     raise ValueError(f"unknown verifier {name!r} (choose from {', '.join(VERIFIERS)})")
+
+
+class CachingVerifier:
+    """Answers a (state, action) pair it has judged before from memory.
+
+    The thesis's depth-first search asks about the same pair again and again on
+    backtracking (table 6.2 variant 3 with length limitation: 1,642,484 checks of
+    202 distinct pairs). A geometric check grounds the action in the environment
+    that the abstract state describes (thesis 5.1, step 6), so its verdict depends on
+    the pair alone and can be kept. The key is the state as a set (atom order is
+    irrelevant to geometry). Counts: ``calls`` reached the wrapped verifier, ``hits``
+    were answered from memory. Exceptions are not kept. Thread-safe.
+    """
+
+    def __init__(self, verifier):
+        self.verifier = verifier
+        self.calls = 0
+        self.hits = 0
+        self._verdicts = {}
+        self._lock = threading.Lock()
+
+    def __call__(self, state, action):
+        key = (state.as_set(), action)
+        with self._lock:
+            if key in self._verdicts:
+                self.hits += 1
+                return self._verdicts[key]
+        verdict = self.verifier(state, action)
+        with self._lock:
+            self._verdicts[key] = verdict
+            self.calls += 1
+        return verdict

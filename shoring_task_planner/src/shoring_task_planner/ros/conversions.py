@@ -43,8 +43,8 @@ def msg_to_action(msg):
     return (msg.name, *(_text_to_arg(a) for a in msg.args))
 
 
-def result_to_plan_msg(result, verifier_name, stamp=None):
-    """A SearchResult as shoring_msgs/Plan."""
+def result_to_plan_msg(result, verifier_name, stamp=None, verifier_calls=None):
+    """A SearchResult as shoring_msgs/Plan; ``verifier_calls`` defaults to every check."""
     msg = Plan()
     if stamp is not None:
         msg.header.stamp = stamp
@@ -55,6 +55,7 @@ def result_to_plan_msg(result, verifier_name, stamp=None):
     msg.length_bound = -1 if result.length_bound is None else result.length_bound
     msg.planning_steps = result.planning_steps
     msg.geometric_checks = result.geometric_checks
+    msg.verifier_calls = result.geometric_checks if verifier_calls is None else verifier_calls
     msg.seconds = result.seconds
     msg.search = result.search
     msg.optimizations = list(result.options.names())

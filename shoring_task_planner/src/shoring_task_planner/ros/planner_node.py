@@ -11,6 +11,7 @@ Parameters (private):
   ~offline_verifier (str, "thesis")  verifier without a server: thesis | none
   ~server_wait_s (float, 5.0)    how long to wait for the server to come up
   ~answer_timeout_s (float, 30.0)  how long to wait for one check
+  ~cache_checks (bool, true)     ask the server once per distinct (state, action)
   ~plan_on_start (bool, true)
 Topics: ~plan (shoring_msgs/Plan, latched). Services: ~replan (std_srvs/Trigger).
 """
@@ -25,7 +26,7 @@ from shoring_msgs.msg import Plan
 from ..problem_io import ProblemFileError, load_problem, load_problem_text
 from ..search import SEARCHES, SearchLimits, SearchOptions
 from ..terms import format_term
-from ..verifiers import make_verifier
+from ..verifiers import CachingVerifier, make_verifier
 from ..yamldoc import load_from_parameters
 from .conversions import result_to_plan_msg
 from .geometric_check import GeometricCheckUnavailable, GeometricCheckVerifier
@@ -71,6 +72,9 @@ class PlannerNode:
                 action, float(self.params.get("answer_timeout_s", 30.0))
             )
             verifier.wait_for_server(float(self.params.get("server_wait_s", 5.0)))
+            if self.params.get("cache_checks", True):
+                rospy.loginfo("planner: candidate actions go to %s, each distinct one once", action)
+                return CachingVerifier(verifier), "geometric_check"
             rospy.loginfo("planner: every candidate action goes to the geometric check %s", action)
             return verifier, "geometric_check"
         name = self.params.get("offline_verifier", "thesis")
@@ -110,16 +114,18 @@ class PlannerNode:
             )
         except GeometricCheckUnavailable as error:
             return self._publish_failure(str(error))
-        msg = result_to_plan_msg(result, verifier_name, rospy.Time.now())
+        calls = verifier.calls if isinstance(verifier, CachingVerifier) else None
+        msg = result_to_plan_msg(result, verifier_name, rospy.Time.now(), calls)
         self.plan_pub.publish(msg)
         if result.found:
             rospy.loginfo(
                 "planner: plan of %d actions after %d planning steps and %d geometric checks "
-                "(%d rejected) in %.3f s: %s",
+                "(%d rejected, %d asked of the verifier) in %.3f s: %s",
                 len(result.plan),
                 result.planning_steps,
                 result.geometric_checks,
                 result.rejected,
+                msg.verifier_calls,
                 result.seconds,
                 " ".join(format_term(a) for a in result.plan),
             )
