@@ -1,7 +1,57 @@
 cmake_minimum_required(VERSION 3.0.2)
 project(shoring_nav)
 
-# Placeholder package: it has no code yet (see README.md).
-find_package(catkin REQUIRED)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+add_compile_options(-Wall -Wextra)
 
-catkin_package()
+find_package(catkin REQUIRED COMPONENTS
+  roscpp
+  actionlib
+  geometry_msgs
+  move_base_msgs
+  nav_msgs
+  sensor_msgs
+  std_srvs
+  tf2
+  tf2_ros
+  tf2_geometry_msgs
+)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(YAML_CPP REQUIRED yaml-cpp)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES ${PROJECT_NAME}
+  CATKIN_DEPENDS geometry_msgs move_base_msgs nav_msgs sensor_msgs
+)
+
+include_directories(include ${catkin_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIRS})
+
+# --- ROS-free library ---------------------------------------------------------------------
+add_library(${PROJECT_NAME}
+  src/log.cpp
+  src/map.cpp
+  src/geometry.cpp
+  src/costmap.cpp
+  src/global_planner.cpp
+)
+target_link_libraries(${PROJECT_NAME} ${YAML_CPP_LIBRARIES})
+
+# --- command-line tools -------------------------------------------------------------------
+add_executable(plan_path src/nodes/plan_path.cpp)
+target_link_libraries(plan_path ${PROJECT_NAME})
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_map test/test_map.cpp
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/test)
+  target_link_libraries(test_map ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
+  target_compile_definitions(test_map PRIVATE TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
+  catkin_add_gtest(test_costmap test/test_costmap.cpp)
+  target_link_libraries(test_costmap ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
+  catkin_add_gtest(test_global_planner test/test_global_planner.cpp)
+  target_link_libraries(test_global_planner ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
+endif()

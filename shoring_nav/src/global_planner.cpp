@@ -1,0 +1,260 @@
+#include "shoring_nav/global_planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <sstream>
+
+namespace shoring_nav {
+
+namespace {
+constexpr float kInf = std::numeric_limits<float>::infinity();
+constexpr uint32_t kNoParent = std::numeric_limits<uint32_t>::max();
+constexpr double kSqrt2 = 1.4142135623730951;
+
+std::string formatPose(const Pose2D& p) {
+  std::ostringstream s;
+  s.precision(3);
+  s << std::fixed << "(" << p.x << ", " << p.y << ")";
+  return s.str();
+}
+}  // namespace
+
+const char* planStatusName(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::kFound:
+      return "found";
+    case PlanStatus::kStartOutsideMap:
+      return "start_outside_map";
+    case PlanStatus::kGoalOutsideMap:
+      return "goal_outside_map";
+    case PlanStatus::kStartInObstacle:
+      return "start_in_obstacle";
+    case PlanStatus::kGoalInObstacle:
+      return "goal_in_obstacle";
+    case PlanStatus::kGoalUnreachable:
+      return "goal_unreachable";
+  }
+  return "unknown";
+}
+
+GlobalPlanner::GlobalPlanner(const GlobalPlannerParams& params) : params_(params) {}
+
+double GlobalPlanner::cellWeight(uint8_t cost) const {
+  if (cost == costs::kNoInformation) {
+    return params_.allow_unknown ? params_.neutral_cost + params_.cost_factor * cost : -1.0;
+  }
+  if (cost >= params_.lethal_cost) return -1.0;
+  return params_.neutral_cost + params_.cost_factor * cost;
+}
+
+bool GlobalPlanner::search(const Costmap2D& costmap, uint32_t start, uint32_t goal,
+                           bool to_goal_only) {
+  const int w = static_cast<int>(costmap.width()), h = static_cast<int>(costmap.height());
+  const std::size_t n = std::size_t(w) * h;
+  g_.assign(n, kInf);
+  parent_.assign(n, kNoParent);
+  closed_.assign(n, 0);
+  expanded_ = 0;
+  const bool astar = !params_.use_dijkstra && to_goal_only;
+  const int gx = goal % w, gy = goal / w;
+  const double hscale = params_.neutral_cost;
+  auto heuristic = [&](uint32_t i) -> float {
+    if (!astar) return 0.0f;
+    const int dx = std::abs(int(i % w) - gx), dy = std::abs(int(i / w) - gy);
+    const int lo = std::min(dx, dy), hi = std::max(dx, dy);
+    return static_cast<float>(hscale * ((hi - lo) + kSqrt2 * lo));
+  };
+  using Entry = std::pair<float, uint32_t>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  g_[start] = 0.0f;
+  open.push({heuristic(start), start});
+  static const int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
+  static const int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  static const float kLen[8] = {
+      1, 1, 1, 1, float(kSqrt2), float(kSqrt2), float(kSqrt2), float(kSqrt2)};
+  while (!open.empty()) {
+    const uint32_t i = open.top().second;
+    open.pop();
+    if (closed_[i]) continue;
+    closed_[i] = 1;
+    ++expanded_;
+    if (to_goal_only && i == goal) return true;
+    const int x = i % w, y = i / w;
+    const float gi = g_[i], wi = weight_[i];
+    for (int k = 0; k < 8; ++k) {
+      const int nx = x + kDx[k], ny = y + kDy[k];
+      if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+      const uint32_t j = uint32_t(ny) * w + nx;
+      const float wj = weight_[j];
+      if (wj < 0.0f || closed_[j]) continue;
+      const float ng = gi + kLen[k] * 0.5f * (wi + wj);
+      if (ng < g_[j]) {
+        g_[j] = ng;
+        parent_[j] = i;
+        open.push({ng + heuristic(j), j});
+      }
+    }
+  }
+  return to_goal_only ? false : true;
+}
+
+std::vector<uint32_t> GlobalPlanner::extract(uint32_t goal) const {
+  std::vector<uint32_t> cells;
+  for (uint32_t i = goal; i != kNoParent; i = parent_[i]) cells.push_back(i);
+  std::reverse(cells.begin(), cells.end());
+  return cells;
+}
+
+std::vector<uint32_t> GlobalPlanner::smooth(const Costmap2D& costmap,
+                                            const std::vector<uint32_t>& cells) const {
+  // Greedy shortcutting: from an anchor, extend the straight segment as long as its cost
+  // (cell weights sampled along the line) does not exceed the grid path's cost between the
+  // same cells (g difference), so smoothing never makes the path more expensive.
+  if (cells.size() < 3) return cells;
+  const int w = static_cast<int>(costmap.width());
+  auto lineCost = [&](uint32_t a, uint32_t b, double& cost) {
+    const int ax = a % w, ay = a / w, bx = b % w, by = b / w;
+    const double len = std::hypot(bx - ax, by - ay);
+    const int steps = std::max(1, static_cast<int>(std::ceil(len * 2)));
+    double sum = 0.0;
+    for (int s = 0; s <= steps; ++s) {
+      const double t = double(s) / steps;
+      const int x = static_cast<int>(std::lround(ax + t * (bx - ax)));
+      const int y = static_cast<int>(std::lround(ay + t * (by - ay)));
+      const float wc = weight_[std::size_t(y) * w + x];
+      if (wc < 0.0f) return false;
+      sum += (s == 0 || s == steps) ? 0.5 * wc : wc;
+    }
+    cost = sum * len / steps;
+    return true;
+  };
+  std::vector<uint32_t> out{cells.front()};
+  std::size_t anchor = 0;
+  while (anchor + 1 < cells.size()) {
+    std::size_t best = anchor + 1;
+    for (std::size_t j = anchor + 2; j < cells.size(); ++j) {
+      double cost = 0.0;
+      const double grid_cost = g_[cells[j]] - g_[cells[anchor]];
+      if (!lineCost(cells[anchor], cells[j], cost) || cost > grid_cost + 1e-3) break;
+      best = j;
+    }
+    out.push_back(cells[best]);
+    anchor = best;
+  }
+  return out;
+}
+
+PlanResult GlobalPlanner::makePlan(const Costmap2D& costmap, const Pose2D& start,
+                                   const Pose2D& goal, double tolerance_m) {
+  PlanResult result;
+  if (tolerance_m < 0.0) tolerance_m = params_.default_tolerance_m;
+  unsigned sx, sy, gx, gy;
+  if (!costmap.worldToMap(start.x, start.y, sx, sy)) {
+    result.status = PlanStatus::kStartOutsideMap;
+    result.reason = "start " + formatPose(start) + " is outside the costmap";
+    return result;
+  }
+  if (!costmap.worldToMap(goal.x, goal.y, gx, gy)) {
+    result.status = PlanStatus::kGoalOutsideMap;
+    result.reason = "goal " + formatPose(goal) + " is outside the costmap";
+    return result;
+  }
+  const std::size_t n = costmap.data().size();
+  weight_.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    weight_[i] = static_cast<float>(cellWeight(costmap.data()[i]));
+  const uint32_t start_cell = costmap.index(sx, sy), goal_cell = costmap.index(gx, gy);
+  if (weight_[start_cell] < 0.0f) {
+    result.status = PlanStatus::kStartInObstacle;
+    std::ostringstream s;
+    s << "start " << formatPose(start) << " is in an obstacle (cost "
+      << int(costmap.data()[start_cell]) << ")";
+    result.reason = s.str();
+    return result;
+  }
+  // Goal cells within the tolerance, nearest first.
+  std::vector<uint32_t> candidates;
+  const bool goal_free = weight_[goal_cell] >= 0.0f;
+  if (goal_free) candidates.push_back(goal_cell);
+  if (tolerance_m > 0.0) {
+    const int r = static_cast<int>(std::ceil(tolerance_m / costmap.resolution()));
+    std::vector<std::pair<double, uint32_t>> near;
+    for (int dy = -r; dy <= r; ++dy) {
+      for (int dx = -r; dx <= r; ++dx) {
+        const int x = int(gx) + dx, y = int(gy) + dy;
+        if (x < 0 || y < 0 || x >= int(costmap.width()) || y >= int(costmap.height())) continue;
+        double wx, wy;
+        costmap.mapToWorld(x, y, wx, wy);
+        const double d = std::hypot(wx - goal.x, wy - goal.y);
+        const uint32_t i = costmap.index(x, y);
+        if (d <= tolerance_m && i != goal_cell && weight_[i] >= 0.0f) near.push_back({d, i});
+      }
+    }
+    std::sort(near.begin(), near.end());
+    for (const auto& c : near) candidates.push_back(c.second);
+  }
+  if (candidates.empty()) {
+    result.status = PlanStatus::kGoalInObstacle;
+    std::ostringstream s;
+    s << "goal " << formatPose(goal) << " is in an obstacle (cost "
+      << int(costmap.data()[goal_cell]) << ")";
+    if (tolerance_m > 0.0)
+      s << " and no free cell lies within the tolerance of " << tolerance_m << " m";
+    result.reason = s.str();
+    return result;
+  }
+  uint32_t reached = kNoParent;
+  if (goal_free && search(costmap, start_cell, goal_cell, true)) {
+    reached = goal_cell;
+  } else if (candidates.size() > 1 || !goal_free) {
+    search(costmap, start_cell, 0, false);  // full Dijkstra, then the nearest reached candidate
+    for (uint32_t c : candidates) {
+      if (g_[c] < kInf) {
+        reached = c;
+        break;
+      }
+    }
+  }
+  result.expanded_cells = expanded_;
+  if (reached == kNoParent) {
+    result.status = PlanStatus::kGoalUnreachable;
+    result.reason = "goal " + formatPose(goal) + " is unreachable from start " + formatPose(start) +
+                    ": no free path in the costmap";
+    return result;
+  }
+  result.status = PlanStatus::kFound;
+  result.cells = extract(reached);
+  result.grid_cost = g_[reached];
+  const std::vector<uint32_t> cells =
+      params_.smooth_path ? smooth(costmap, result.cells) : result.cells;
+  // World poses: the real start, the cell centres in between, the real goal (or the cell that
+  // replaced it), each facing the next one; the goal keeps its orientation.
+  std::vector<Point2> points{{start.x, start.y}};
+  for (std::size_t k = 1; k + 1 < cells.size(); ++k) {
+    double wx, wy;
+    costmap.mapToWorld(cells[k] % costmap.width(), cells[k] / costmap.width(), wx, wy);
+    points.push_back({wx, wy});
+  }
+  if (reached == goal_cell) {
+    points.push_back({goal.x, goal.y});
+  } else {
+    double wx, wy;
+    costmap.mapToWorld(reached % costmap.width(), reached / costmap.width(), wx, wy);
+    points.push_back({wx, wy});
+  }
+  if (points.size() == 1) points.push_back(points.front());
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    Pose2D p{points[k].x, points[k].y, goal.yaw};
+    if (k + 1 < points.size()) {
+      const double dx = points[k + 1].x - p.x, dy = points[k + 1].y - p.y;
+      p.yaw = (std::hypot(dx, dy) > 1e-9) ? std::atan2(dy, dx) : goal.yaw;
+      result.length_m += std::hypot(dx, dy);
+    }
+    result.poses.push_back(p);
+  }
+  return result;
+}
+
+}  // namespace shoring_nav
