@@ -5,6 +5,8 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
+  catkin_add_gtest(test_local_planner test/test_local_planner.cpp)
+  target_link_libraries(test_local_planner ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
 endif()
 add_compile_options(-Wall -Wextra)
 
@@ -38,6 +40,9 @@ add_library(${PROJECT_NAME}
   src/geometry.cpp
   src/costmap.cpp
   src/global_planner.cpp
+  src/local_planner.cpp
+  src/navigator.cpp
+  src/diff_drive_sim.cpp
 )
 target_link_libraries(${PROJECT_NAME} ${YAML_CPP_LIBRARIES})
 
@@ -54,4 +59,6 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_costmap ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
   catkin_add_gtest(test_global_planner test/test_global_planner.cpp)
   target_link_libraries(test_global_planner ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
+  catkin_add_gtest(test_local_planner test/test_local_planner.cpp)
+  target_link_libraries(test_local_planner ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
 endif()

@@ -1,0 +1,89 @@
+// Dynamic-window local planner for a differential drive (dwa_local_planner's scheme): samples
+// (v, w) within the velocity window reachable under the acceleration limits, rolls each out
+// for sim_time, drops trajectories whose footprint touches a lethal or inscribed cell or whose
+// end cannot reach the path or goal around obstacles, and scores the rest by
+//   path_distance_bias * path distance + goal_distance_bias * goal distance
+//   + occdist_scale * max obstacle cost
+// (distances in metres, measured through free space on the local costmap, at the end point and
+// at a point forward_point_distance ahead of it). In-place rotation that would undo the last
+// one is suppressed until the robot moved or turned enough (oscillation suppression).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "shoring_nav/costmap.h"
+#include "shoring_nav/geometry.h"
+
+namespace shoring_nav {
+
+struct LocalPlannerParams {
+  double max_vel_x = 0.5;  // m/s
+  double min_vel_x = 0.0;
+  double max_vel_theta = 1.0;      // rad/s
+  double min_vel_trans = 0.1;      // m/s: below this and min_vel_theta a sample counts as standing
+  double min_vel_theta = 0.4;      // rad/s
+  double acc_lim_x = 2.5;          // m/s^2
+  double acc_lim_theta = 3.2;      // rad/s^2
+  double sim_time = 1.7;           // s
+  double sim_granularity = 0.025;  // m between footprint checks
+  double angular_sim_granularity = 0.1;  // rad between footprint checks
+  double sim_period = 0.05;              // s: one controller cycle (1 / controller_frequency)
+  int vx_samples = 6;
+  int vth_samples = 20;
+  double path_distance_bias = 32.0;
+  double goal_distance_bias = 24.0;
+  double occdist_scale = 0.01;
+  double forward_point_distance = 0.325;  // m
+  double xy_goal_tolerance = 0.1;         // m
+  double yaw_goal_tolerance = 0.1;        // rad
+  double oscillation_reset_dist = 0.05;   // m
+  double oscillation_reset_angle = 0.2;   // rad
+};
+
+struct LocalPlanResult {
+  bool valid = false;
+  Twist2D cmd;
+  std::string reason;  // why no command was found
+  double score = 0.0;
+  std::vector<Pose2D> trajectory;  // the chosen rollout
+};
+
+// Footprint cost as base_local_planner's CostmapModel: -1 if the footprint touches a lethal
+// cell (or its centre an inscribed one), -2 if it leaves the map, else the highest cell cost.
+double footprintCost(const Costmap2D& costmap, const Polygon& footprint, const Pose2D& pose);
+
+class LocalPlanner {
+ public:
+  explicit LocalPlanner(const LocalPlannerParams& params = {});
+  const LocalPlannerParams& params() const { return params_; }
+
+  // The global plan, in the local costmap's frame.
+  void setPlan(const std::vector<Pose2D>& plan);
+  const std::vector<Pose2D>& plan() const { return plan_; }
+  bool isGoalReached(const Pose2D& pose) const;
+  bool isPositionReached(const Pose2D& pose) const;
+
+  // One controller cycle: the velocity command for the robot at pose moving with velocity.
+  LocalPlanResult computeVelocity(const Costmap2D& costmap, const Polygon& footprint,
+                                  const Pose2D& pose, const Twist2D& velocity);
+
+ private:
+  LocalPlanResult rotateToGoal(const Costmap2D& costmap, const Polygon& footprint,
+                               const Pose2D& pose, const Twist2D& velocity);
+  void computeDistanceGrids(const Costmap2D& costmap, const Pose2D& pose);
+  double rollout(const Costmap2D& costmap, const Polygon& footprint, const Pose2D& pose,
+                 const Twist2D& sample, std::vector<Pose2D>* trajectory) const;
+  double gridDistance(const Costmap2D& costmap, const std::vector<float>& grid, double x,
+                      double y) const;
+
+  LocalPlannerParams params_;
+  std::vector<Pose2D> plan_;
+  std::vector<float> path_dist_;  // metres through free cells, < 0 unreachable
+  std::vector<float> goal_dist_;
+  // Oscillation suppression.
+  int last_rotation_sign_ = 0;
+  Pose2D rotation_anchor_;
+};
+
+}  // namespace shoring_nav

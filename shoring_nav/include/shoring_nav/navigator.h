@@ -1,0 +1,137 @@
+// move_base's control loop without ROS: a state machine (PLANNING, CONTROLLING, CLEARING)
+// that plans on the global costmap, follows the plan with the local planner and, when stuck,
+// runs the recovery behaviours in move_base's order: conservative costmap reset, rotation in
+// place, aggressive reset, rotation, abort. The transitions are a table (kNavTransitions).
+// Not thread-safe: the caller serialises step(), setGoal() and the costmap updates.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "shoring_nav/costmap.h"
+#include "shoring_nav/global_planner.h"
+#include "shoring_nav/local_planner.h"
+
+namespace shoring_nav {
+
+enum class NavState { kIdle, kPlanning, kControlling, kClearing };
+
+enum class NavEvent {
+  kGoalReceived,
+  kPlanFound,
+  kPlanningFailed,  // no plan within planner_patience / max_planning_retries
+  kGoalReached,
+  kOscillation,      // not moved oscillation_distance within oscillation_timeout
+  kControlFailed,    // no valid command, still within controller_patience: replan
+  kControlTimedOut,  // no valid command for controller_patience
+  kRecoveryDone,
+  kRecoveriesExhausted,
+  kCancelled,
+};
+
+struct NavTransition {
+  int number;  // label used in logs and docs
+  NavState from;
+  NavEvent event;
+  NavState to;
+};
+
+// move_base's transitions (move_base.cpp executeCycle), numbered.
+constexpr NavTransition kNavTransitions[] = {
+    {1, NavState::kIdle, NavEvent::kGoalReceived, NavState::kPlanning},
+    {2, NavState::kPlanning, NavEvent::kPlanFound, NavState::kControlling},
+    {3, NavState::kPlanning, NavEvent::kPlanningFailed, NavState::kClearing},
+    {4, NavState::kControlling, NavEvent::kGoalReached, NavState::kIdle},
+    {5, NavState::kControlling, NavEvent::kOscillation, NavState::kClearing},
+    {6, NavState::kControlling, NavEvent::kControlFailed, NavState::kPlanning},
+    {7, NavState::kControlling, NavEvent::kControlTimedOut, NavState::kClearing},
+    {8, NavState::kClearing, NavEvent::kRecoveryDone, NavState::kPlanning},
+    {9, NavState::kClearing, NavEvent::kRecoveriesExhausted, NavState::kIdle},
+    {10, NavState::kPlanning, NavEvent::kGoalReceived, NavState::kPlanning},
+    {11, NavState::kControlling, NavEvent::kGoalReceived, NavState::kPlanning},
+    {12, NavState::kClearing, NavEvent::kGoalReceived, NavState::kPlanning},
+    {13, NavState::kPlanning, NavEvent::kCancelled, NavState::kIdle},
+    {14, NavState::kControlling, NavEvent::kCancelled, NavState::kIdle},
+    {15, NavState::kClearing, NavEvent::kCancelled, NavState::kIdle},
+};
+
+enum class RecoveryBehavior { kConservativeReset, kRotate, kAggressiveReset };
+
+// move_base's default recovery_behaviors, in order; after the last one the goal is aborted.
+constexpr RecoveryBehavior kRecoverySequence[] = {
+    RecoveryBehavior::kConservativeReset, RecoveryBehavior::kRotate,
+    RecoveryBehavior::kAggressiveReset, RecoveryBehavior::kRotate};
+
+const char* navStateName(NavState state);
+const char* recoveryName(RecoveryBehavior behavior);
+
+struct NavigatorParams {
+  double planner_frequency = 0.0;     // Hz; 0: plan once per goal and when control fails
+  double planner_patience = 5.0;      // s
+  int max_planning_retries = -1;      // -1: unlimited within planner_patience
+  double controller_patience = 15.0;  // s
+  double oscillation_timeout = 0.0;   // s; 0 disables
+  double oscillation_distance = 0.5;  // m
+  bool recovery_behavior_enabled = true;
+  bool clearing_rotation_allowed = true;
+  double conservative_reset_dist = 3.0;  // m
+  double aggressive_reset_dist = -1.0;   // m; < 0: 4 * circumscribed radius, as move_base
+  double rotate_speed = 1.0;             // rad/s of the rotate recovery
+  double controller_period = 0.05;       // s
+};
+
+enum class NavStatus { kIdle, kActive, kSucceeded, kAborted };
+
+struct NavOutput {
+  Twist2D cmd;
+  NavStatus status = NavStatus::kIdle;
+  std::string message;  // why it aborted, or what happened this cycle
+  bool new_plan = false;
+};
+
+class Navigator {
+ public:
+  Navigator(const NavigatorParams& params, LayeredCostmap& global_costmap,
+            LayeredCostmap& local_costmap, GlobalPlanner& planner, LocalPlanner& controller);
+
+  void setGoal(const Pose2D& goal, double now_s);
+  void cancel();
+  // One control cycle at time now_s for the robot at pose (map frame) with velocity.
+  NavOutput step(double now_s, const Pose2D& pose, const Twist2D& velocity);
+
+  NavState state() const { return state_; }
+  const std::vector<Pose2D>& plan() const { return plan_; }
+  const Pose2D& goal() const { return goal_; }
+  // Transition numbers taken so far (for tests and diagnostics).
+  const std::vector<int>& history() const { return history_; }
+  const std::vector<RecoveryBehavior>& recoveriesRun() const { return recoveries_run_; }
+
+ private:
+  void fire(NavEvent event);
+  bool planNow(const Pose2D& pose, std::string& reason);
+  NavOutput runRecovery(double now_s, const Pose2D& pose);
+
+  NavigatorParams params_;
+  LayeredCostmap& global_;
+  LayeredCostmap& local_;
+  GlobalPlanner& planner_;
+  LocalPlanner& controller_;
+  NavState state_ = NavState::kIdle;
+  Pose2D goal_;
+  std::vector<Pose2D> plan_;
+  std::vector<int> history_;
+  std::vector<RecoveryBehavior> recoveries_run_;
+  double last_valid_plan_s_ = 0.0;
+  double last_plan_attempt_s_ = -1e9;
+  double last_valid_control_s_ = 0.0;
+  int planning_retries_ = 0;
+  Pose2D oscillation_pose_;
+  double last_oscillation_reset_s_ = 0.0;
+  std::size_t recovery_index_ = 0;
+  bool rotating_ = false;
+  double rotated_rad_ = 0.0;
+  double last_yaw_ = 0.0;
+  std::string last_failure_;
+};
+
+}  // namespace shoring_nav

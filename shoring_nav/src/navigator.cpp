@@ -1,0 +1,238 @@
+#include "shoring_nav/navigator.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "shoring_nav/log.h"
+
+namespace shoring_nav {
+
+const char* navStateName(NavState state) {
+  switch (state) {
+    case NavState::kIdle:
+      return "IDLE";
+    case NavState::kPlanning:
+      return "PLANNING";
+    case NavState::kControlling:
+      return "CONTROLLING";
+    case NavState::kClearing:
+      return "CLEARING";
+  }
+  return "?";
+}
+
+const char* recoveryName(RecoveryBehavior behavior) {
+  switch (behavior) {
+    case RecoveryBehavior::kConservativeReset:
+      return "conservative_reset";
+    case RecoveryBehavior::kRotate:
+      return "rotate_recovery";
+    case RecoveryBehavior::kAggressiveReset:
+      return "aggressive_reset";
+  }
+  return "?";
+}
+
+Navigator::Navigator(const NavigatorParams& params, LayeredCostmap& global_costmap,
+                     LayeredCostmap& local_costmap, GlobalPlanner& planner,
+                     LocalPlanner& controller)
+    : params_(params),
+      global_(global_costmap),
+      local_(local_costmap),
+      planner_(planner),
+      controller_(controller) {
+  if (params_.aggressive_reset_dist < 0.0) {
+    params_.aggressive_reset_dist = 4.0 * local_.circumscribedRadius();
+  }
+}
+
+void Navigator::fire(NavEvent event) {
+  for (const NavTransition& t : kNavTransitions) {
+    if (t.from == state_ && t.event == event) {
+      std::ostringstream s;
+      s << "navigator: transition " << t.number << ": " << navStateName(t.from) << " -> "
+        << navStateName(t.to);
+      log(LogLevel::kDebug, s.str());
+      history_.push_back(t.number);
+      state_ = t.to;
+      return;
+    }
+  }
+  // Events that have no transition from the current state are ignored (e.g. cancel when idle).
+}
+
+void Navigator::setGoal(const Pose2D& goal, double now_s) {
+  goal_ = goal;
+  fire(NavEvent::kGoalReceived);
+  recovery_index_ = 0;
+  rotating_ = false;
+  planning_retries_ = 0;
+  last_valid_plan_s_ = now_s;
+  last_valid_control_s_ = now_s;
+  last_oscillation_reset_s_ = now_s;
+  last_plan_attempt_s_ = -1e9;
+  oscillation_pose_ = {1e9, 1e9, 0.0};
+  last_failure_.clear();
+}
+
+void Navigator::cancel() {
+  fire(NavEvent::kCancelled);
+  plan_.clear();
+  controller_.setPlan({});
+}
+
+bool Navigator::planNow(const Pose2D& pose, std::string& reason) {
+  const PlanResult result = planner_.makePlan(global_.costmap(), pose, goal_);
+  if (!result.found()) {
+    reason = result.reason;
+    return false;
+  }
+  plan_ = result.poses;
+  controller_.setPlan(plan_);
+  return true;
+}
+
+NavOutput Navigator::step(double now_s, const Pose2D& pose, const Twist2D& velocity) {
+  local_.updateOrigin(pose.x, pose.y);
+  local_.update();
+  global_.update();
+  NavOutput out;
+  out.status = state_ == NavState::kIdle ? NavStatus::kIdle : NavStatus::kActive;
+  if (state_ == NavState::kIdle) return out;
+
+  if (distance(pose, oscillation_pose_) >= params_.oscillation_distance) {
+    last_oscillation_reset_s_ = now_s;
+    oscillation_pose_ = pose;
+  }
+
+  switch (state_) {
+    case NavState::kIdle:
+      return out;
+    case NavState::kPlanning: {
+      std::string reason;
+      last_plan_attempt_s_ = now_s;
+      if (planNow(pose, reason)) {
+        planning_retries_ = 0;
+        last_valid_plan_s_ = now_s;
+        last_valid_control_s_ = now_s;
+        out.new_plan = true;
+        fire(NavEvent::kPlanFound);
+        return out;
+      }
+      ++planning_retries_;
+      last_failure_ = "no global plan: " + reason;
+      out.message = last_failure_;
+      if (now_s > last_valid_plan_s_ + params_.planner_patience ||
+          (params_.max_planning_retries >= 0 && planning_retries_ > params_.max_planning_retries)) {
+        log(LogLevel::kWarn, "navigator: " + last_failure_ + "; running recovery behaviours");
+        fire(NavEvent::kPlanningFailed);
+      }
+      return out;
+    }
+    case NavState::kControlling: {
+      if (params_.planner_frequency > 0.0 &&
+          now_s - last_plan_attempt_s_ >= 1.0 / params_.planner_frequency) {
+        std::string reason;
+        last_plan_attempt_s_ = now_s;
+        if (planNow(pose, reason)) {
+          out.new_plan = true;
+          last_valid_plan_s_ = now_s;
+        } else {
+          log(LogLevel::kWarn, "navigator: replanning failed, keeping the old plan: " + reason);
+        }
+      }
+      if (controller_.isGoalReached(pose)) {
+        fire(NavEvent::kGoalReached);
+        out.status = NavStatus::kSucceeded;
+        out.message = "goal reached";
+        plan_.clear();
+        return out;
+      }
+      if (params_.oscillation_timeout > 0.0 &&
+          now_s - last_oscillation_reset_s_ > params_.oscillation_timeout) {
+        last_failure_ = "the robot is oscillating: it moved less than " +
+                        std::to_string(params_.oscillation_distance) + " m in " +
+                        std::to_string(params_.oscillation_timeout) + " s";
+        log(LogLevel::kWarn, "navigator: " + last_failure_);
+        fire(NavEvent::kOscillation);
+        return out;
+      }
+      const LocalPlanResult r =
+          controller_.computeVelocity(local_.costmap(), local_.params().footprint, pose, velocity);
+      if (r.valid) {
+        last_valid_control_s_ = now_s;
+        out.cmd = r.cmd;
+        return out;
+      }
+      last_failure_ = "no valid velocity command: " + r.reason;
+      out.message = last_failure_;
+      if (now_s > last_valid_control_s_ + params_.controller_patience) {
+        log(LogLevel::kWarn, "navigator: " + last_failure_ + "; running recovery behaviours");
+        fire(NavEvent::kControlTimedOut);
+      } else {
+        last_valid_plan_s_ = now_s;
+        planning_retries_ = 0;
+        fire(NavEvent::kControlFailed);
+      }
+      return out;
+    }
+    case NavState::kClearing:
+      return runRecovery(now_s, pose);
+  }
+  return out;
+}
+
+NavOutput Navigator::runRecovery(double now_s, const Pose2D& pose) {
+  NavOutput out;
+  out.status = NavStatus::kActive;
+  constexpr std::size_t kCount = sizeof(kRecoverySequence) / sizeof(kRecoverySequence[0]);
+  while (recovery_index_ < kCount && !params_.clearing_rotation_allowed &&
+         kRecoverySequence[recovery_index_] == RecoveryBehavior::kRotate) {
+    ++recovery_index_;
+  }
+  if (!params_.recovery_behavior_enabled || recovery_index_ >= kCount) {
+    fire(NavEvent::kRecoveriesExhausted);
+    out.status = NavStatus::kAborted;
+    out.message = "aborted after all recovery behaviours: " + last_failure_;
+    plan_.clear();
+    return out;
+  }
+  const RecoveryBehavior behavior = kRecoverySequence[recovery_index_];
+  auto finish = [&]() {
+    log(LogLevel::kInfo, std::string("navigator: recovery ") + recoveryName(behavior) + " done");
+    recoveries_run_.push_back(behavior);
+    ++recovery_index_;
+    rotating_ = false;
+    last_oscillation_reset_s_ = now_s;
+    last_valid_plan_s_ = now_s;
+    planning_retries_ = 0;
+    fire(NavEvent::kRecoveryDone);
+  };
+  if (behavior != RecoveryBehavior::kRotate) {
+    const double dist = behavior == RecoveryBehavior::kConservativeReset
+                            ? params_.conservative_reset_dist
+                            : params_.aggressive_reset_dist;
+    global_.clearObstaclesOutside(pose.x, pose.y, dist);
+    local_.clearObstaclesOutside(pose.x, pose.y, dist);
+    finish();
+    return out;
+  }
+  if (!rotating_) {
+    rotating_ = true;
+    rotated_rad_ = 0.0;
+    last_yaw_ = pose.yaw;
+  }
+  rotated_rad_ += std::abs(normalizeAngle(pose.yaw - last_yaw_));
+  last_yaw_ = pose.yaw;
+  Pose2D next = pose;
+  next.yaw += params_.rotate_speed * params_.controller_period * 4;
+  if (rotated_rad_ >= 2.0 * M_PI - 0.05 ||
+      footprintCost(local_.costmap(), local_.params().footprint, next) < 0.0) {
+    finish();
+    return out;
+  }
+  out.cmd = {0.0, params_.rotate_speed};
+  return out;
+}
+
+}  // namespace shoring_nav
