@@ -7,6 +7,8 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
   catkin_add_gtest(test_local_planner test/test_local_planner.cpp)
   target_link_libraries(test_local_planner ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
+  catkin_add_gtest(test_particle_filter test/test_particle_filter.cpp)
+  target_link_libraries(test_particle_filter ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
 endif()
 add_compile_options(-Wall -Wextra)
 
@@ -43,6 +45,7 @@ add_library(${PROJECT_NAME}
   src/local_planner.cpp
   src/navigator.cpp
   src/diff_drive_sim.cpp
+  src/particle_filter.cpp
 )
 target_link_libraries(${PROJECT_NAME} ${YAML_CPP_LIBRARIES})
 
@@ -61,4 +64,6 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_global_planner ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
   catkin_add_gtest(test_local_planner test/test_local_planner.cpp)
   target_link_libraries(test_local_planner ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
+  catkin_add_gtest(test_particle_filter test/test_particle_filter.cpp)
+  target_link_libraries(test_particle_filter ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
 endif()
