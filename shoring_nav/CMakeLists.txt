@@ -9,6 +9,12 @@ if(NOT CMAKE_BUILD_TYPE)
   target_link_libraries(test_local_planner ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
   catkin_add_gtest(test_particle_filter test/test_particle_filter.cpp)
   target_link_libraries(test_particle_filter ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
+
+  # rostest: the nodes with a real master (test/<name>.test, test scripts test/rostest_*.py).
+  find_package(rostest REQUIRED)
+  add_rostest(test/make_plan_willow.test DEPENDENCIES map_server move_base)
+  add_rostest(test/move_base_drive.test DEPENDENCIES map_server move_base diff_drive_sim)
+  add_rostest(test/localization.test DEPENDENCIES map_server localization diff_drive_sim)
 endif()
 add_compile_options(-Wall -Wextra)
 
@@ -23,6 +29,8 @@ find_package(catkin REQUIRED COMPONENTS
   tf2
   tf2_ros
   tf2_geometry_msgs
+  visualization_msgs
+  std_msgs
 )
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(YAML_CPP REQUIRED yaml-cpp)
@@ -49,9 +57,14 @@ add_library(${PROJECT_NAME}
 )
 target_link_libraries(${PROJECT_NAME} ${YAML_CPP_LIBRARIES})
 
-# --- command-line tools -------------------------------------------------------------------
+# --- command-line tools and nodes -----------------------------------------------------------
 add_executable(plan_path src/nodes/plan_path.cpp)
 target_link_libraries(plan_path ${PROJECT_NAME})
+foreach(_node map_server move_base localization diff_drive_sim)
+  add_executable(${_node} src/nodes/${_node}.cpp)
+  target_link_libraries(${_node} ${PROJECT_NAME} ${catkin_LIBRARIES})
+  add_dependencies(${_node} ${catkin_EXPORTED_TARGETS})
+endforeach()
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_map test/test_map.cpp
@@ -66,4 +79,10 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_local_planner ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
   catkin_add_gtest(test_particle_filter test/test_particle_filter.cpp)
   target_link_libraries(test_particle_filter ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
+
+  # rostest: the nodes with a real master (test/<name>.test, test scripts test/rostest_*.py).
+  find_package(rostest REQUIRED)
+  add_rostest(test/make_plan_willow.test DEPENDENCIES map_server move_base)
+  add_rostest(test/move_base_drive.test DEPENDENCIES map_server move_base diff_drive_sim)
+  add_rostest(test/localization.test DEPENDENCIES map_server localization diff_drive_sim)
 endif()

@@ -23,6 +23,8 @@
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_geometry_msgs</depend>
+  <depend>visualization_msgs</depend>
+  <depend>std_msgs</depend>
   <depend>yaml-cpp</depend>
 
   <test_depend>rostest</test_depend>

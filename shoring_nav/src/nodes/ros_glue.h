@@ -1,0 +1,133 @@
+// Conversions between ROS messages and the library's types, shared by the nodes, and the
+// bridge from the library's logging hook to rosout.
+#pragma once
+
+#include <geometry_msgs/Pose.h>
+#include <geometry_msgs/Transform.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <ros/ros.h>
+#include <sensor_msgs/LaserScan.h>
+#include <tf2/utils.h>
+
+#include <string>
+#include <vector>
+
+#include "shoring_nav/costmap.h"
+#include "shoring_nav/geometry.h"
+#include "shoring_nav/log.h"
+#include "shoring_nav/map.h"
+
+namespace shoring_nav {
+
+inline void bridgeLogToRosout() {
+  setLogSink([](LogLevel level, const std::string& message) {
+    switch (level) {
+      case LogLevel::kDebug:
+        ROS_DEBUG_STREAM(message);
+        break;
+      case LogLevel::kInfo:
+        ROS_INFO_STREAM(message);
+        break;
+      case LogLevel::kWarn:
+        ROS_WARN_STREAM(message);
+        break;
+      case LogLevel::kError:
+        ROS_ERROR_STREAM(message);
+        break;
+    }
+  });
+}
+
+inline Pose2D toPose2D(const geometry_msgs::Pose& pose) {
+  return {pose.position.x, pose.position.y, tf2::getYaw(pose.orientation)};
+}
+
+inline Pose2D toPose2D(const geometry_msgs::Transform& t) {
+  return {t.translation.x, t.translation.y, tf2::getYaw(t.rotation)};
+}
+
+inline geometry_msgs::Pose toPoseMsg(const Pose2D& pose) {
+  geometry_msgs::Pose msg;
+  msg.position.x = pose.x;
+  msg.position.y = pose.y;
+  msg.orientation.z = std::sin(pose.yaw / 2);
+  msg.orientation.w = std::cos(pose.yaw / 2);
+  return msg;
+}
+
+inline nav_msgs::OccupancyGrid toGridMsg(const OccupancyMap& map, const std::string& frame) {
+  nav_msgs::OccupancyGrid msg;
+  msg.header.frame_id = frame;
+  msg.header.stamp = ros::Time::now();
+  msg.info.map_load_time = msg.header.stamp;
+  msg.info.resolution = map.resolution_m;
+  msg.info.width = map.width;
+  msg.info.height = map.height;
+  msg.info.origin = toPoseMsg({map.origin_x_m, map.origin_y_m, map.origin_yaw_rad});
+  msg.data = map.data;
+  return msg;
+}
+
+inline OccupancyMap fromGridMsg(const nav_msgs::OccupancyGrid& msg) {
+  OccupancyMap map;
+  map.width = msg.info.width;
+  map.height = msg.info.height;
+  map.resolution_m = msg.info.resolution;
+  const Pose2D origin = toPose2D(msg.info.origin);
+  map.origin_x_m = origin.x;
+  map.origin_y_m = origin.y;
+  map.origin_yaw_rad = origin.yaw;
+  map.data = msg.data;
+  return map;
+}
+
+inline nav_msgs::OccupancyGrid toGridMsg(const Costmap2D& costmap, const std::string& frame) {
+  nav_msgs::OccupancyGrid msg;
+  msg.header.frame_id = frame;
+  msg.header.stamp = ros::Time::now();
+  msg.info.resolution = costmap.resolution();
+  msg.info.width = costmap.width();
+  msg.info.height = costmap.height();
+  msg.info.origin = toPoseMsg({costmap.originX(), costmap.originY(), 0.0});
+  msg.data.resize(costmap.data().size());
+  for (std::size_t i = 0; i < msg.data.size(); ++i) {
+    msg.data[i] = costToOccupancy(costmap.data()[i]);
+  }
+  return msg;
+}
+
+// A footprint parameter: a string "[[x, y], ...]" or an XmlRpc list of pairs; else a circle
+// of ~robot_radius. Throws std::invalid_argument naming the parameter.
+inline Polygon readFootprint(const ros::NodeHandle& nh, const std::string& name,
+                             double default_radius) {
+  XmlRpc::XmlRpcValue value;
+  if (!nh.getParam(name, value)) {
+    double radius = default_radius;
+    nh.param("robot_radius", radius, default_radius);
+    return circleFootprint(radius);
+  }
+  if (value.getType() == XmlRpc::XmlRpcValue::TypeString) {
+    return parseFootprint(static_cast<std::string>(value));
+  }
+  if (value.getType() != XmlRpc::XmlRpcValue::TypeArray || value.size() < 3) {
+    throw std::invalid_argument(nh.resolveName(name) + ": expected a list of at least 3 [x, y]");
+  }
+  Polygon polygon;
+  for (int i = 0; i < value.size(); ++i) {
+    XmlRpc::XmlRpcValue& point = value[i];
+    if (point.getType() != XmlRpc::XmlRpcValue::TypeArray || point.size() != 2) {
+      throw std::invalid_argument(nh.resolveName(name) + ": point " + std::to_string(i) +
+                                  " is not [x, y]");
+    }
+    auto number = [&](XmlRpc::XmlRpcValue& v) {
+      if (v.getType() == XmlRpc::XmlRpcValue::TypeInt) return double(static_cast<int>(v));
+      if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble) return static_cast<double>(v);
+      throw std::invalid_argument(nh.resolveName(name) + ": point " + std::to_string(i) +
+                                  " has a non-number");
+    };
+    polygon.push_back({number(point[0]), number(point[1])});
+  }
+  return polygon;
+}
+
+}  // namespace shoring_nav

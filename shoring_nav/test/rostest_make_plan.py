@@ -1,0 +1,102 @@
+#!/usr/bin/python3
+"""move_base's ~make_plan on the Willow map: a path between free poses, none into a wall."""
+
+import math
+import unittest
+
+import rospy
+import rostest
+from geometry_msgs.msg import PoseStamped
+from nav_msgs.msg import Path
+from nav_msgs.srv import GetMap, GetPlan
+
+
+def pose(x, y, yaw):
+    p = PoseStamped()
+    p.header.frame_id = "map"
+    p.pose.position.x = x
+    p.pose.position.y = y
+    p.pose.orientation.z = math.sin(yaw / 2)
+    p.pose.orientation.w = math.cos(yaw / 2)
+    return p
+
+
+def yaw_of(p):
+    q = p.pose.orientation
+    return math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z))
+
+
+class MakePlanWillow(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("rostest_make_plan")
+        rospy.wait_for_service("/static_map", timeout=30)
+        rospy.wait_for_service("/move_base/make_plan", timeout=30)
+        cls.map = rospy.ServiceProxy("/static_map", GetMap)().map
+        cls.make_plan = rospy.ServiceProxy("/move_base/make_plan", GetPlan)
+        # move_base subscribes to the latched map; wait until it answers with a plan.
+        deadline = rospy.Time.now() + rospy.Duration(30)
+        while rospy.Time.now() < deadline and not cls.plan(10, 10, 0, 20, 30, 0).poses:
+            rospy.sleep(0.5)
+
+    @classmethod
+    def plan(cls, sx, sy, syaw, gx, gy, gyaw, tolerance=0.0):
+        return cls.make_plan(pose(sx, sy, syaw), pose(gx, gy, gyaw), tolerance).plan
+
+    def cell(self, x, y):
+        info = self.map.info
+        mx = int((x - info.origin.position.x) / info.resolution)
+        my = int((y - info.origin.position.y) / info.resolution)
+        return self.map.data[my * info.width + mx]
+
+    def test_map_server_serves_willow(self):
+        self.assertEqual((self.map.info.width, self.map.info.height), (540, 587))
+        self.assertAlmostEqual(self.map.info.resolution, 0.1, places=6)
+        latched = rospy.wait_for_message("/map", type(self.map), timeout=10)
+        self.assertEqual(latched.info.width, 540)
+
+    def test_plan_across_the_building(self):
+        path = self.plan(10, 10, 0, 40, 45, 1.57)
+        self.assertIsInstance(path, Path)
+        self.assertGreater(len(path.poses), 5)
+        self.assertEqual(path.header.frame_id, "map")
+        first, last = path.poses[0].pose.position, path.poses[-1].pose.position
+        self.assertAlmostEqual(first.x, 10, places=3)
+        self.assertAlmostEqual(first.y, 10, places=3)
+        self.assertAlmostEqual(last.x, 40, places=3)
+        self.assertAlmostEqual(last.y, 45, places=3)
+        self.assertAlmostEqual(yaw_of(path.poses[-1]), 1.57, places=3)
+        length = 0.0
+        for a, b in zip(path.poses, path.poses[1:]):
+            pa, pb = a.pose.position, b.pose.position
+            length += math.hypot(pb.x - pa.x, pb.y - pa.y)
+            # every segment runs through free map cells
+            steps = max(1, int(math.hypot(pb.x - pa.x, pb.y - pa.y) / 0.05))
+            for k in range(steps + 1):
+                t = k / steps
+                value = self.cell(pa.x + t * (pb.x - pa.x), pa.y + t * (pb.y - pa.y))
+                self.assertNotEqual(
+                    value, 100, f"segment crosses a wall near {pa.x:.2f}, {pa.y:.2f}"
+                )
+        self.assertGreater(length, math.hypot(30, 35))
+        self.assertLess(length, 1.5 * math.hypot(30, 35))
+
+    def test_no_plan_into_a_wall(self):
+        info = self.map.info
+        wall = next(
+            i
+            for i, v in enumerate(self.map.data)
+            if v == 100 and 100 < i % info.width < 400 and 100 < i // info.width < 400
+        )
+        gx = (wall % info.width + 0.5) * info.resolution
+        gy = (wall // info.width + 0.5) * info.resolution
+        self.assertEqual(len(self.plan(10, 10, 0, gx, gy, 0).poses), 0)
+        # ... but with a tolerance the planner stops next to it.
+        near = self.plan(10, 10, 0, gx, gy, 0, tolerance=1.0)
+        self.assertGreater(len(near.poses), 0)
+        end = near.poses[-1].pose.position
+        self.assertLessEqual(math.hypot(end.x - gx, end.y - gy), 1.0 + 1e-6)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("shoring_nav", "move_base_make_plan_willow", MakePlanWillow)
