@@ -49,55 +49,69 @@ double GlobalPlanner::cellWeight(uint8_t cost) const {
   return params_.neutral_cost + params_.cost_factor * cost;
 }
 
+float GlobalPlanner::gValue(uint32_t i) const { return (stamp_[i] >> 1) == search_ ? g_[i] : kInf; }
+
 bool GlobalPlanner::search(const Costmap2D& costmap, uint32_t start, uint32_t goal,
                            bool to_goal_only) {
   const int w = static_cast<int>(costmap.width()), h = static_cast<int>(costmap.height());
   const std::size_t n = std::size_t(w) * h;
-  g_.assign(n, kInf);
-  parent_.assign(n, kNoParent);
-  closed_.assign(n, 0);
+  if (g_.size() != n || search_ >= (1u << 30)) {
+    g_.assign(n, kInf);
+    parent_.assign(n, kNoParent);
+    stamp_.assign(n, 0);
+    search_ = 0;
+  }
+  ++search_;
+  const uint32_t open_stamp = search_ << 1, closed_stamp = open_stamp | 1u;
   expanded_ = 0;
   const bool astar = !params_.use_dijkstra && to_goal_only;
   const int gx = goal % w, gy = goal / w;
-  const double hscale = params_.neutral_cost;
-  auto heuristic = [&](uint32_t i) -> float {
+  const float hscale = static_cast<float>(params_.neutral_cost);
+  auto heuristic = [&](int x, int y) -> float {
     if (!astar) return 0.0f;
-    const int dx = std::abs(int(i % w) - gx), dy = std::abs(int(i / w) - gy);
+    const int dx = std::abs(x - gx), dy = std::abs(y - gy);
     const int lo = std::min(dx, dy), hi = std::max(dx, dy);
-    return static_cast<float>(hscale * ((hi - lo) + kSqrt2 * lo));
+    return hscale * ((hi - lo) + float(kSqrt2) * lo);
   };
   using Entry = std::pair<float, uint32_t>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  std::vector<Entry> heap_storage;
+  heap_storage.reserve(1 << 16);
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open(std::greater<Entry>(),
+                                                                           std::move(heap_storage));
   g_[start] = 0.0f;
-  open.push({heuristic(start), start});
+  parent_[start] = kNoParent;
+  stamp_[start] = open_stamp;
+  open.push({heuristic(start % w, start / w), start});
   static const int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   static const int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
   static const float kLen[8] = {
       1, 1, 1, 1, float(kSqrt2), float(kSqrt2), float(kSqrt2), float(kSqrt2)};
+  const uint8_t* cost = cost_;
   while (!open.empty()) {
     const uint32_t i = open.top().second;
     open.pop();
-    if (closed_[i]) continue;
-    closed_[i] = 1;
+    if (stamp_[i] == closed_stamp) continue;
+    stamp_[i] = closed_stamp;
     ++expanded_;
     if (to_goal_only && i == goal) return true;
     const int x = i % w, y = i / w;
-    const float gi = g_[i], wi = weight_[i];
+    const float gi = g_[i], wi = lut_[cost[i]];
     for (int k = 0; k < 8; ++k) {
       const int nx = x + kDx[k], ny = y + kDy[k];
       if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
       const uint32_t j = uint32_t(ny) * w + nx;
-      const float wj = weight_[j];
-      if (wj < 0.0f || closed_[j]) continue;
+      const float wj = lut_[cost[j]];
+      if (wj < 0.0f || stamp_[j] == closed_stamp) continue;
       const float ng = gi + kLen[k] * 0.5f * (wi + wj);
-      if (ng < g_[j]) {
+      if (stamp_[j] != open_stamp || ng < g_[j]) {
+        stamp_[j] = open_stamp;
         g_[j] = ng;
         parent_[j] = i;
-        open.push({ng + heuristic(j), j});
+        open.push({ng + heuristic(nx, ny), j});
       }
     }
   }
-  return to_goal_only ? false : true;
+  return !to_goal_only;
 }
 
 std::vector<uint32_t> GlobalPlanner::extract(uint32_t goal) const {
@@ -123,7 +137,7 @@ std::vector<uint32_t> GlobalPlanner::smooth(const Costmap2D& costmap,
       const double t = double(s) / steps;
       const int x = static_cast<int>(std::lround(ax + t * (bx - ax)));
       const int y = static_cast<int>(std::lround(ay + t * (by - ay)));
-      const float wc = weight_[std::size_t(y) * w + x];
+      const float wc = lut_[cost_[std::size_t(y) * w + x]];
       if (wc < 0.0f) return false;
       sum += (s == 0 || s == steps) ? 0.5 * wc : wc;
     }
@@ -136,7 +150,7 @@ std::vector<uint32_t> GlobalPlanner::smooth(const Costmap2D& costmap,
     std::size_t best = anchor + 1;
     for (std::size_t j = anchor + 2; j < cells.size(); ++j) {
       double cost = 0.0;
-      const double grid_cost = g_[cells[j]] - g_[cells[anchor]];
+      const double grid_cost = gValue(cells[j]) - gValue(cells[anchor]);
       if (!lineCost(cells[anchor], cells[j], cost) || cost > grid_cost + 1e-3) break;
       best = j;
     }
@@ -161,12 +175,10 @@ PlanResult GlobalPlanner::makePlan(const Costmap2D& costmap, const Pose2D& start
     result.reason = "goal " + formatPose(goal) + " is outside the costmap";
     return result;
   }
-  const std::size_t n = costmap.data().size();
-  weight_.resize(n);
-  for (std::size_t i = 0; i < n; ++i)
-    weight_[i] = static_cast<float>(cellWeight(costmap.data()[i]));
+  for (int c = 0; c < 256; ++c) lut_[c] = static_cast<float>(cellWeight(static_cast<uint8_t>(c)));
+  cost_ = costmap.data().data();
   const uint32_t start_cell = costmap.index(sx, sy), goal_cell = costmap.index(gx, gy);
-  if (weight_[start_cell] < 0.0f) {
+  if (lut_[cost_[start_cell]] < 0.0f) {
     result.status = PlanStatus::kStartInObstacle;
     std::ostringstream s;
     s << "start " << formatPose(start) << " is in an obstacle (cost "
@@ -176,7 +188,7 @@ PlanResult GlobalPlanner::makePlan(const Costmap2D& costmap, const Pose2D& start
   }
   // Goal cells within the tolerance, nearest first.
   std::vector<uint32_t> candidates;
-  const bool goal_free = weight_[goal_cell] >= 0.0f;
+  const bool goal_free = lut_[cost_[goal_cell]] >= 0.0f;
   if (goal_free) candidates.push_back(goal_cell);
   if (tolerance_m > 0.0) {
     const int r = static_cast<int>(std::ceil(tolerance_m / costmap.resolution()));
@@ -189,7 +201,7 @@ PlanResult GlobalPlanner::makePlan(const Costmap2D& costmap, const Pose2D& start
         costmap.mapToWorld(x, y, wx, wy);
         const double d = std::hypot(wx - goal.x, wy - goal.y);
         const uint32_t i = costmap.index(x, y);
-        if (d <= tolerance_m && i != goal_cell && weight_[i] >= 0.0f) near.push_back({d, i});
+        if (d <= tolerance_m && i != goal_cell && lut_[cost_[i]] >= 0.0f) near.push_back({d, i});
       }
     }
     std::sort(near.begin(), near.end());
@@ -211,7 +223,7 @@ PlanResult GlobalPlanner::makePlan(const Costmap2D& costmap, const Pose2D& start
   } else if (candidates.size() > 1 || !goal_free) {
     search(costmap, start_cell, 0, false);  // full Dijkstra, then the nearest reached candidate
     for (uint32_t c : candidates) {
-      if (g_[c] < kInf) {
+      if (gValue(c) < kInf) {
         reached = c;
         break;
       }
@@ -226,7 +238,7 @@ PlanResult GlobalPlanner::makePlan(const Costmap2D& costmap, const Pose2D& start
   }
   result.status = PlanStatus::kFound;
   result.cells = extract(reached);
-  result.grid_cost = g_[reached];
+  result.grid_cost = gValue(reached);
   const std::vector<uint32_t> cells =
       params_.smooth_path ? smooth(costmap, result.cells) : result.cells;
   // World poses: the real start, the cell centres in between, the real goal (or the cell that

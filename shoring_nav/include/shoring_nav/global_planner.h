@@ -67,10 +67,16 @@ class GlobalPlanner {
   std::vector<uint32_t> smooth(const Costmap2D& costmap, const std::vector<uint32_t>& cells) const;
 
   GlobalPlannerParams params_;
-  std::vector<float> weight_;  // per cell, < 0 impassable
+  float gValue(uint32_t i) const;
+
+  float lut_[256];  // cell weight by cost, < 0 impassable
+  const uint8_t* cost_ = nullptr;
+  // Search buffers, valid for a cell only where stamp_ equals the current search number, so
+  // that nothing has to be cleared between searches (bit 0 of the stamp marks closed cells).
   std::vector<float> g_;
   std::vector<uint32_t> parent_;
-  std::vector<uint8_t> closed_;
+  std::vector<uint32_t> stamp_;
+  uint32_t search_ = 0;
   std::size_t expanded_ = 0;
 };
 
