@@ -6,9 +6,12 @@ import unittest
 
 import rospy
 import rostest
+from actionlib_msgs.msg import GoalID, GoalStatus, GoalStatusArray
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Path
 from nav_msgs.srv import GetMap, GetPlan
+from std_srvs.srv import Empty
+from visualization_msgs.msg import Marker, MarkerArray
 
 
 def pose(x, y, yaw):
@@ -96,6 +99,51 @@ class MakePlanWillow(unittest.TestCase):
         self.assertGreater(len(near.poses), 0)
         end = near.poses[-1].pose.position
         self.assertLessEqual(math.hypot(end.x - gx, end.y - gy), 1.0 + 1e-6)
+
+    def test_known_object_blocks_and_unblocks_a_goal(self):
+        pub = rospy.Publisher("/known_objects", MarkerArray, queue_size=1, latch=True)
+        self.assertTrue(self.plan(10, 10, 0, 20, 30, 0).poses)
+        box = Marker()
+        box.header.frame_id = "map"
+        box.ns, box.id, box.type, box.action = "block", 1, Marker.CUBE, Marker.ADD
+        box.pose.position.x, box.pose.position.y = 20.0, 30.0
+        box.pose.orientation.w = 1.0
+        box.scale.x, box.scale.y, box.scale.z = 0.8, 0.4, 0.2
+        pub.publish(MarkerArray(markers=[box]))
+        deadline = rospy.Time.now() + rospy.Duration(10)
+        while rospy.Time.now() < deadline and self.plan(10, 10, 0, 20, 30, 0).poses:
+            rospy.sleep(0.2)
+        self.assertFalse(self.plan(10, 10, 0, 20, 30, 0).poses, "the block did not block")
+        # A goal 1 m beside the block is still reachable.
+        self.assertTrue(self.plan(10, 10, 0, 21.0, 30, 0).poses)
+        clear = Marker()
+        clear.action = Marker.DELETEALL
+        pub.publish(MarkerArray(markers=[clear]))
+        deadline = rospy.Time.now() + rospy.Duration(10)
+        while rospy.Time.now() < deadline and not self.plan(10, 10, 0, 20, 30, 0).poses:
+            rospy.sleep(0.2)
+        self.assertTrue(self.plan(10, 10, 0, 20, 30, 0).poses, "the block was not removed")
+
+    def test_clear_costmaps_service(self):
+        rospy.wait_for_service("/move_base/clear_costmaps", timeout=10)
+        rospy.ServiceProxy("/move_base/clear_costmaps", Empty)()
+        self.assertTrue(self.plan(10, 10, 0, 20, 30, 0).poses)
+
+    def test_simple_goal_starts_the_action(self):
+        statuses = []
+        rospy.Subscriber("/move_base/status", GoalStatusArray, statuses.append)
+        pub = rospy.Publisher("/move_base_simple/goal", PoseStamped, queue_size=1, latch=True)
+        rospy.sleep(1.0)
+        pub.publish(pose(20, 30, 0))
+        deadline = rospy.Time.now() + rospy.Duration(10)
+        active = False
+        while rospy.Time.now() < deadline and not active:
+            rospy.sleep(0.2)
+            active = any(
+                s.status == GoalStatus.ACTIVE for msg in list(statuses) for s in msg.status_list
+            )
+        self.assertTrue(active, "move_base_simple/goal did not start a move_base goal")
+        rospy.Publisher("/move_base/cancel", GoalID, queue_size=1, latch=True).publish(GoalID())
 
 
 if __name__ == "__main__":
