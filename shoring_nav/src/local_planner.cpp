@@ -212,7 +212,7 @@ LocalPlanResult LocalPlanner::computeVelocity(const Costmap2D& costmap, const Po
   if (last_rotation_sign_ != 0 &&
       (distance(pose, rotation_anchor_) > params_.oscillation_reset_dist ||
        std::abs(normalizeAngle(pose.yaw - rotation_anchor_.yaw)) >
-           params_.oscillation_reset_angle * 4)) {
+           params_.oscillation_reset_angle)) {
     last_rotation_sign_ = 0;
   }
   const double dv = params_.acc_lim_x * params_.sim_period;

@@ -38,7 +38,9 @@ struct LocalPlannerParams {
   double xy_goal_tolerance = 0.1;         // m
   double yaw_goal_tolerance = 0.1;        // rad
   double oscillation_reset_dist = 0.05;   // m
-  double oscillation_reset_angle = 0.2;   // rad
+  // rad; dwa_local_planner uses 0.2, but here only in-place rotation reversals are suppressed,
+  // so the reset needs a larger turn to keep a rotation going.
+  double oscillation_reset_angle = 0.8;
 };
 
 struct LocalPlanResult {

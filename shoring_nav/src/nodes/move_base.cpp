@@ -134,6 +134,7 @@ class MoveBaseNode {
     dp.param("xy_goal_tolerance", l.xy_goal_tolerance, l.xy_goal_tolerance);
     dp.param("yaw_goal_tolerance", l.yaw_goal_tolerance, l.yaw_goal_tolerance);
     dp.param("oscillation_reset_dist", l.oscillation_reset_dist, l.oscillation_reset_dist);
+    dp.param("oscillation_reset_angle", l.oscillation_reset_angle, l.oscillation_reset_angle);
     l.sim_period = 1.0 / controller_frequency_;
     controller_ = std::make_unique<LocalPlanner>(l);
   }
