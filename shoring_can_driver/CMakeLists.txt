@@ -1,7 +1,58 @@
 cmake_minimum_required(VERSION 3.0.2)
 project(shoring_can_driver)
 
-# Placeholder package: it has no code yet (see README.md).
-find_package(catkin REQUIRED)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+add_compile_options(-Wall -Wextra)
 
-catkin_package()
+find_package(catkin REQUIRED COMPONENTS
+  actionlib
+  diagnostic_msgs
+  geometry_msgs
+  nav_msgs
+  roscpp
+  sensor_msgs
+  shoring_msgs
+  std_srvs
+  tf2_ros
+  trajectory_msgs
+)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(YAML_CPP REQUIRED yaml-cpp)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES shoring_can_driver
+  CATKIN_DEPENDS actionlib diagnostic_msgs geometry_msgs nav_msgs roscpp sensor_msgs
+    shoring_msgs std_srvs tf2_ros trajectory_msgs
+)
+
+# --- ROS-free library: transports, CANopen master, CiA 402, devices, simulators -------------
+add_library(shoring_can_driver
+  src/logging.cpp
+  src/can_frame.cpp
+  src/virtual_bus.cpp
+  src/socketcan_transport.cpp
+  src/candump_log.cpp
+  src/canopen.cpp
+  src/canopen_master.cpp
+  src/cia402.cpp
+  src/sim_cia402_drive.cpp
+)
+target_include_directories(shoring_can_driver PUBLIC include ${YAML_CPP_INCLUDE_DIRS})
+target_link_libraries(shoring_can_driver ${YAML_CPP_LIBRARIES} Threads::Threads)
+
+install(TARGETS shoring_can_driver
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  # gtest of the library, on the virtual bus against the simulators (no ROS master).
+  catkin_add_gtest(test_can_transport test/test_can_transport.cpp)
+  target_link_libraries(test_can_transport shoring_can_driver gtest_main)
+  catkin_add_gtest(test_canopen_master test/test_canopen_master.cpp)
+  target_link_libraries(test_canopen_master shoring_can_driver gtest_main)
+endif()

@@ -5,6 +5,7 @@ find_package(catkin REQUIRED COMPONENTS
   actionlib_msgs
   message_generation
   std_msgs
+  trajectory_msgs
 )
 
 add_message_files(
@@ -12,11 +13,13 @@ add_message_files(
   AbstractAction.msg
   AbstractState.msg
   Atom.msg
+  JointTolerance.msg
   Plan.msg
 )
 
 add_action_files(
   FILES
+  FollowJointTrajectory.action
   GeometricCheck.action
 )
 
@@ -24,8 +27,9 @@ generate_messages(
   DEPENDENCIES
   actionlib_msgs
   std_msgs
+  trajectory_msgs
 )
 
 catkin_package(
-  CATKIN_DEPENDS actionlib_msgs message_runtime std_msgs
+  CATKIN_DEPENDS actionlib_msgs message_runtime std_msgs trajectory_msgs
 )

@@ -5,7 +5,7 @@
   <description>
     Messages and actions shared by the shoring packages: the task planner's abstract
     states and actions, plans, and the GeometricCheck action between the task planner and
-    the geometric dispatcher.
+    the geometric dispatcher, and the FollowJointTrajectory action of the arm controllers.
   </description>
   <maintainer email="shoring@example.org">Shoring maintainers</maintainer>
   <license>BSD</license>
@@ -15,5 +15,6 @@
   <build_depend>message_generation</build_depend>
   <depend>std_msgs</depend>
   <depend>actionlib_msgs</depend>
+  <depend>trajectory_msgs</depend>
   <exec_depend>message_runtime</exec_depend>
 </package>
