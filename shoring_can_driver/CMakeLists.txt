@@ -39,6 +39,9 @@ add_library(shoring_can_driver
   src/canopen_master.cpp
   src/cia402.cpp
   src/sim_cia402_drive.cpp
+  src/bus_config.cpp
+  src/drive_chain.cpp
+  src/trajectory_executor.cpp
 )
 target_include_directories(shoring_can_driver PUBLIC include ${YAML_CPP_INCLUDE_DIRS})
 target_link_libraries(shoring_can_driver ${YAML_CPP_LIBRARIES} Threads::Threads)
@@ -55,4 +58,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_can_transport shoring_can_driver gtest_main)
   catkin_add_gtest(test_canopen_master test/test_canopen_master.cpp)
   target_link_libraries(test_canopen_master shoring_can_driver gtest_main)
+  catkin_add_gtest(test_drive_chain test/test_drive_chain.cpp)
+  target_link_libraries(test_drive_chain shoring_can_driver gtest_main)
+  target_compile_definitions(test_drive_chain PRIVATE PACKAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 endif()
