@@ -42,6 +42,9 @@ add_library(shoring_can_driver
   src/bus_config.cpp
   src/drive_chain.cpp
   src/trajectory_executor.cpp
+  src/wsg.cpp
+  src/sim_wsg_gripper.cpp
+  src/diff_drive.cpp
 )
 target_include_directories(shoring_can_driver PUBLIC include ${YAML_CPP_INCLUDE_DIRS})
 target_link_libraries(shoring_can_driver ${YAML_CPP_LIBRARIES} Threads::Threads)
@@ -60,5 +63,10 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_canopen_master shoring_can_driver gtest_main)
   catkin_add_gtest(test_drive_chain test/test_drive_chain.cpp)
   target_link_libraries(test_drive_chain shoring_can_driver gtest_main)
+  catkin_add_gtest(test_wsg test/test_wsg.cpp)
+  target_link_libraries(test_wsg shoring_can_driver gtest_main)
+  catkin_add_gtest(test_diff_drive test/test_diff_drive.cpp)
+  target_link_libraries(test_diff_drive shoring_can_driver gtest_main)
+  target_compile_definitions(test_diff_drive PRIVATE PACKAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   target_compile_definitions(test_drive_chain PRIVATE PACKAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 endif()
