@@ -11,6 +11,7 @@ find_package(catkin REQUIRED COMPONENTS
   geometry_msgs
   nav_msgs
   roscpp
+  roslib
   sensor_msgs
   shoring_msgs
   std_srvs
@@ -23,8 +24,8 @@ pkg_check_modules(YAML_CPP REQUIRED yaml-cpp)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES shoring_can_driver
-  CATKIN_DEPENDS actionlib diagnostic_msgs geometry_msgs nav_msgs roscpp sensor_msgs
+  LIBRARIES shoring_can_driver shoring_can_driver_ros
+  CATKIN_DEPENDS actionlib diagnostic_msgs geometry_msgs nav_msgs roscpp roslib sensor_msgs
     shoring_msgs std_srvs tf2_ros trajectory_msgs
 )
 
@@ -49,7 +50,20 @@ add_library(shoring_can_driver
 target_include_directories(shoring_can_driver PUBLIC include ${YAML_CPP_INCLUDE_DIRS})
 target_link_libraries(shoring_can_driver ${YAML_CPP_LIBRARIES} Threads::Threads)
 
-install(TARGETS shoring_can_driver
+# --- ROS glue and nodes ------------------------------------------------------------------------
+add_library(shoring_can_driver_ros
+  src/ros/common.cpp
+  src/ros/arm_driver_node.cpp
+)
+target_include_directories(shoring_can_driver_ros PUBLIC include ${catkin_INCLUDE_DIRS})
+target_link_libraries(shoring_can_driver_ros shoring_can_driver ${catkin_LIBRARIES})
+add_dependencies(shoring_can_driver_ros ${catkin_EXPORTED_TARGETS})
+
+add_executable(arm_driver src/nodes/arm_driver.cpp)
+target_link_libraries(arm_driver shoring_can_driver_ros)
+
+install(TARGETS shoring_can_driver shoring_can_driver_ros arm_driver
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
@@ -68,5 +82,8 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_diff_drive test/test_diff_drive.cpp)
   target_link_libraries(test_diff_drive shoring_can_driver gtest_main)
   target_compile_definitions(test_diff_drive PRIVATE PACKAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  # rostest of the nodes: test/<name>.test, test scripts test/rostest_*.py.
+  find_package(rostest REQUIRED)
+  add_rostest(test/arm_driver.test)
   target_compile_definitions(test_drive_chain PRIVATE PACKAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 endif()

@@ -27,7 +27,8 @@ bool TrajectoryExecutor::validate(const TrajectoryGoal& goal, TrajectoryError* e
   if (chain_.state() != ChainState::kReady) {
     const std::string cause = chain_.faultCause();
     return fail(TrajectoryError::kInvalidGoal,
-                std::string("the arm is ") + chainStateName(chain_.state()) +
+                std::string("the arm is not ready, it is in state '") +
+                    chainStateName(chain_.state()) + "'" +
                     (cause.empty() ? "" : " (" + cause + ")") + ": call recover or init first");
   }
   if (goal.joint_names.empty()) return fail(TrajectoryError::kInvalidJoints, "no joint names");

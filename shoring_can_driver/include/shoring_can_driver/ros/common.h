@@ -1,0 +1,58 @@
+// ROS glue shared by the driver nodes: the library's log hook bridged to rosout, the bus
+// opened from the ~bus parameter, the chain's services and diagnostics.
+#pragma once
+
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <ros/ros.h>
+#include <std_srvs/Trigger.h>
+
+#include <memory>
+#include <string>
+
+#include "shoring_can_driver/canopen_master.h"
+#include "shoring_can_driver/drive_chain.h"
+#include "shoring_can_driver/simulated_chain.h"
+#include "shoring_can_driver/transport.h"
+
+namespace shoring_can_driver {
+namespace ros_glue {
+
+// Sends the library's messages to rosout (named logger "shoring_can_driver").
+void bridgeLogging();
+
+// ~bus ("socketcan:can0", "virtual:NAME", "replay:FILE"), ~record (candump log path),
+// ~replay_speed. Throws CanError naming the bad parameter.
+std::unique_ptr<CanTransport> openBus(ros::NodeHandle& private_nh, const std::string& default_bus);
+
+bool isVirtual(const std::string& bus_uri);
+
+// init / recover / halt / shutdown (std_srvs/Trigger) of a chain, advertised under `nh`.
+class ChainServices {
+ public:
+  ChainServices(ros::NodeHandle& nh, DriveChain& chain);
+
+ private:
+  using Request = std_srvs::Trigger::Request;
+  using Response = std_srvs::Trigger::Response;
+  bool run(const char* what, const std::function<void()>& action, Response& res);
+  DriveChain& chain_;
+  std::vector<ros::ServiceServer> servers_;
+};
+
+// One DiagnosticStatus for the bus and one per drive.
+diagnostic_msgs::DiagnosticArray chainDiagnostics(const std::string& node_name,
+                                                  const DriveChain& chain,
+                                                  const CanopenMaster& master);
+
+// In simulation mode: ~sim/<drive>/fault (EMCY 0x8611, Fault) and ~sim/<drive>/disconnect
+// (silence the drive, heartbeat lost) services.
+class SimulationServices {
+ public:
+  SimulationServices(ros::NodeHandle& private_nh, SimulatedChain& sims, const BusConfig& config);
+
+ private:
+  std::vector<ros::ServiceServer> servers_;
+};
+
+}  // namespace ros_glue
+}  // namespace shoring_can_driver

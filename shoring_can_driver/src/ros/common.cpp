@@ -1,0 +1,149 @@
+#include "shoring_can_driver/ros/common.h"
+
+#include "shoring_can_driver/candump_log.h"
+#include "shoring_can_driver/logging.h"
+
+namespace shoring_can_driver {
+namespace ros_glue {
+
+void bridgeLogging() {
+  setLogSink([](LogLevel level, const std::string& message) {
+    switch (level) {
+      case LogLevel::kDebug:
+        ROS_DEBUG_NAMED("shoring_can_driver", "%s", message.c_str());
+        break;
+      case LogLevel::kInfo:
+        ROS_INFO_NAMED("shoring_can_driver", "%s", message.c_str());
+        break;
+      case LogLevel::kWarn:
+        ROS_WARN_NAMED("shoring_can_driver", "%s", message.c_str());
+        break;
+      case LogLevel::kError:
+        ROS_ERROR_NAMED("shoring_can_driver", "%s", message.c_str());
+        break;
+    }
+  });
+}
+
+bool isVirtual(const std::string& bus_uri) { return bus_uri.rfind("virtual:", 0) == 0; }
+
+std::unique_ptr<CanTransport> openBus(ros::NodeHandle& pnh, const std::string& default_bus) {
+  const std::string bus = pnh.param<std::string>("bus", default_bus);
+  const std::string record = pnh.param<std::string>("record", "");
+  const double speed = pnh.param<double>("replay_speed", 1.0);
+  auto transport = makeTransport(bus, record, speed);
+  transport->open();
+  ROS_INFO("%s: bus %s%s", ros::this_node::getName().c_str(), transport->name().c_str(),
+           record.empty() ? "" : (", recording to " + record).c_str());
+  return transport;
+}
+
+ChainServices::ChainServices(ros::NodeHandle& nh, DriveChain& chain) : chain_(chain) {
+  auto add = [&](const char* name, std::function<void()> action) {
+    servers_.push_back(nh.advertiseService<Request, Response>(
+        name, [this, name, action](Request&, Response& res) { return run(name, action, res); }));
+  };
+  add("init", [this] { chain_.init(); });
+  add("recover", [this] { chain_.recover(); });
+  add("halt", [this] { chain_.halt("halt service called"); });
+  add("shutdown", [this] { chain_.shutdown(); });
+}
+
+bool ChainServices::run(const char* what, const std::function<void()>& action, Response& res) {
+  try {
+    action();
+    res.success = true;
+    res.message = std::string(what) + ": chain is " + chainStateName(chain_.state());
+    ROS_INFO("%s", res.message.c_str());
+  } catch (const std::exception& e) {
+    res.success = false;
+    res.message = std::string(what) + " failed: " + e.what();
+    ROS_ERROR("%s", res.message.c_str());
+  }
+  return true;
+}
+
+diagnostic_msgs::DiagnosticArray chainDiagnostics(const std::string& node_name,
+                                                  const DriveChain& chain,
+                                                  const CanopenMaster& master) {
+  using diagnostic_msgs::DiagnosticStatus;
+  using diagnostic_msgs::KeyValue;
+  diagnostic_msgs::DiagnosticArray array;
+  array.header.stamp = ros::Time::now();
+  auto kv = [](const std::string& k, const std::string& v) {
+    KeyValue pair;
+    pair.key = k;
+    pair.value = v;
+    return pair;
+  };
+  DiagnosticStatus bus;
+  bus.name = node_name + ": bus " + chain.config().name;
+  bus.hardware_id = master.busState() == BusState::kClosed ? "closed" : "can";
+  const ChainState state = chain.state();
+  bus.level = state == ChainState::kReady || state == ChainState::kListening ? DiagnosticStatus::OK
+              : state == ChainState::kFault ? DiagnosticStatus::ERROR
+                                            : DiagnosticStatus::WARN;
+  bus.message = chainStateName(state);
+  if (!chain.faultCause().empty()) bus.message += ": " + chain.faultCause();
+  const MasterStats stats = master.stats();
+  bus.values.push_back(kv("bus state", busStateName(master.busState())));
+  bus.values.push_back(kv("frames received", std::to_string(stats.frames_received)));
+  bus.values.push_back(kv("frames sent", std::to_string(stats.frames_sent)));
+  bus.values.push_back(kv("SYNCs sent", std::to_string(stats.syncs_sent)));
+  bus.values.push_back(kv("SDO aborts", std::to_string(stats.sdo_aborts)));
+  bus.values.push_back(kv("SDO timeouts", std::to_string(stats.sdo_timeouts)));
+  array.status.push_back(bus);
+  for (const JointReading& r : chain.readings()) {
+    DiagnosticStatus joint;
+    joint.name = node_name + ": " + r.name;
+    joint.hardware_id = "CANopen node " + std::to_string(r.node_id);
+    const bool faulted = r.state == cia402::State::kFault ||
+                         r.state == cia402::State::kFaultReactionActive ||
+                         (state != ChainState::kListening && !r.heartbeat_alive &&
+                          state != ChainState::kUninitialized && state != ChainState::kShutdown);
+    joint.level = faulted ? DiagnosticStatus::ERROR
+                  : r.state == cia402::State::kOperationEnabled || state == ChainState::kListening
+                      ? DiagnosticStatus::OK
+                      : DiagnosticStatus::WARN;
+    joint.message = cia402::stateName(r.state);
+    joint.values.push_back(kv("NMT state", canopen::nmtStateName(r.nmt)));
+    joint.values.push_back(kv("heartbeat", r.heartbeat_alive ? "alive" : "missing"));
+    joint.values.push_back(kv("position_rad", std::to_string(r.position_rad)));
+    array.status.push_back(joint);
+  }
+  return array;
+}
+
+SimulationServices::SimulationServices(ros::NodeHandle& pnh, SimulatedChain& sims,
+                                       const BusConfig& config) {
+  for (const auto& d : config.drives) {
+    SimCia402Drive* sim = sims.find(d.name);
+    servers_.push_back(
+        pnh.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
+            "sim/" + d.name + "/fault", [sim, name = d.name](auto&, auto& res) {
+              sim->injectFault(0x8611);
+              res.success = true;
+              res.message = name + ": simulated following error (EMCY 0x8611)";
+              return true;
+            }));
+    servers_.push_back(
+        pnh.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
+            "sim/" + d.name + "/disconnect", [sim, name = d.name](auto&, auto& res) {
+              sim->setSilent(true);
+              res.success = true;
+              res.message = name + ": simulated drive is silent";
+              return true;
+            }));
+    servers_.push_back(
+        pnh.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
+            "sim/" + d.name + "/reconnect", [sim, name = d.name](auto&, auto& res) {
+              sim->setSilent(false);
+              res.success = true;
+              res.message = name + ": simulated drive answers again";
+              return true;
+            }));
+  }
+}
+
+}  // namespace ros_glue
+}  // namespace shoring_can_driver
