@@ -54,6 +54,8 @@ target_link_libraries(shoring_can_driver ${YAML_CPP_LIBRARIES} Threads::Threads)
 add_library(shoring_can_driver_ros
   src/ros/common.cpp
   src/ros/arm_driver_node.cpp
+  src/ros/gripper_driver_node.cpp
+  src/ros/base_driver_node.cpp
 )
 target_include_directories(shoring_can_driver_ros PUBLIC include ${catkin_INCLUDE_DIRS})
 target_link_libraries(shoring_can_driver_ros shoring_can_driver ${catkin_LIBRARIES})
@@ -61,8 +63,12 @@ add_dependencies(shoring_can_driver_ros ${catkin_EXPORTED_TARGETS})
 
 add_executable(arm_driver src/nodes/arm_driver.cpp)
 target_link_libraries(arm_driver shoring_can_driver_ros)
+add_executable(gripper_driver src/nodes/gripper_driver.cpp)
+target_link_libraries(gripper_driver shoring_can_driver_ros)
+add_executable(base_driver src/nodes/base_driver.cpp)
+target_link_libraries(base_driver shoring_can_driver_ros)
 
-install(TARGETS shoring_can_driver shoring_can_driver_ros arm_driver
+install(TARGETS shoring_can_driver shoring_can_driver_ros arm_driver gripper_driver base_driver
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
@@ -85,5 +91,7 @@ if(CATKIN_ENABLE_TESTING)
   # rostest of the nodes: test/<name>.test, test scripts test/rostest_*.py.
   find_package(rostest REQUIRED)
   add_rostest(test/arm_driver.test)
+  add_rostest(test/gripper_driver.test)
+  add_rostest(test/base_driver.test)
   target_compile_definitions(test_drive_chain PRIVATE PACKAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 endif()

@@ -1,0 +1,109 @@
+#include "shoring_can_driver/ros/base_driver_node.h"
+
+#include <nav_msgs/Odometry.h>
+#include <ros/package.h>
+
+#include <cmath>
+
+namespace shoring_can_driver {
+
+BaseDriverNode::BaseDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh) {
+  config_ = loadBusConfig(pnh_.param<std::string>(
+      "bus_config", ros::package::getPath("shoring_can_driver") + "/config/forbot_bus.yaml"));
+  const std::string left = pnh_.param<std::string>("left_drive", "left_wheels");
+  const std::string right = pnh_.param<std::string>("right_drive", "right_wheels");
+  DiffDriveGeometry geometry;
+  geometry.wheel_radius_m = pnh_.param("wheel_radius_m", geometry.wheel_radius_m);
+  geometry.track_width_m = pnh_.param("track_width_m", geometry.track_width_m);
+  const DriveConfig* left_config = config_.find(left);
+  geometry.max_wheel_speed_rad_s =
+      pnh_.param("max_wheel_speed_rad_s", left_config ? left_config->max_velocity_rad_s : 10.0);
+  if (!(geometry.wheel_radius_m > 0) || !(geometry.track_width_m > 0)) {
+    throw std::invalid_argument("~wheel_radius_m and ~track_width_m must be > 0");
+  }
+  odom_frame_ = pnh_.param<std::string>("odom_frame", "odom");
+  base_frame_ = pnh_.param<std::string>("base_frame", "base_link");
+  publish_tf_ = pnh_.param("publish_tf", true);
+  const std::string bus = pnh_.param<std::string>("bus", "virtual:base");
+  if (pnh_.param("simulate", false)) {
+    if (!ros_glue::isVirtual(bus))
+      throw CanError("~simulate needs a virtual bus, ~bus is '" + bus + "'");
+    sims_ = std::make_unique<SimulatedChain>(VirtualBus::get(bus.substr(8)), config_, 1.0);
+    sims_->powerOn();
+    sim_services_ = std::make_unique<ros_glue::SimulationServices>(pnh_, *sims_, config_);
+  }
+  transport_ = ros_glue::openBus(pnh_, "virtual:base");
+  master_ = std::make_unique<CanopenMaster>(*transport_);
+  chain_ = std::make_unique<DriveChain>(*master_, config_);
+  base_ = std::make_unique<BaseController>(
+      *chain_, geometry, left, right,
+      std::chrono::milliseconds(int(1000 * pnh_.param("cmd_timeout_s", 0.5))));
+  master_->start();
+  if (!transport_->canTransmit()) {
+    chain_->listen();
+  } else if (pnh_.param("auto_init", true)) {
+    try {
+      chain_->init();
+    } catch (const std::exception& e) {
+      ROS_ERROR("base_driver: %s (call ~init or ~recover to retry)", e.what());
+    }
+  }
+  services_ = std::make_unique<ros_glue::ChainServices>(pnh_, *chain_);
+  odom_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
+  diagnostics_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
+  cmd_vel_ = nh_.subscribe("cmd_vel", 10, &BaseDriverNode::onCmdVel, this);
+  publish_timer_ = nh_.createTimer(ros::Duration(1.0 / pnh_.param("publish_rate_hz", 50.0)),
+                                   &BaseDriverNode::publish, this);
+  diagnostics_timer_ =
+      nh_.createTimer(ros::Duration(1.0), &BaseDriverNode::publishDiagnostics, this);
+}
+
+BaseDriverNode::~BaseDriverNode() {
+  publish_timer_.stop();
+  if (master_) master_->stop();
+}
+
+void BaseDriverNode::onCmdVel(const geometry_msgs::Twist& twist) {
+  if (chain_->state() != ChainState::kReady) {
+    ROS_WARN_THROTTLE(2.0, "base_driver: cmd_vel ignored, the base is %s",
+                      chainStateName(chain_->state()));
+    return;
+  }
+  base_->command(twist.linear.x, twist.angular.z);
+}
+
+void BaseDriverNode::publish(const ros::TimerEvent&) {
+  const Pose2D pose = base_->pose();
+  const ros::Time now = ros::Time::now();
+  nav_msgs::Odometry odom;
+  odom.header.stamp = now;
+  odom.header.frame_id = odom_frame_;
+  odom.child_frame_id = base_frame_;
+  odom.pose.pose.position.x = pose.x_m;
+  odom.pose.pose.position.y = pose.y_m;
+  odom.pose.pose.orientation.z = std::sin(pose.yaw_rad / 2);
+  odom.pose.pose.orientation.w = std::cos(pose.yaw_rad / 2);
+  odom.twist.twist.linear.x = base_->linearVelocity();
+  odom.twist.twist.angular.z = base_->angularVelocity();
+  // Planar dead reckoning: x, y, yaw uncertain by wheel slip; z, roll, pitch fixed.
+  for (int i : {0, 7, 35}) odom.pose.covariance[size_t(i)] = 0.01;
+  for (int i : {14, 21, 28}) odom.pose.covariance[size_t(i)] = 1e6;
+  for (int i : {0, 7, 35}) odom.twist.covariance[size_t(i)] = 0.01;
+  for (int i : {14, 21, 28}) odom.twist.covariance[size_t(i)] = 1e6;
+  odom_.publish(odom);
+  if (publish_tf_) {
+    geometry_msgs::TransformStamped t;
+    t.header = odom.header;
+    t.child_frame_id = base_frame_;
+    t.transform.translation.x = pose.x_m;
+    t.transform.translation.y = pose.y_m;
+    t.transform.rotation = odom.pose.pose.orientation;
+    tf_.sendTransform(t);
+  }
+}
+
+void BaseDriverNode::publishDiagnostics(const ros::TimerEvent&) {
+  diagnostics_.publish(ros_glue::chainDiagnostics(ros::this_node::getName(), *chain_, *master_));
+}
+
+}  // namespace shoring_can_driver
