@@ -50,6 +50,11 @@ add_library(shoring_can_driver
 target_include_directories(shoring_can_driver PUBLIC include ${YAML_CPP_INCLUDE_DIRS})
 target_link_libraries(shoring_can_driver ${YAML_CPP_LIBRARIES} Threads::Threads)
 
+# Benchmark (run through bench/can_master at the repository root).
+add_executable(can_master_bench bench/can_master_bench.cpp)
+target_link_libraries(can_master_bench shoring_can_driver)
+target_compile_definitions(can_master_bench PRIVATE PACKAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
 # --- ROS glue and nodes ------------------------------------------------------------------------
 add_library(shoring_can_driver_ros
   src/ros/common.cpp
@@ -93,5 +98,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/arm_driver.test)
   add_rostest(test/gripper_driver.test)
   add_rostest(test/base_driver.test)
+  # The launch files parse and name existing packages and nodes.
+  find_package(roslaunch REQUIRED)
+  roslaunch_add_file_check(launch)
   target_compile_definitions(test_drive_chain PRIVATE PACKAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 endif()

@@ -28,6 +28,7 @@
   <depend>yaml-cpp</depend>
 
   <test_depend>rostest</test_depend>
+  <test_depend>roslaunch</test_depend>
   <test_depend>rospy</test_depend>
   <test_depend>actionlib</test_depend>
 </package>

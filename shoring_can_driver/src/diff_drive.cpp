@@ -23,7 +23,8 @@ void DiffDriveOdometry::reset(const Pose2D& pose) {
   linear_m_s_ = angular_rad_s_ = distance_m_ = 0.0;
 }
 
-void DiffDriveOdometry::update(double left_rad, double right_rad, double t_s) {
+void DiffDriveOdometry::update(double left_rad, double right_rad, double t_s,
+                               std::optional<WheelSpeeds> measured) {
   if (!last_left_) {
     last_left_ = left_rad;
     last_right_ = right_rad;
@@ -49,7 +50,12 @@ void DiffDriveOdometry::update(double left_rad, double right_rad, double t_s) {
   }
   pose_.yaw_rad = std::remainder(pose_.yaw_rad + dyaw, 2 * M_PI);
   distance_m_ += std::fabs(ds);
-  if (dt > 0) {
+  if (measured) {
+    const double vl = measured->left_rad_s * geometry_.wheel_radius_m;
+    const double vr = measured->right_rad_s * geometry_.wheel_radius_m;
+    linear_m_s_ = (vl + vr) / 2;
+    angular_rad_s_ = (vr - vl) / geometry_.track_width_m;
+  } else if (dt > 0) {
     linear_m_s_ = ds / dt;
     angular_rad_s_ = dyaw / dt;
   }
@@ -82,9 +88,14 @@ bool BaseController::onSync(std::chrono::steady_clock::time_point now,
                             std::vector<double>& targets) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (chain_.drive(size_t(left_)).hasFeedback() && chain_.drive(size_t(right_)).hasFeedback()) {
-    odometry_.update(chain_.drive(size_t(left_)).positionRad(),
-                     chain_.drive(size_t(right_)).positionRad(),
-                     std::chrono::duration<double>(now - epoch_).count());
+    const Cia402Drive& l = chain_.drive(size_t(left_));
+    const Cia402Drive& r = chain_.drive(size_t(right_));
+    std::optional<WheelSpeeds> measured;
+    if (l.hasVelocityFeedback() && r.hasVelocityFeedback()) {
+      measured = WheelSpeeds{l.velocityRadS(), r.velocityRadS()};
+    }
+    odometry_.update(l.positionRad(), r.positionRad(),
+                     std::chrono::duration<double>(now - epoch_).count(), measured);
   }
   if (now - last_command_ > timeout_) wheels_ = WheelSpeeds{};  // no commands: stand still
   targets[size_t(left_)] = wheels_.left_rad_s;

@@ -101,6 +101,11 @@ bool Cia402Drive::hasFeedback() const {
   return have_feedback_;
 }
 
+bool Cia402Drive::hasVelocityFeedback() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return have_velocity_;
+}
+
 uint64_t Cia402Drive::feedbackCount() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return feedback_count_;

@@ -636,7 +636,15 @@ void SimCia402Drive::handleSync() {
     fault_reaction_pending_ = false;
     take(transitionNumber(14));
   }
-  move(cycleSeconds());
+  // Position modes step by the interpolation period (what the drive interpolates over); a
+  // velocity-mode motor turns in real time between SYNCs.
+  const auto now = Clock::now();
+  double dt = cycleSeconds();
+  if (Mode(mode_) == Mode::kProfileVelocity && last_sync_ != Clock::time_point{}) {
+    dt = std::clamp(std::chrono::duration<double>(now - last_sync_).count(), 0.0, 5 * dt);
+  }
+  last_sync_ = now;
+  move(dt);
   sendTpdos(true);
 }
 

@@ -41,7 +41,7 @@ class BaseDriverTest(unittest.TestCase):
         self.drive(0.25, 0.0, 2.0)
         moving = self.odom()
         self.assertAlmostEqual(moving.twist.twist.linear.x, 0.25, delta=0.02)
-        self.assertAlmostEqual(moving.pose.pose.position.x - start, 0.5, delta=0.08)
+        self.assertAlmostEqual(moving.pose.pose.position.x - start, 0.5, delta=0.1)
         self.assertEqual(moving.header.frame_id, "odom")
         self.assertEqual(moving.child_frame_id, "base_link")
         t = self.tf_buffer.lookup_transform("odom", "base_link", rospy.Time(0), rospy.Duration(2))

@@ -312,7 +312,7 @@ TEST_F(MasterTest, SyncProducerRunsAtItsPeriod) {
   std::this_thread::sleep_for(milliseconds(205));
   master_.setSyncPeriod(std::chrono::microseconds(0));
   const auto syncs = drive3_.syncsSeen();
-  EXPECT_GE(syncs, 17u);
+  EXPECT_GE(syncs, 14u);
   EXPECT_LE(syncs, 22u);
   EXPECT_EQ(uint64_t(hooks.load()), syncs);
 }

@@ -83,27 +83,39 @@ TEST(BaseController, DrivesTheSimulatedBaseAndIntegratesOdometry) {
     base.command(0.3, 0.0);
     std::this_thread::sleep_for(milliseconds(20));
   }
-  const Pose2D p = base.pose();
-  EXPECT_NEAR(p.x_m, 0.3, 0.03) << "1 s at 0.3 m/s";
-  EXPECT_NEAR(p.y_m, 0.0, 1e-6);
-  EXPECT_NEAR(base.linearVelocity(), 0.3, 0.01);
+  // Odometry against the simulated wheels' own angles (ground truth of the simulation).
+  auto wheel_rad = [&](const char* name) {
+    return sims.find(name)->position() / config.drives[0].units.counts_per_unit;
+  };
+  EXPECT_NEAR(base.linearVelocity(), 0.3, 0.001) << "from the drives' velocity feedback";
   // Commands stop: the base stops after the timeout.
   std::this_thread::sleep_for(milliseconds(500));
-  const double x_stopped = base.pose().x_m;
+  Pose2D p = base.pose();
+  const double travelled = 0.1 * (wheel_rad("left_wheels") + wheel_rad("right_wheels")) / 2;
+  EXPECT_NEAR(p.x_m, travelled, 0.1 * 2 / 651.9) << "within one encoder count";
+  EXPECT_NEAR(p.x_m, 0.3, 0.1) << "about 1 s at 0.3 m/s";
+  EXPECT_NEAR(p.y_m, 0.0, 1e-6);
   std::this_thread::sleep_for(milliseconds(200));
-  EXPECT_NEAR(base.pose().x_m, x_stopped, 1e-6);
+  EXPECT_NEAR(base.pose().x_m, p.x_m, 1e-9);
   EXPECT_EQ(sims.find("left_wheels")->velocity(), 0);
-  // Turn in place a quarter turn: 1 rad/s for pi/2 s.
+  EXPECT_NEAR(base.linearVelocity(), 0.0, 1e-9);
+  // Turn in place, about a quarter turn: 1 rad/s for pi/2 s.
   base.resetOdometry();
+  const double left0 = wheel_rad("left_wheels"), right0 = wheel_rad("right_wheels");
   const auto turn = std::chrono::steady_clock::now();
   while (std::chrono::steady_clock::now() - turn < milliseconds(1571)) {
     base.command(0.0, 1.0);
     std::this_thread::sleep_for(milliseconds(20));
   }
+  EXPECT_NEAR(base.angularVelocity(), 1.0, 0.001);
   base.command(0.0, 0.0);
   std::this_thread::sleep_for(milliseconds(100));
-  EXPECT_NEAR(base.pose().yaw_rad, M_PI / 2, 0.05);
-  EXPECT_NEAR(base.pose().x_m, 0.0, 1e-3);
+  p = base.pose();
+  const double yaw =
+      0.1 * ((wheel_rad("right_wheels") - right0) - (wheel_rad("left_wheels") - left0)) / 0.5;
+  EXPECT_NEAR(p.yaw_rad, yaw, 1e-3);
+  EXPECT_NEAR(p.yaw_rad, M_PI / 2, 0.3);
+  EXPECT_NEAR(p.x_m, 0.0, 1e-3);
   master.stop();
 }
 

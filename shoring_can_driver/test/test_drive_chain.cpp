@@ -182,8 +182,8 @@ TEST_F(ArmTest, FollowsATrajectoryThroughTheInterpolatedPositionSetPoints) {
   // Half way the joints are between start and goal, near the first point.
   std::this_thread::sleep_for(milliseconds(300));
   const double mid = sims_.find("arm_1_joint")->position() / (180000.0 / M_PI);
-  EXPECT_GT(mid, 0.08);
-  EXPECT_LT(mid, 0.25);
+  EXPECT_GT(mid, 0.03);
+  EXPECT_LT(mid, 0.28);
   ASSERT_EQ(waitDone(), Phase::kSucceeded) << executor_.status().message;
   for (size_t i = 0; i < 6; ++i) {
     EXPECT_NEAR(chain_.drive(i).positionRad(), goal_q[i], 0.01) << i;

@@ -38,8 +38,11 @@ class DiffDriveOdometry {
  public:
   explicit DiffDriveOdometry(DiffDriveGeometry geometry) : geometry_(geometry) {}
 
-  // Wheel angles (rad, cumulative) at time t; the first call only sets the reference.
-  void update(double left_rad, double right_rad, double t_s);
+  // Wheel angles (rad, cumulative) at time t; the first call only sets the reference. The
+  // velocities come from the wheel speeds when given (drives report them), otherwise from the
+  // angle differences.
+  void update(double left_rad, double right_rad, double t_s,
+              std::optional<WheelSpeeds> measured = std::nullopt);
   void reset(const Pose2D& pose = {});
 
   Pose2D pose() const { return pose_; }

@@ -30,6 +30,7 @@ class Cia402Drive {
   cia402::State state() const;
   uint16_t statusword() const;
   bool hasFeedback() const;
+  bool hasVelocityFeedback() const;  // 0x606C is mapped and has arrived
   uint64_t feedbackCount() const;
   double positionRad() const;
   double velocityRadS() const;
@@ -93,6 +94,7 @@ class DriveChain {
   const BusConfig& config() const { return config_; }
   size_t size() const { return drives_.size(); }
   Cia402Drive& drive(size_t i) { return *drives_[i]; }
+  const Cia402Drive& drive(size_t i) const { return *drives_[i]; }
   int indexOf(const std::string& name) const;
 
   // Boots and enables the chain; throws std::runtime_error naming the node and step that failed.

@@ -119,6 +119,7 @@ class SimCia402Drive {
   std::map<unsigned, std::vector<uint8_t>> pending_rpdo_;
   std::map<unsigned, std::vector<uint8_t>> last_event_tpdo_;
   Clock::time_point next_heartbeat_{};
+  Clock::time_point last_sync_{};
 
   // SDO server segmented-transfer state.
   enum class SdoMode { kIdle, kUpload, kDownload } sdo_mode_ = SdoMode::kIdle;
