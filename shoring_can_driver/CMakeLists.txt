@@ -96,6 +96,7 @@ if(CATKIN_ENABLE_TESTING)
   # rostest of the nodes: test/<name>.test, test scripts test/rostest_*.py.
   find_package(rostest REQUIRED)
   add_rostest(test/arm_driver.test)
+  add_rostest(test/arm_driver_replay.test)
   add_rostest(test/gripper_driver.test)
   add_rostest(test/base_driver.test)
   # The launch files parse and name existing packages and nodes.

@@ -128,7 +128,9 @@ void CandumpWriter::write(const CanFrame& frame) { write(frame, wallClockSeconds
 
 void CandumpWriter::write(const CanFrame& frame, double time_s) {
   std::lock_guard<std::mutex> lock(mutex_);
-  out_ << formatCandumpLine({time_s, interface_, frame}) << '\n';
+  // One line at a time reaches the file, so a log stays readable up to the last frame even
+  // when the process dies or another reads it while it grows.
+  out_ << formatCandumpLine({time_s, interface_, frame}) << '\n' << std::flush;
 }
 
 void CandumpWriter::flush() {
