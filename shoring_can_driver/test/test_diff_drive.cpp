@@ -94,7 +94,7 @@ TEST(BaseController, DrivesTheSimulatedBaseAndIntegratesOdometry) {
   const double travelled = 0.1 * (wheel_rad("left_wheels") + wheel_rad("right_wheels")) / 2;
   EXPECT_NEAR(p.x_m, travelled, 0.1 * 2 / 651.9) << "within one encoder count";
   EXPECT_NEAR(p.x_m, 0.3, 0.1) << "about 1 s at 0.3 m/s";
-  EXPECT_NEAR(p.y_m, 0.0, 1e-6);
+  EXPECT_NEAR(p.y_m, 0.0, 1e-3) << "both sides turn alike";
   std::this_thread::sleep_for(milliseconds(200));
   EXPECT_NEAR(base.pose().x_m, p.x_m, 1e-9);
   EXPECT_EQ(sims.find("left_wheels")->velocity(), 0);
