@@ -35,6 +35,8 @@ add_library(shoring_can_driver
   src/can_frame.cpp
   src/virtual_bus.cpp
   src/socketcan_transport.cpp
+  src/udp_bus_transport.cpp
+  src/bus_bridge.cpp
   src/candump_log.cpp
   src/canopen.cpp
   src/canopen_master.cpp
@@ -61,6 +63,7 @@ add_library(shoring_can_driver_ros
   src/ros/arm_driver_node.cpp
   src/ros/gripper_driver_node.cpp
   src/ros/base_driver_node.cpp
+  src/ros/device_simulator_node.cpp
 )
 target_include_directories(shoring_can_driver_ros PUBLIC include ${catkin_INCLUDE_DIRS})
 target_link_libraries(shoring_can_driver_ros shoring_can_driver ${catkin_LIBRARIES})
@@ -72,8 +75,11 @@ add_executable(gripper_driver src/nodes/gripper_driver.cpp)
 target_link_libraries(gripper_driver shoring_can_driver_ros)
 add_executable(base_driver src/nodes/base_driver.cpp)
 target_link_libraries(base_driver shoring_can_driver_ros)
+add_executable(device_simulator src/nodes/device_simulator.cpp)
+target_link_libraries(device_simulator shoring_can_driver_ros)
 
 install(TARGETS shoring_can_driver shoring_can_driver_ros arm_driver gripper_driver base_driver
+  device_simulator
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
@@ -97,6 +103,7 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(test/arm_driver.test)
   add_rostest(test/arm_driver_replay.test)
+  add_rostest(test/arm_driver_udp.test)
   add_rostest(test/gripper_driver.test)
   add_rostest(test/base_driver.test)
   # The launch files parse and name existing packages and nodes.

@@ -7,6 +7,7 @@
 
 #include "shoring_can_driver/logging.h"
 #include "shoring_can_driver/socketcan_transport.h"
+#include "shoring_can_driver/udp_bus_transport.h"
 #include "shoring_can_driver/virtual_bus.h"
 
 namespace shoring_can_driver {
@@ -227,11 +228,13 @@ std::unique_ptr<CanTransport> makeTransport(const std::string& uri, const std::s
     transport = std::make_unique<SocketCanTransport>(rest);
   } else if (scheme == "virtual") {
     transport = std::make_unique<VirtualTransport>(VirtualBus::get(rest));
+  } else if (scheme == "udp") {
+    transport = std::make_unique<UdpBusTransport>(rest);
   } else if (scheme == "replay") {
     transport = std::make_unique<ReplayTransport>(rest, replay_speed);
   } else {
     throw CanError("bus '" + uri + "': unknown scheme '" + scheme +
-                   "' (use socketcan:, virtual: or replay:)");
+                   "' (use socketcan:, virtual:, udp: or replay:)");
   }
   if (!record_path.empty()) {
     transport = std::make_unique<RecordingTransport>(std::move(transport), record_path);

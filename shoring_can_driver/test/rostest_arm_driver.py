@@ -33,6 +33,10 @@ class ArmDriverTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("rostest_arm_driver")
+        # Node that owns the simulators' services: arm_driver itself with ~simulate, or a
+        # separate device_simulator.
+        cls.sim_ns = rospy.get_param("~sim_ns", NODE)
+        rospy.wait_for_service(cls.sim_ns + "/sim/arm_3_joint/fault", 30)
         cls.lock = threading.Lock()
         cls.joint_state = None
         cls.diagnostics = {}
@@ -43,6 +47,15 @@ class ArmDriverTest(unittest.TestCase):
         )
         assert cls.client.wait_for_server(rospy.Duration(30)), "no action server"
         rospy.wait_for_service(NODE + "/recover", 30)
+        # The driver may still be booting the chain (or waiting for the drives to appear).
+        deadline = rospy.Time.now() + rospy.Duration(30)
+        while rospy.Time.now() < deadline:
+            with cls.lock:
+                bus = cls.diagnostics.get(NODE + ": bus arm")
+            if bus is not None and bus.level == DiagnosticStatus.OK:
+                break
+            rospy.sleep(0.1)
+        assert bus is not None and bus.level == DiagnosticStatus.OK, f"arm not ready: {bus}"
 
     @classmethod
     def on_joint_state(cls, msg):
@@ -64,8 +77,8 @@ class ArmDriverTest(unittest.TestCase):
             rospy.sleep(0.05)
         self.fail("no joint_states")
 
-    def call(self, name):
-        return rospy.ServiceProxy(NODE + "/" + name, Trigger)()
+    def call(self, name, ns=NODE):
+        return rospy.ServiceProxy(ns + "/" + name, Trigger)()
 
     def test_1_joint_states_name_all_six_joints(self):
         self.assertEqual(sorted(self.positions()), JOINTS)
@@ -86,7 +99,7 @@ class ArmDriverTest(unittest.TestCase):
         start = self.positions()["arm_1_joint"]
         self.client.send_goal(goal_to([-0.4, 0.3, -0.3, 0.4, 0.2, -0.3], 3.0))
         rospy.sleep(1.0)
-        self.assertTrue(self.call("sim/arm_3_joint/fault").success)
+        self.assertTrue(self.call("sim/arm_3_joint/fault", self.sim_ns).success)
         self.assertTrue(self.client.wait_for_result(rospy.Duration(10)))
         result = self.client.get_result()
         self.assertEqual(self.client.get_state(), actionlib.GoalStatus.ABORTED)

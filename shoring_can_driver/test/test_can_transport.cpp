@@ -6,8 +6,10 @@
 #include <cstdio>
 #include <fstream>
 
+#include "shoring_can_driver/bus_bridge.h"
 #include "shoring_can_driver/candump_log.h"
 #include "shoring_can_driver/socketcan_transport.h"
+#include "shoring_can_driver/udp_bus_transport.h"
 #include "shoring_can_driver/virtual_bus.h"
 
 using namespace shoring_can_driver;
@@ -239,4 +241,50 @@ TEST(SocketCan, MissingInterfaceIsAClearError) {
                 what.find("no such CAN interface") != std::string::npos)
         << what;
   }
+}
+
+TEST(UdpBus, ProcessesShareABusByPortAndName) {
+  UdpBusTransport a("47923/t1"), b("47923/t1"), other_name("47923/t2");
+  a.open();
+  b.open();
+  other_name.open();
+  ASSERT_TRUE(a.send(CanFrame(0x123, {1, 2, 3})));
+  CanFrame ext(0x1ABCDE, {9});
+  ASSERT_TRUE(a.send(ext));
+  CanFrame f;
+  ASSERT_TRUE(b.receive(f, milliseconds(200)));
+  EXPECT_EQ(f, CanFrame(0x123, {1, 2, 3}));
+  ASSERT_TRUE(b.receive(f, milliseconds(200)));
+  EXPECT_EQ(f, ext);
+  EXPECT_FALSE(a.receive(f, milliseconds(20))) << "the sender does not hear itself";
+  EXPECT_FALSE(other_name.receive(f, milliseconds(20))) << "another bus name";
+  b.setFilters({{0x200, 0x700}});
+  a.send(CanFrame(0x123, {}));
+  a.send(CanFrame(0x203, {7}));
+  ASSERT_TRUE(b.receive(f, milliseconds(200)));
+  EXPECT_EQ(f.id, 0x203u);
+}
+
+TEST(UdpBus, BadPortIsAClearError) {
+  EXPECT_THROW(UdpBusTransport("80/x"), CanError);
+  EXPECT_THROW(UdpBusTransport("port/x"), CanError);
+  EXPECT_EQ(makeTransport("udp:47924/arm")->name(), "udp:47924/arm");
+}
+
+TEST(BusBridge, SimulatorsOnAVirtualBusAnswerThroughAnotherTransport) {
+  auto bus = std::make_shared<VirtualBus>("bridge_test");
+  VirtualTransport device_side(bus);
+  device_side.open();
+  UdpBusTransport outside_a("47925/bridge"), driver("47925/bridge");
+  driver.open();
+  BusBridge bridge(bus, outside_a);
+  bridge.start();
+  ASSERT_TRUE(driver.send(CanFrame(0x603, {0x40, 0, 0x10, 0, 0, 0, 0, 0})));
+  CanFrame f;
+  ASSERT_TRUE(device_side.receive(f, milliseconds(200))) << "outside -> virtual";
+  EXPECT_EQ(f.id, 0x603u);
+  device_side.send(CanFrame(0x583, {0x43, 0, 0x10, 0, 0x92, 0x01, 0x02, 0x00}));
+  ASSERT_TRUE(driver.receive(f, milliseconds(200))) << "virtual -> outside";
+  EXPECT_EQ(f.id, 0x583u);
+  bridge.stop();
 }

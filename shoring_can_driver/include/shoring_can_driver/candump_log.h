@@ -97,7 +97,8 @@ class RecordingTransport : public CanTransport {
   CandumpWriter writer_;
 };
 
-// Makes a transport from a bus URI: "socketcan:IFACE", "virtual:NAME" or "replay:FILE".
+// Makes a transport from a bus URI: "socketcan:IFACE", "virtual:NAME", "udp:PORT/NAME"
+// (a bus shared by the processes of this machine) or "replay:FILE".
 // With a non-empty record_path the traffic is also written to that candump log. Throws
 // CanError for an unknown scheme.
 std::unique_ptr<CanTransport> makeTransport(const std::string& uri,

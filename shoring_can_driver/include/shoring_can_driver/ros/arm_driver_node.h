@@ -43,6 +43,9 @@ class ArmDriverNode {
   std::optional<GoalHandle> active_;
   uint64_t active_id_ = 0;
   ros::Publisher joint_states_, diagnostics_;
+  ros::Timer init_timer_;
+  bool init_pending_ = false;
+  void retryInit(const ros::TimerEvent&);
   ros::Timer update_timer_, diagnostics_timer_;
 };
 

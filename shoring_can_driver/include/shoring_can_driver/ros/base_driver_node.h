@@ -37,6 +37,9 @@ class BaseDriverNode {
   bool publish_tf_ = true;
   ros::Subscriber cmd_vel_;
   ros::Publisher odom_, diagnostics_;
+  ros::Timer init_timer_;
+  bool init_pending_ = false;
+  void retryInit(const ros::TimerEvent&);
   ros::Timer publish_timer_, diagnostics_timer_;
 };
 
