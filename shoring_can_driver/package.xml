@@ -4,10 +4,11 @@
   <version>0.1.0</version>
   <description>
     CAN and CANopen drivers of the shoring robot, testable without hardware: a transport
-    interface (SocketCAN, in-process virtual bus, candump log replay and recording), a CiA 301
+    interface (SocketCAN, in-process virtual bus, loopback UDP bus, candump log replay and
+    recording), a CiA 301
     master (NMT, SDO, PDO, SYNC, heartbeat, EMCY), the CiA 402 drive profile, the Schunk WSG
     gripper protocol, the differential drive of the base, simulators of these devices, and the
-    arm_driver, gripper_driver and base_driver nodes.
+    arm_driver, gripper_driver, base_driver and device_simulator nodes.
   </description>
   <maintainer email="shoring@example.org">Shoring maintainers</maintainer>
   <license>BSD</license>

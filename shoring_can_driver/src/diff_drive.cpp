@@ -84,19 +84,27 @@ void BaseController::command(double v, double w) {
   last_command_ = std::chrono::steady_clock::now();
 }
 
+void BaseController::integrate(std::chrono::steady_clock::time_point now) {
+  const Cia402Drive& l = chain_.drive(size_t(left_));
+  const Cia402Drive& r = chain_.drive(size_t(right_));
+  if (!l.hasFeedback() || !r.hasFeedback()) return;
+  std::optional<WheelSpeeds> measured;
+  if (l.hasVelocityFeedback() && r.hasVelocityFeedback()) {
+    measured = WheelSpeeds{l.velocityRadS(), r.velocityRadS()};
+  }
+  odometry_.update(l.positionRad(), r.positionRad(),
+                   std::chrono::duration<double>(now - epoch_).count(), measured);
+}
+
+void BaseController::updateOdometry() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  integrate(std::chrono::steady_clock::now());
+}
+
 bool BaseController::onSync(std::chrono::steady_clock::time_point now,
                             std::vector<double>& targets) {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (chain_.drive(size_t(left_)).hasFeedback() && chain_.drive(size_t(right_)).hasFeedback()) {
-    const Cia402Drive& l = chain_.drive(size_t(left_));
-    const Cia402Drive& r = chain_.drive(size_t(right_));
-    std::optional<WheelSpeeds> measured;
-    if (l.hasVelocityFeedback() && r.hasVelocityFeedback()) {
-      measured = WheelSpeeds{l.velocityRadS(), r.velocityRadS()};
-    }
-    odometry_.update(l.positionRad(), r.positionRad(),
-                     std::chrono::duration<double>(now - epoch_).count(), measured);
-  }
+  integrate(now);
   if (now - last_command_ > timeout_) wheels_ = WheelSpeeds{};  // no commands: stand still
   targets[size_t(left_)] = wheels_.left_rad_s;
   targets[size_t(right_)] = wheels_.right_rad_s;

@@ -67,6 +67,9 @@ class BaseController {
                  std::string right_drive, std::chrono::milliseconds command_timeout);
 
   void command(double linear_m_s, double angular_rad_s);
+  // Integrates the latest wheel feedback (also done on every SYNC); call it to keep the
+  // odometry current while the chain is halted, in fault or replaying a log.
+  void updateOdometry();
   Pose2D pose() const;
   double linearVelocity() const;
   double angularVelocity() const;
@@ -75,6 +78,7 @@ class BaseController {
 
  private:
   bool onSync(std::chrono::steady_clock::time_point now, std::vector<double>& targets);
+  void integrate(std::chrono::steady_clock::time_point now);  // with mutex_ held
 
   DriveChain& chain_;
   const DiffDriveGeometry geometry_;

@@ -80,6 +80,7 @@ void BaseDriverNode::onCmdVel(const geometry_msgs::Twist& twist) {
 }
 
 void BaseDriverNode::publish(const ros::TimerEvent&) {
+  base_->updateOdometry();
   const Pose2D pose = base_->pose();
   const ros::Time now = ros::Time::now();
   nav_msgs::Odometry odom;
