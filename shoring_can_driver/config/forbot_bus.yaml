@@ -7,6 +7,8 @@ bus:
   sync_period_ms: 20
   heartbeat_producer_ms: 100
   heartbeat_timeout_factor: 3
+  master_node_id: 127             # the driver's own heartbeat, watched by the drives (0x1016):
+  master_heartbeat_ms: 100        # they fault (EMCY 0x8130) 300 ms after the driver is gone
 
 drive_defaults:
   mode: profile_velocity

@@ -8,6 +8,8 @@ bus:
   sync_period_ms: 50
   heartbeat_producer_ms: 100
   heartbeat_timeout_factor: 3      # a joint is lost after 300 ms without a heartbeat
+  master_node_id: 127              # the driver's own heartbeat, watched by the joints (0x1016):
+  master_heartbeat_ms: 100         # they fault (EMCY 0x8130) 300 ms after the driver is gone
   boot_timeout_ms: 2000
   sdo_timeout_ms: 200
   state_timeout_ms: 1000

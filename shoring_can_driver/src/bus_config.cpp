@@ -97,6 +97,9 @@ BusConfig parseBusConfig(const std::string& text, const std::string& source) {
     config.heartbeat_producer =
         std::chrono::milliseconds(get<int>(bus, "heartbeat_producer_ms", 100, bw));
     config.heartbeat_timeout_factor = get<double>(bus, "heartbeat_timeout_factor", 3.0, bw);
+    config.master_node_id = uint8_t(get<int>(bus, "master_node_id", 127, bw));
+    config.master_heartbeat =
+        std::chrono::milliseconds(get<int>(bus, "master_heartbeat_ms", 0, bw));
     config.boot_timeout = std::chrono::milliseconds(get<int>(bus, "boot_timeout_ms", 2000, bw));
     config.sdo_timeout = std::chrono::milliseconds(get<int>(bus, "sdo_timeout_ms", 200, bw));
     config.state_timeout = std::chrono::milliseconds(get<int>(bus, "state_timeout_ms", 1000, bw));
@@ -111,6 +114,11 @@ BusConfig parseBusConfig(const std::string& text, const std::string& source) {
   if (config.bitrate == 0 || config.bitrate > 1000000) {
     throw ConfigError(bw + ".bitrate must be 1..1000000 bit/s");
   }
+  if (config.master_node_id < 1 || config.master_node_id > 127) {
+    throw ConfigError(bw + ".master_node_id must be 1..127");
+  }
+  if (config.master_heartbeat.count() < 0)
+    throw ConfigError(bw + ".master_heartbeat_ms must be >= 0");
   const YAML::Node defaults = root["drive_defaults"] ? root["drive_defaults"] : YAML::Node();
   const YAML::Node drives = root["drives"];
   if (!drives || !drives.IsSequence() || drives.size() == 0) {

@@ -90,6 +90,19 @@ void CanopenMaster::receiveLoop() {
       }
     }
     if (sync_due) sendSync();
+    bool beat = false;
+    uint8_t beat_node = 0;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (heartbeat_period_.count() > 0 && now >= next_heartbeat_) {
+        beat = true;
+        beat_node = heartbeat_node_;
+        next_heartbeat_ = std::max(next_heartbeat_ + heartbeat_period_, now - heartbeat_period_);
+      }
+    }
+    if (beat) {
+      sendFrame(CanFrame(canopen::kHeartbeatBase + beat_node, {uint8_t(NmtState::kOperational)}));
+    }
     checkHeartbeats(now);
     const BusState state = transport_.state();
     bool changed = false;
@@ -512,6 +525,13 @@ void CanopenMaster::sendSync() {
 }
 
 // --- Heartbeat ---------------------------------------------------------------------------
+
+void CanopenMaster::setHeartbeatProducer(uint8_t master_node_id, std::chrono::milliseconds period) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  heartbeat_node_ = master_node_id;
+  heartbeat_period_ = period;
+  next_heartbeat_ = Clock::now();
+}
 
 void CanopenMaster::consumeHeartbeat(uint8_t node, std::chrono::milliseconds producer_time,
                                      double factor) {

@@ -24,9 +24,22 @@ std::string nodeName(const DriveConfig& c) {
 Cia402Drive::Cia402Drive(CanopenMaster& master, DriveConfig config)
     : master_(master), config_(std::move(config)) {}
 
-void Cia402Drive::configure(std::chrono::milliseconds heartbeat, std::chrono::milliseconds cycle) {
+void Cia402Drive::configure(std::chrono::milliseconds heartbeat, std::chrono::milliseconds cycle,
+                            uint8_t master_node_id,
+                            std::chrono::milliseconds master_heartbeat_timeout) {
   const uint8_t id = config_.node_id;
   master_.downloadValue(id, 0x1017, 0, uint64_t(heartbeat.count()), 2);
+  if (master_heartbeat_timeout.count() > 0) {
+    try {
+      master_.downloadValue(
+          id, 0x1016, 1,
+          uint32_t(master_node_id) << 16 |
+              uint32_t(std::min<int64_t>(master_heartbeat_timeout.count(), 0xFFFF)),
+          4);
+    } catch (const SdoError& e) {
+      SCD_WARN(nodeName(config_) << " does not watch the master's heartbeat: " << e.what());
+    }
+  }
   for (const auto& pdo : config_.rpdos) master_.configureRpdo(id, pdo);
   for (const auto& pdo : config_.tpdos) master_.configureTpdo(id, pdo);
   master_.downloadValue(id, obj::kModesOfOperation, 0, uint8_t(config_.mode), 1);
@@ -280,7 +293,9 @@ void DriveChain::bootNode(Cia402Drive& drive) {
       throw std::runtime_error(nodeName(c) + ": device type 0x" + std::to_string(type) +
                                " is not a CiA 402 drive");
     }
-    drive.configure(config_.heartbeat_producer, config_.sync_period);
+    drive.configure(config_.heartbeat_producer, config_.sync_period, config_.master_node_id,
+                    std::chrono::milliseconds(int64_t(double(config_.master_heartbeat.count()) *
+                                                      config_.heartbeat_timeout_factor)));
   } catch (const SdoError& e) {
     throw std::runtime_error(nodeName(c) + ": configuration failed: " + e.what());
   }
@@ -290,9 +305,20 @@ void DriveChain::bootNode(Cia402Drive& drive) {
 
 bool DriveChain::waitAll(State target, std::chrono::milliseconds timeout, std::string* laggard) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
+  // Only feedback from two SYNC cycles after the request counts: the state cached before it may
+  // be stale (a drive that faulted since its last TPDO).
+  std::vector<uint64_t> fresh_after;
+  for (const auto& d : drives_) {
+    fresh_after.push_back(d->feedbackCount() + 2 * d->config().tpdos.size());
+  }
   while (true) {
     std::string waiting;
-    for (const auto& d : drives_) {
+    for (size_t i = 0; i < drives_.size(); ++i) {
+      const auto& d = drives_[i];
+      if (d->feedbackCount() < fresh_after[i]) {
+        waiting = nodeName(d->config()) + " sent no fresh TPDO";
+        break;
+      }
       if (d->state() != target) {
         waiting = nodeName(d->config()) + " is in '" + cia402::stateName(d->state()) + "'";
         break;
@@ -330,6 +356,9 @@ void DriveChain::init() {
       throw std::runtime_error(master_.transport().name() + " cannot transmit: use listen()");
     }
     master_.setSdoTimeout(config_.sdo_timeout);
+    if (config_.master_heartbeat.count() > 0) {
+      master_.setHeartbeatProducer(config_.master_node_id, config_.master_heartbeat);
+    }
     for (auto& d : drives_) bootNode(*d);
     streaming_ = true;
     master_.setSyncPeriod(

@@ -44,6 +44,8 @@ void SimCia402Drive::buildDictionary() {
   od_[key(0x1008, 0)] =
       Entry{0, true, false, false,
             std::vector<uint8_t>(options_.device_name.begin(), options_.device_name.end())};
+  addEntry(0x1016, 0, 1, true, false, false, 1);
+  addEntry(0x1016, 1, 4, true, true, false, 0);  // consumer: node id << 16 | time (ms)
   addEntry(0x1017, 0, 2, true, true, false, 0);
   addEntry(0x1018, 0, 1, true, false, false, 4);
   addEntry(0x1018, 1, 4, true, false, false, 0x000000D2);
@@ -98,6 +100,8 @@ void SimCia402Drive::resetCommunication() {
     }
   }
   od_[key(0x1017, 0)].value = canopen::toLe(0, 2);
+  od_[key(0x1016, 1)].value = canopen::toLe(0, 4);
+  consumer_armed_ = false;
   pending_rpdo_.clear();
   last_event_tpdo_.clear();
   sdo_mode_ = SdoMode::kIdle;
@@ -154,6 +158,14 @@ void SimCia402Drive::tick(Clock::time_point now) {
       fault_reaction_pending_ = false;
       take(transitionNumber(14));
     }
+    // Heartbeat consumer (0x1016): armed by the first heartbeat, then a missing one is a
+    // heartbeat error (EMCY 0x8130) that faults the drive, so it stops when the master dies.
+    const uint32_t consumer = uint32_t(entryValue(0x1016, 1));
+    const auto consumer_ms = std::chrono::milliseconds(consumer & 0xFFFF);
+    if (consumer_armed_ && consumer_ms.count() > 0 && now - consumer_last_seen_ > consumer_ms) {
+      consumer_armed_ = false;
+      raiseFault(0x8130);
+    }
     const auto period_ms = canopen::readLe(od_[key(0x1017, 0)].value.data(), 2);
     if (period_ms > 0 && now >= next_heartbeat_) {
       outbox_.push_back(CanFrame(canopen::kHeartbeatBase + node_id_, {uint8_t(nmt_)}));
@@ -169,26 +181,31 @@ void SimCia402Drive::injectFault(uint16_t emcy_code) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (nmt_ == NmtState::kUnknown) return;
-    error_code_ = emcy_code;
-    error_register_ |= 0x01;                                      // generic error
-    if ((emcy_code & 0xF000) == 0x2000) error_register_ |= 0x02;  // current
-    if ((emcy_code & 0xF000) == 0x3000) error_register_ |= 0x04;  // voltage
-    if ((emcy_code & 0xF000) == 0x4000) error_register_ |= 0x08;  // temperature
-    od_[key(0x1003, 0)].value = {1};
-    od_[key(0x1003, 1)].value = canopen::toLe(emcy_code, 4);
-    if (!silent_ && nmt_ != NmtState::kStopped) {
-      outbox_.push_back(
-          CanFrame(canopen::kEmcyBase + node_id_,
-                   {uint8_t(emcy_code), uint8_t(emcy_code >> 8), error_register_, 0, 0, 0, 0, 0}));
-    }
-    if (state_ != State::kFault && state_ != State::kFaultReactionActive) {
-      take(transitionNumber(13));
-      velocity_ = 0;
-      fault_reaction_pending_ = true;
-    }
-    sendTpdos(false);
+    raiseFault(emcy_code);
   }
   flush();
+}
+
+void SimCia402Drive::raiseFault(uint16_t emcy_code) {
+  error_code_ = emcy_code;
+  error_register_ |= 0x01;                                      // generic error
+  if ((emcy_code & 0xF000) == 0x2000) error_register_ |= 0x02;  // current
+  if ((emcy_code & 0xF000) == 0x3000) error_register_ |= 0x04;  // voltage
+  if ((emcy_code & 0xF000) == 0x4000) error_register_ |= 0x08;  // temperature
+  if ((emcy_code & 0xFF00) == 0x8100) error_register_ |= 0x10;  // communication
+  od_[key(0x1003, 0)].value = {1};
+  od_[key(0x1003, 1)].value = canopen::toLe(emcy_code, 4);
+  if (!silent_ && nmt_ != NmtState::kStopped) {
+    outbox_.push_back(
+        CanFrame(canopen::kEmcyBase + node_id_,
+                 {uint8_t(emcy_code), uint8_t(emcy_code >> 8), error_register_, 0, 0, 0, 0, 0}));
+  }
+  if (state_ != State::kFault && state_ != State::kFaultReactionActive) {
+    take(transitionNumber(13));
+    velocity_ = 0;
+    fault_reaction_pending_ = true;
+  }
+  sendTpdos(false);
 }
 
 void SimCia402Drive::setSilent(bool silent) {
@@ -234,6 +251,11 @@ void SimCia402Drive::onFrame(const CanFrame& frame) {
       return;
     }
     const uint32_t id = frame.id;
+    const uint32_t consumer = uint32_t(entryValue(0x1016, 1));
+    if ((consumer & 0xFFFF) != 0 && id == canopen::kHeartbeatBase + ((consumer >> 16) & 0x7F)) {
+      consumer_last_seen_ = Clock::now();
+      consumer_armed_ = true;
+    }
     if (id == canopen::kNmtCobId) {
       handleNmt(frame);
     } else if (id == canopen::kSdoRxBase + node_id_) {

@@ -36,6 +36,7 @@ BusConfig fastConfig() {
   BusConfig config = loadBusConfig(kConfigPath);
   config.sync_period = milliseconds(10);  // 5x the robot's rate keeps the tests short
   config.heartbeat_producer = milliseconds(20);
+  config.master_heartbeat = milliseconds(20);
   return config;
 }
 
@@ -431,4 +432,30 @@ TEST(Replay, RecordedLogReplaysToTheSameJointStates) {
   ASSERT_GT(live.size(), 20u);
   EXPECT_EQ(replayed, live);
   EXPECT_NE(live.back(), live.front()) << "the arm moved during the recording";
+}
+
+// The joints watch the master's heartbeat (0x1016): when the driver dies they fault on their
+// own, and the driver sees why once it is back.
+TEST_F(ArmTest, JointsStopWhenTheMastersHeartbeatStops) {
+  chain_.init();
+  EXPECT_EQ(master_.uploadUnsigned(3, 0x1016, 1), (127u << 16) | 60u) << "127, 3 x 20 ms";
+  std::this_thread::sleep_for(milliseconds(100));
+  for (size_t i = 0; i < 6; ++i) EXPECT_EQ(sims_.at(i).state(), State::kOperationEnabled);
+  master_.setHeartbeatProducer(127, milliseconds(0));  // the driver hangs
+  ASSERT_TRUE(waitFor([&] {
+    for (size_t i = 0; i < 6; ++i) {
+      if (sims_.at(i).state() != State::kFault) return false;
+    }
+    return true;
+  }));
+  EXPECT_EQ(master_.uploadUnsigned(4, 0x1003, 1), 0x8130u) << "heartbeat error";
+  ASSERT_TRUE(waitFor([&] { return chain_.state() == ChainState::kFault; }));
+  EXPECT_NE(chain_.faultCause().find("heartbeat error"), std::string::npos) << chain_.faultCause();
+  master_.setHeartbeatProducer(127, milliseconds(20));
+  ASSERT_NO_THROW(chain_.recover());
+  for (size_t i = 0; i < 6; ++i) {
+    std::string taken;
+    for (int t : sims_.at(i).transitionsTaken()) taken += std::to_string(t) + " ";
+    EXPECT_EQ(sims_.at(i).state(), State::kOperationEnabled) << i << ": " << taken;
+  }
 }

@@ -30,6 +30,10 @@ struct BusConfig {
   std::chrono::milliseconds sync_period{50};
   std::chrono::milliseconds heartbeat_producer{100};
   double heartbeat_timeout_factor = 3.0;
+  // The master's own heartbeat (0: none); the drives consume it (0x1016) with the same factor
+  // and stop when the driver dies.
+  uint8_t master_node_id = 127;
+  std::chrono::milliseconds master_heartbeat{0};
   std::chrono::milliseconds boot_timeout{2000};
   std::chrono::milliseconds sdo_timeout{200};
   std::chrono::milliseconds state_timeout{1000};  // for a CiA 402 state change

@@ -100,6 +100,9 @@ class CanopenMaster {
   void addPostSyncHook(std::function<void()> hook);
   void sendSync();
 
+  // --- Heartbeat producer of the master (drives that consume it stop when the master dies) ---
+  void setHeartbeatProducer(uint8_t master_node_id, std::chrono::milliseconds period);
+
   // --- Heartbeat consumer ---
   // The node is lost when no heartbeat came for factor * producer_time.
   void consumeHeartbeat(uint8_t node_id, std::chrono::milliseconds producer_time, double factor);
@@ -142,6 +145,9 @@ class CanopenMaster {
   std::map<uint8_t, int> bootups_;
   std::condition_variable bootup_cv_;
   std::chrono::microseconds sync_period_{0};
+  uint8_t heartbeat_node_ = 0;
+  std::chrono::milliseconds heartbeat_period_{0};
+  Clock::time_point next_heartbeat_;
   Clock::time_point next_sync_;
   BusState last_bus_state_ = BusState::kActive;
   MasterStats stats_;

@@ -23,7 +23,10 @@ class Cia402Drive {
 
   const DriveConfig& config() const { return config_; }
   // Writes heartbeat time, PDOs, mode, interpolation period and quick stop option over SDO.
-  void configure(std::chrono::milliseconds heartbeat, std::chrono::milliseconds cycle);
+  // With master_heartbeat_timeout > 0 the drive also consumes the master's heartbeat (0x1016).
+  void configure(std::chrono::milliseconds heartbeat, std::chrono::milliseconds cycle,
+                 uint8_t master_node_id = 0,
+                 std::chrono::milliseconds master_heartbeat_timeout = std::chrono::milliseconds(0));
   // Listens to the drive's TPDOs (also used alone for a listen-only replay).
   void subscribe();
 

@@ -81,6 +81,7 @@ class SimCia402Drive {
   uint32_t checkPdoWrite(uint16_t index, uint8_t sub, uint64_t value);
   int64_t entryValue(uint16_t index, uint8_t sub) const;
 
+  void raiseFault(uint16_t emcy_code);  // with the lock held
   void setControlword(uint16_t controlword);
   void take(const cia402::Transition* transition);
   void move(double dt_s);
@@ -120,6 +121,8 @@ class SimCia402Drive {
   std::map<unsigned, std::vector<uint8_t>> last_event_tpdo_;
   Clock::time_point next_heartbeat_{};
   Clock::time_point last_sync_{};
+  Clock::time_point consumer_last_seen_{};  // heartbeat of the node watched by 0x1016
+  bool consumer_armed_ = false;
 
   // SDO server segmented-transfer state.
   enum class SdoMode { kIdle, kUpload, kDownload } sdo_mode_ = SdoMode::kIdle;
