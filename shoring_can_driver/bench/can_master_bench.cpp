@@ -172,18 +172,18 @@ CycleResult syncCycle(milliseconds period, int cycles) {
 
 void analyticBusLoad() {
   // Per 50 ms cycle of the LWA4P mapping: SYNC, 6 RPDO1 (6 bytes), 6 TPDO1 (6 bytes),
-  // 6 TPDO2 (4 bytes); heartbeats: 6 per 100 ms (1 byte).
+  // 6 TPDO2 (4 bytes); heartbeats of the six joints and the master: 7 per 100 ms (1 byte).
   const unsigned sync = worstCaseFrameBits(CanFrame(0x080, {}));
   const unsigned pdo6 = worstCaseFrameBits(CanFrame(0x203, {0, 0, 0, 0, 0, 0}));
   const unsigned pdo4 = worstCaseFrameBits(CanFrame(0x283, {0, 0, 0, 0}));
   const unsigned hb = worstCaseFrameBits(CanFrame(0x703, {0}));
-  const double bits_per_cycle = sync + 6.0 * pdo6 + 6.0 * pdo6 + 6.0 * pdo4 + 6.0 * hb * 0.5;
+  const double bits_per_cycle = sync + 6.0 * pdo6 + 6.0 * pdo6 + 6.0 * pdo4 + 7.0 * hb * 0.5;
   std::printf("\n| frame | worst-case bits | per 50 ms cycle |\n|---|---:|---:|\n");
   std::printf("| SYNC (0 bytes) | %u | 1 |\n", sync);
   std::printf("| RPDO1 controlword + IP set-point (6 bytes) | %u | 6 |\n", pdo6);
   std::printf("| TPDO1 statusword + position (6 bytes) | %u | 6 |\n", pdo6);
   std::printf("| TPDO2 velocity (4 bytes) | %u | 6 |\n", pdo4);
-  std::printf("| heartbeat (1 byte, every 100 ms) | %u | 3 |\n", hb);
+  std::printf("| heartbeat of 6 joints + master (1 byte, every 100 ms) | %u | 3.5 |\n", hb);
   const double wire_bits = sync + 6.0 * pdo6 + 6.0 * pdo6 + 6.0 * pdo4;
   std::printf(
       "\nThe virtual bus delivers at once; on the wire, SYNC, six RPDOs and twelve TPDOs "
