@@ -1,7 +1,101 @@
 cmake_minimum_required(VERSION 3.0.2)
 project(shoring_arm)
 
-# Placeholder package: it has no code yet (see README.md).
-find_package(catkin REQUIRED)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+add_compile_options(-Wall -Wextra)
 
-catkin_package()
+find_package(catkin REQUIRED COMPONENTS
+  actionlib
+  actionlib_msgs
+  geometry_msgs
+  kdl_parser
+  roscpp
+  roslib
+  sensor_msgs
+  shoring_msgs
+  std_msgs
+  tf2_geometry_msgs
+  tf2_ros
+  trajectory_msgs
+  urdf
+  visualization_msgs
+)
+find_package(Eigen3 REQUIRED)
+find_package(orocos_kdl REQUIRED)
+find_package(ompl REQUIRED)
+find_package(fcl REQUIRED)
+find_package(octomap REQUIRED)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES shoring_arm_core
+  CATKIN_DEPENDS kdl_parser urdf
+  DEPENDS EIGEN3 OMPL OCTOMAP orocos_kdl
+)
+
+include_directories(include ${catkin_INCLUDE_DIRS})
+include_directories(SYSTEM ${EIGEN3_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS}
+  ${orocos_kdl_INCLUDE_DIRS})
+
+# ROS-free core: kinematics, collision world, planning, pick and place.
+add_library(shoring_arm_core
+  src/collision_world.cpp
+  src/kinematics.cpp
+  src/log.cpp
+  src/motion_planner.cpp
+  src/pick_place.cpp
+  src/plan_queries.cpp
+  src/plan_query.cpp
+  src/robot_model.cpp
+  src/scene.cpp
+  src/trajectory.cpp
+  src/types.cpp
+)
+target_link_libraries(shoring_arm_core
+  ${catkin_LIBRARIES} ${OMPL_LIBRARIES} fcl ${OCTOMAP_LIBRARIES} ${orocos_kdl_LIBRARIES})
+
+# Command line: rosrun shoring_arm plan_query --pick|--place X Y Z YAW ...
+add_executable(plan_query src/nodes/plan_query_main.cpp)
+target_link_libraries(plan_query shoring_arm_core ${catkin_LIBRARIES})
+# Batch of queries from a file (bench/arm_planning).
+add_executable(plan_queries src/nodes/plan_queries_main.cpp)
+target_link_libraries(plan_queries shoring_arm_core ${catkin_LIBRARIES})
+
+# Node: arm_planner (pick/place and named-move actions, trajectory execution).
+add_library(shoring_arm_ros src/ros/arm_planner_node.cpp src/ros/conversions.cpp)
+add_dependencies(shoring_arm_ros ${catkin_EXPORTED_TARGETS})
+target_link_libraries(shoring_arm_ros shoring_arm_core ${catkin_LIBRARIES})
+add_executable(arm_planner src/nodes/arm_planner.cpp)
+target_link_libraries(arm_planner shoring_arm_ros ${catkin_LIBRARIES})
+
+install(TARGETS shoring_arm_core shoring_arm_ros plan_query plan_queries arm_planner
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  # gtest of the library: no master, the robot from shoring_description's URDF.
+  catkin_add_gtest(test_arm_core
+    test/test_main.cpp
+    test/test_kinematics.cpp
+    test/test_collision_world.cpp
+    test/test_motion_planner.cpp
+    test/test_pick_place.cpp
+    test/test_plan_queries.cpp
+    test/test_plan_query.cpp
+    test/test_scene.cpp
+  )
+  target_compile_definitions(test_arm_core PRIVATE
+    SHORING_URDF="${CMAKE_CURRENT_SOURCE_DIR}/../src/shoring_description/urdf/shoring_robot.urdf")
+  target_link_libraries(test_arm_core shoring_arm_core)
+
+  # --- rostest: tests of the nodes ------------------------------------------------------
+  find_package(rostest REQUIRED)
+  add_rostest_gtest(rostest_arm_planner test/arm_planner.test test/rostest_arm_planner.cpp)
+  add_dependencies(rostest_arm_planner ${catkin_EXPORTED_TARGETS} arm_planner)
+  target_link_libraries(rostest_arm_planner ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
+  # --- end of rostest lines -------------------------------------------------------------
+endif()

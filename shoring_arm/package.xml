@@ -1,13 +1,39 @@
 <?xml version="1.0"?>
 <package format="3">
   <name>shoring_arm</name>
-  <version>0.0.0</version>
+  <version>0.1.0</version>
   <description>
-    Arm motion planning for pick and place (C++).
-    Placeholder: nothing is built yet.
+    Pick-and-place planning for the shoring robot's Schunk LWA4P (C++): kinematics from the
+    URDF (KDL, analytic inverse kinematics), an FCL collision world with an OctoMap octree,
+    OMPL joint-space planning, pick and place with named failures; the arm_planner node and
+    the plan_query CLI.
   </description>
   <maintainer email="shoring@example.org">Shoring maintainers</maintainer>
   <license>BSD</license>
 
   <buildtool_depend>catkin</buildtool_depend>
+
+  <depend>actionlib</depend>
+  <depend>actionlib_msgs</depend>
+  <depend>eigen</depend>
+  <depend>fcl</depend>
+  <depend>geometry_msgs</depend>
+  <depend>kdl_parser</depend>
+  <depend>octomap</depend>
+  <depend>ompl</depend>
+  <depend>orocos_kdl</depend>
+  <depend>roscpp</depend>
+  <depend>roslib</depend>
+  <depend>sensor_msgs</depend>
+  <depend>shoring_description</depend>
+  <depend>shoring_msgs</depend>
+  <depend>tf2_geometry_msgs</depend>
+  <depend>tf2_ros</depend>
+  <depend>trajectory_msgs</depend>
+  <depend>urdf</depend>
+  <depend>std_msgs</depend>
+  <depend>visualization_msgs</depend>
+
+  <test_depend>rostest</test_depend>
+  <test_depend>gtest</test_depend>
 </package>

@@ -3,8 +3,10 @@ project(shoring_msgs)
 
 find_package(catkin REQUIRED COMPONENTS
   actionlib_msgs
+  geometry_msgs
   message_generation
   std_msgs
+  trajectory_msgs
 )
 
 add_message_files(
@@ -12,6 +14,7 @@ add_message_files(
   AbstractAction.msg
   AbstractState.msg
   Atom.msg
+  CollisionBox.msg
   Plan.msg
 )
 
@@ -23,15 +26,20 @@ add_service_files(
 
 add_action_files(
   FILES
+  FollowJointTrajectory.action
   GeometricCheck.action
+  MoveArmTo.action
+  PlanPickPlace.action
 )
 
 generate_messages(
   DEPENDENCIES
   actionlib_msgs
+  geometry_msgs
   std_msgs
+  trajectory_msgs
 )
 
 catkin_package(
-  CATKIN_DEPENDS actionlib_msgs message_runtime std_msgs
+  CATKIN_DEPENDS actionlib_msgs geometry_msgs message_runtime std_msgs trajectory_msgs
 )

@@ -13,8 +13,8 @@
   0.350 m, forearm 0.305 m, spherical wrist (joints 4-6 meet in one point), limits +-2.95 rad
   (joint 3: +-2.69 rad), 1.26 rad/s. With all joints at zero the arm points straight up.
   Joints 2, 3 and 5 turn about the base's y axis in that pose (positive: tilt forward).
-  Wrist centre to flange 0.100 m, flange to gripper_tcp 0.112 m (the TCP lies between the
-  fingers, 0.010 m above their tips). WSG 50: finger joints give the distance of each finger's
+  Wrist centre to flange 0.100 m, flange to gripper_tcp 0.132 m (the TCP lies between the
+  0.070 m long fingers, 0.010 m above their tips). WSG 50: finger joints give the distance of each finger's
   inner face from the centre (0 ... 0.055 m: stroke 0 ... 110 mm).
 -->
 <robot name="shoring_robot">
@@ -239,9 +239,9 @@
     <limit lower="0.0" upper="0.055" velocity="0.42" effort="80"/>
   </joint>
   <link name="gripper_finger_left">
-    <visual><origin xyz="0.010 0 0.025"/><geometry><box size="0.020 0.030 0.050"/></geometry>
+    <visual><origin xyz="0.010 0 0.035"/><geometry><box size="0.020 0.030 0.070"/></geometry>
       <material name="schunk_grey"/></visual>
-    <collision><origin xyz="0.010 0 0.025"/><geometry><box size="0.020 0.030 0.050"/></geometry>
+    <collision><origin xyz="0.010 0 0.035"/><geometry><box size="0.020 0.030 0.070"/></geometry>
     </collision>
   </link>
 
@@ -254,16 +254,16 @@
     <mimic joint="gripper_finger_left_joint"/>
   </joint>
   <link name="gripper_finger_right">
-    <visual><origin xyz="-0.010 0 0.025"/><geometry><box size="0.020 0.030 0.050"/></geometry>
+    <visual><origin xyz="-0.010 0 0.035"/><geometry><box size="0.020 0.030 0.070"/></geometry>
       <material name="schunk_grey"/></visual>
-    <collision><origin xyz="-0.010 0 0.025"/><geometry><box size="0.020 0.030 0.050"/></geometry>
+    <collision><origin xyz="-0.010 0 0.035"/><geometry><box size="0.020 0.030 0.070"/></geometry>
     </collision>
   </link>
 
   <joint name="gripper_tcp_joint" type="fixed">
     <parent link="gripper_base_link"/>
     <child link="gripper_tcp"/>
-    <origin xyz="0 0 0.112" rpy="0 0 0"/>
+    <origin xyz="0 0 0.132" rpy="0 0 0"/>
   </joint>
   <link name="gripper_tcp"/>
 </robot>

@@ -1,0 +1,19 @@
+# Parameters of the arm_planner node (shoring_arm). Units in the names.
+planner: RRTConnect              # OMPL planner: RRTConnect, RRT, BiTRRT, PRM, LazyPRM, KPIECE1,
+                                 # BKPIECE1, LBKPIECE1, EST, BiEST, SBL
+planning_timeout_s: 1.0
+motion_resolution_rad: 0.02      # largest joint step between two checked states
+acceleration_limit_rad_s2: 1.5   # the URDF holds only velocity limits
+approach_distance_m: 0.10        # pre-grasp / pre-place height above the block
+retreat_distance_m: 0.10         # lift / retreat height
+gripper_open_m: 0.110            # WSG 50, as in the thesis
+gripper_closed_m: 0.050
+grasp_height_offset_m: 0.0
+block_size_m: [0.10, 0.60, 0.10]
+octree_resolution_m: 0.02
+tf_timeout_s: 0.5
+controller_action: arm_controller/follow_joint_trajectory
+controller_wait_s: 2.0
+named_configurations:
+  home: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+  transport: [0.0, -0.3, 2.0, 0.0, 1.44, 0.0]

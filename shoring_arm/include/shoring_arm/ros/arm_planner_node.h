@@ -1,0 +1,78 @@
+// The arm_planner node: pick/place and named-move actions over the library, trajectory
+// execution through a FollowJointTrajectory controller, rviz output.
+#pragma once
+
+#include <actionlib/client/simple_action_client.h>
+#include <actionlib/server/simple_action_server.h>
+#include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
+#include <shoring_msgs/FollowJointTrajectoryAction.h>
+#include <shoring_msgs/MoveArmToAction.h>
+#include <shoring_msgs/PlanPickPlaceAction.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+
+#include "shoring_arm/pick_place.h"
+#include "shoring_arm/scene.h"
+
+namespace shoring_arm {
+
+class ArmPlannerNode {
+ public:
+  // Reads the parameters and the robot description; throws InputError when they are unusable.
+  ArmPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh);
+
+ private:
+  using PickPlaceServer = actionlib::SimpleActionServer<shoring_msgs::PlanPickPlaceAction>;
+  using MoveServer = actionlib::SimpleActionServer<shoring_msgs::MoveArmToAction>;
+  using ControllerClient = actionlib::SimpleActionClient<shoring_msgs::FollowJointTrajectoryAction>;
+
+  struct Outcome {
+    bool success = false;
+    std::string reason, message;
+  };
+
+  void onJointStates(const sensor_msgs::JointState::ConstPtr& msg);
+  void onPickPlace(const shoring_msgs::PlanPickPlaceGoalConstPtr& goal);
+  void onMoveTo(const shoring_msgs::MoveArmToGoalConstPtr& goal);
+
+  // Pose of `frame` (or of a stamped pose) in the planning frame; false with a message.
+  bool toBase(const std::string& frame, const geometry_msgs::Pose& pose, Eigen::Isometry3d& out,
+              std::string& error) const;
+  bool buildScene(const std::vector<shoring_msgs::CollisionBox>& blocks,
+                  const std::vector<shoring_msgs::CollisionBox>& obstacles, CollisionWorld& world,
+                  std::string& error) const;
+  bool startConfiguration(const std::vector<double>& given, JointValues& start,
+                          std::string& error) const;
+  void publish(const PickPlaceResult& result);
+  Outcome execute(const PickPlaceResult& result);
+
+  ros::NodeHandle nh_, private_nh_;
+  Arm arm_;
+  std::unique_ptr<PickPlacePlanner> planner_;
+  std::map<std::string, JointValues> named_;
+  std::string base_frame_;
+  Eigen::Vector3d block_size_m_{0.10, 0.60, 0.10};
+  double octree_resolution_m_ = 0.02;
+  double tf_timeout_s_ = 0.5;
+  double controller_wait_s_ = 2.0;
+
+  tf2_ros::Buffer tf_buffer_;
+  tf2_ros::TransformListener tf_listener_;
+  ros::Subscriber joint_state_sub_;
+  ros::Publisher trajectory_pub_, tcp_path_pub_, gripper_pub_;
+  std::unique_ptr<ControllerClient> controller_;
+  std::unique_ptr<PickPlaceServer> pick_place_server_;
+  std::unique_ptr<MoveServer> move_server_;
+
+  mutable std::mutex state_mutex_;
+  std::optional<JointValues> latest_joints_;
+  std::mutex planning_mutex_;  // one plan at a time: the two action servers share the planner
+};
+
+}  // namespace shoring_arm

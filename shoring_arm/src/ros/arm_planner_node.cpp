@@ -1,0 +1,379 @@
+#include "shoring_arm/ros/arm_planner_node.h"
+
+#include <ros/package.h>
+#include <std_msgs/Float64.h>
+#include <trajectory_msgs/JointTrajectory.h>
+#include <visualization_msgs/Marker.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "shoring_arm/log.h"
+#include "shoring_arm/ros/conversions.h"
+
+namespace shoring_arm {
+
+using ros_conversions::toEigen;
+
+namespace {
+
+std::string readRobotDescription(ros::NodeHandle& nh, ros::NodeHandle& private_nh) {
+  std::string urdf;
+  if (nh.getParam("robot_description", urdf) && !urdf.empty()) return urdf;
+  std::string path;
+  const std::string package = ros::package::getPath("shoring_description");
+  private_nh.param<std::string>("urdf_path", path,
+                                package.empty() ? "" : package + "/urdf/shoring_robot.urdf");
+  std::ifstream file(path);
+  if (!file) {
+    throw InputError("no robot_description parameter and cannot read the URDF '" + path + "'");
+  }
+  std::stringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+Box toBox(const shoring_msgs::CollisionBox& msg, const Eigen::Isometry3d& pose) {
+  Box box;
+  box.id = msg.id;
+  box.pose = pose;
+  box.size_m = Eigen::Vector3d(msg.size_m.x, msg.size_m.y, msg.size_m.z);
+  return box;
+}
+
+}  // namespace
+
+ArmPlannerNode::ArmPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
+    : nh_(nh), private_nh_(private_nh), tf_listener_(tf_buffer_) {
+  setLogHandler([](LogLevel level, const std::string& message) {
+    switch (level) {
+      case LogLevel::kDebug:
+        ROS_DEBUG_STREAM_NAMED("shoring_arm", message);
+        break;
+      case LogLevel::kInfo:
+        ROS_INFO_STREAM_NAMED("shoring_arm", message);
+        break;
+      case LogLevel::kWarn:
+        ROS_WARN_STREAM_NAMED("shoring_arm", message);
+        break;
+      case LogLevel::kError:
+        ROS_ERROR_STREAM_NAMED("shoring_arm", message);
+        break;
+    }
+  });
+  const double acceleration = private_nh_.param("acceleration_limit_rad_s2", 1.5);
+  arm_ = loadArm(readRobotDescription(nh_, private_nh_), acceleration);
+  base_frame_ = arm_.model->baseLink();
+
+  PickPlaceOptions options;
+  options.planner.planner = private_nh_.param<std::string>("planner", "RRTConnect");
+  options.planner.timeout_s = private_nh_.param("planning_timeout_s", 1.0);
+  options.planner.resolution_rad = private_nh_.param("motion_resolution_rad", 0.02);
+  options.approach_distance_m = private_nh_.param("approach_distance_m", 0.10);
+  options.retreat_distance_m = private_nh_.param("retreat_distance_m", 0.10);
+  options.open_width_m = private_nh_.param("gripper_open_m", 0.110);
+  options.closed_width_m = private_nh_.param("gripper_closed_m", 0.050);
+  options.grasp_height_offset_m = private_nh_.param("grasp_height_offset_m", 0.0);
+  const auto& names = plannerNames();
+  if (std::find(names.begin(), names.end(), options.planner.planner) == names.end()) {
+    throw InputError("~planner: unknown OMPL planner '" + options.planner.planner + "'");
+  }
+  planner_ = std::make_unique<PickPlacePlanner>(arm_.kinematics, options);
+
+  std::vector<double> size;
+  if (private_nh_.getParam("block_size_m", size)) {
+    if (size.size() != 3) throw InputError("~block_size_m needs three numbers");
+    block_size_m_ = Eigen::Vector3d(size[0], size[1], size[2]);
+  }
+  octree_resolution_m_ = private_nh_.param("octree_resolution_m", 0.02);
+  tf_timeout_s_ = private_nh_.param("tf_timeout_s", 0.5);
+  controller_wait_s_ = private_nh_.param("controller_wait_s", 2.0);
+
+  named_ = defaultNamedConfigurations();
+  XmlRpc::XmlRpcValue configured;
+  if (private_nh_.getParam("named_configurations", configured)) {
+    if (configured.getType() != XmlRpc::XmlRpcValue::TypeStruct) {
+      throw InputError("~named_configurations must map names to six joint positions");
+    }
+    for (auto& [name, value] : configured) {
+      if (value.getType() != XmlRpc::XmlRpcValue::TypeArray || value.size() != kArmDof) {
+        throw InputError("~named_configurations/" + name + " needs six joint positions");
+      }
+      JointValues q;
+      for (int i = 0; i < kArmDof; ++i) q[i] = static_cast<double>(value[i]);
+      if (!arm_.model->withinLimits(q)) {
+        throw InputError("~named_configurations/" + name + " is outside the joint limits");
+      }
+      named_[name] = q;
+    }
+  }
+
+  joint_state_sub_ = nh_.subscribe("joint_states", 10, &ArmPlannerNode::onJointStates, this);
+  trajectory_pub_ =
+      private_nh_.advertise<trajectory_msgs::JointTrajectory>("planned_trajectory", 1, true);
+  tcp_path_pub_ = private_nh_.advertise<visualization_msgs::Marker>("planned_tcp_path", 1, true);
+  gripper_pub_ = nh_.advertise<std_msgs::Float64>("gripper/width_command_m", 1, true);
+  controller_ = std::make_unique<ControllerClient>(
+      nh_,
+      private_nh_.param<std::string>("controller_action", "arm_controller/follow_joint_trajectory"),
+      true);
+  pick_place_server_ = std::make_unique<PickPlaceServer>(
+      private_nh_, "pick_place", [this](const auto& goal) { onPickPlace(goal); }, false);
+  move_server_ = std::make_unique<MoveServer>(
+      private_nh_, "move_to", [this](const auto& goal) { onMoveTo(goal); }, false);
+  pick_place_server_->start();
+  move_server_->start();
+  ROS_INFO_STREAM("arm_planner: " << options.planner.planner << " in frame " << base_frame_
+                                  << ", actions " << private_nh_.resolveName("pick_place")
+                                  << " and " << private_nh_.resolveName("move_to"));
+}
+
+void ArmPlannerNode::onJointStates(const sensor_msgs::JointState::ConstPtr& msg) {
+  const auto& names = arm_.model->jointNames();
+  JointValues q;
+  int found = 0;
+  for (int i = 0; i < kArmDof; ++i) {
+    for (size_t k = 0; k < msg->name.size() && k < msg->position.size(); ++k) {
+      if (msg->name[k] == names[i]) {
+        q[i] = msg->position[k];
+        ++found;
+        break;
+      }
+    }
+  }
+  if (found != kArmDof) return;  // e.g. the gripper's own joint_states
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  latest_joints_ = q;
+}
+
+bool ArmPlannerNode::toBase(const std::string& frame, const geometry_msgs::Pose& pose,
+                            Eigen::Isometry3d& out, std::string& error) const {
+  const std::string source = frame.empty() ? base_frame_ : frame;
+  if (source == base_frame_) {
+    out = toEigen(pose);
+    return true;
+  }
+  try {
+    const auto transform =
+        tf_buffer_.lookupTransform(base_frame_, source, ros::Time(0), ros::Duration(tf_timeout_s_));
+    out = toEigen(transform.transform) * toEigen(pose);
+    return true;
+  } catch (const tf2::TransformException& ex) {
+    error = "no transform from '" + source + "' to '" + base_frame_ + "': " + ex.what();
+    return false;
+  }
+}
+
+bool ArmPlannerNode::buildScene(const std::vector<shoring_msgs::CollisionBox>& blocks,
+                                const std::vector<shoring_msgs::CollisionBox>& obstacles,
+                                CollisionWorld& world, std::string& error) const {
+  SceneDescription scene;
+  scene.octree_resolution_m = octree_resolution_m_;
+  for (const auto* list : {&blocks, &obstacles}) {
+    for (const auto& msg : *list) {
+      Eigen::Isometry3d pose;
+      if (!toBase(msg.pose.header.frame_id, msg.pose.pose, pose, error)) return false;
+      (list == &blocks ? scene.blocks : scene.obstacles).push_back(toBox(msg, pose));
+    }
+  }
+  try {
+    world = buildWorld(arm_, scene);
+  } catch (const InputError& ex) {
+    error = ex.what();
+    return false;
+  }
+  return true;
+}
+
+bool ArmPlannerNode::startConfiguration(const std::vector<double>& given, JointValues& start,
+                                        std::string& error) const {
+  if (!given.empty()) {
+    if (given.size() != kArmDof) {
+      error = "start_positions needs six values, got " + std::to_string(given.size());
+      return false;
+    }
+    std::copy(given.begin(), given.end(), start.begin());
+    return true;
+  }
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  if (!latest_joints_) {
+    error = "no joint_states with the six arm joints received yet";
+    return false;
+  }
+  start = *latest_joints_;
+  return true;
+}
+
+void ArmPlannerNode::publish(const PickPlaceResult& result) {
+  trajectory_msgs::JointTrajectory trajectory =
+      ros_conversions::concatenate(result.segments, arm_.model->jointNames());
+  trajectory.header.frame_id = base_frame_;
+  trajectory_pub_.publish(trajectory);
+  visualization_msgs::Marker marker;
+  marker.header.frame_id = base_frame_;
+  marker.header.stamp = ros::Time::now();
+  marker.ns = "planned_tcp_path";
+  marker.type = visualization_msgs::Marker::LINE_STRIP;
+  marker.action = visualization_msgs::Marker::ADD;
+  marker.pose.orientation.w = 1.0;
+  marker.scale.x = 0.005;
+  marker.color.g = 0.8f;
+  marker.color.b = 0.2f;
+  marker.color.a = 1.0f;
+  for (const auto& segment : result.segments) {
+    for (const auto& point : segment.trajectory) {
+      marker.points.push_back(
+          ros_conversions::toPoseMsg(arm_.kinematics->forward(point.positions)).position);
+    }
+  }
+  tcp_path_pub_.publish(marker);
+}
+
+ArmPlannerNode::Outcome ArmPlannerNode::execute(const PickPlaceResult& result) {
+  Outcome outcome;
+  if (!controller_->waitForServer(ros::Duration(controller_wait_s_))) {
+    outcome.reason = "controller_unavailable";
+    outcome.message = "no FollowJointTrajectory server answers on the controller action";
+    return outcome;
+  }
+  for (const auto& segment : result.segments) {
+    shoring_msgs::FollowJointTrajectoryGoal goal;
+    goal.trajectory =
+        ros_conversions::toTrajectoryMsg(segment.trajectory, arm_.model->jointNames());
+    goal.trajectory.header.stamp = ros::Time::now();
+    goal.goal_time_tolerance_s = 0.5;
+    const double duration = segment.trajectory.empty() ? 0.0 : segment.trajectory.back().time_s;
+    const auto state =
+        controller_->sendGoalAndWait(goal, ros::Duration(duration + 10.0), ros::Duration(1.0));
+    const auto controller_result = controller_->getResult();
+    if (state != actionlib::SimpleClientGoalState::SUCCEEDED || !controller_result ||
+        controller_result->error_code != shoring_msgs::FollowJointTrajectoryResult::SUCCESSFUL) {
+      outcome.reason = "execution_failed";
+      outcome.message = "segment '" + segment.name + "': controller ended in " + state.toString() +
+                        (controller_result ? " (" + std::to_string(controller_result->error_code) +
+                                                 " " + controller_result->error_string + ")"
+                                           : "");
+      return outcome;
+    }
+    std_msgs::Float64 width;
+    width.data = segment.gripper_width_m;
+    gripper_pub_.publish(width);
+  }
+  outcome.success = true;
+  return outcome;
+}
+
+void ArmPlannerNode::onPickPlace(const shoring_msgs::PlanPickPlaceGoalConstPtr& goal) {
+  shoring_msgs::PlanPickPlaceResult result;
+  auto finish = [&](const std::string& reason, const std::string& message) {
+    result.success = reason.empty();
+    result.reason = reason;
+    result.message = message;
+    if (!reason.empty()) ROS_WARN_STREAM("arm_planner: " << reason << ": " << message);
+    pick_place_server_->setSucceeded(result);
+  };
+  const bool pick = goal->operation == shoring_msgs::PlanPickPlaceGoal::PICK;
+  if (!pick && goal->operation != shoring_msgs::PlanPickPlaceGoal::PLACE) {
+    return finish("invalid_input", "operation must be PICK (0) or PLACE (1)");
+  }
+  shoring_msgs::PlanPickPlaceFeedback feedback;
+  feedback.stage = "building the collision world";
+  pick_place_server_->publishFeedback(feedback);
+  std::string error;
+  Box block;
+  block.id = goal->block_frame.empty() ? "target_block" : goal->block_frame;
+  block.size_m = Eigen::Vector3d(goal->block_size_m.x, goal->block_size_m.y, goal->block_size_m.z);
+  if (block.size_m.isZero()) block.size_m = block_size_m_;
+  geometry_msgs::Pose identity;
+  identity.orientation.w = 1.0;
+  const bool located =
+      goal->block_frame.empty()
+          ? toBase(goal->block_pose.header.frame_id, goal->block_pose.pose, block.pose, error)
+          : toBase(goal->block_frame, identity, block.pose, error);
+  if (!located) return finish("tf_lookup_failed", error);
+  CollisionWorld world = *arm_.robot_world;
+  if (!buildScene(goal->world_blocks, goal->obstacles, world, error)) {
+    return finish(
+        error.find("transform") != std::string::npos ? "tf_lookup_failed" : "invalid_input", error);
+  }
+  JointValues start;
+  if (!startConfiguration(goal->start_positions, start, error)) {
+    return finish(goal->start_positions.empty() ? "no_joint_states" : "invalid_input", error);
+  }
+  if (pick) {
+    Box cleared = planner_->clearedBox(block);
+    world.addBox(cleared);
+  }
+  feedback.stage = pick ? "planning the pick" : "planning the place";
+  pick_place_server_->publishFeedback(feedback);
+  PickPlaceResult plan;
+  {
+    std::lock_guard<std::mutex> lock(planning_mutex_);
+    plan =
+        pick ? planner_->planPick(world, start, block) : planner_->planPlace(world, start, block);
+  }
+  result.planning_time_s = plan.planning_time_s;
+  if (!plan.success) return finish(failureName(plan.failure), plan.message);
+  for (const auto& segment : plan.segments) {
+    result.segment_names.push_back(segment.name);
+    result.segments.push_back(
+        ros_conversions::toTrajectoryMsg(segment.trajectory, arm_.model->jointNames()));
+    result.gripper_widths_m.push_back(segment.gripper_width_m);
+  }
+  result.trajectory = ros_conversions::concatenate(plan.segments, arm_.model->jointNames());
+  publish(plan);
+  ROS_INFO_STREAM("arm_planner: " << (pick ? "pick" : "place") << " planned in "
+                                  << plan.planning_time_s * 1000.0 << " ms, "
+                                  << plan.waypointCount() << " waypoints, " << plan.durationS()
+                                  << " s");
+  if (goal->execute) {
+    feedback.stage = "executing";
+    pick_place_server_->publishFeedback(feedback);
+    const Outcome outcome = execute(plan);
+    if (!outcome.success) return finish(outcome.reason, outcome.message);
+  }
+  finish("", "");
+}
+
+void ArmPlannerNode::onMoveTo(const shoring_msgs::MoveArmToGoalConstPtr& goal) {
+  shoring_msgs::MoveArmToResult result;
+  auto finish = [&](const std::string& reason, const std::string& message) {
+    result.success = reason.empty();
+    result.reason = reason;
+    result.message = message;
+    if (!reason.empty()) ROS_WARN_STREAM("arm_planner: " << reason << ": " << message);
+    move_server_->setSucceeded(result);
+  };
+  auto named = named_.find(goal->name);
+  if (named == named_.end()) {
+    std::string known;
+    for (const auto& [name, q] : named_) known += (known.empty() ? "" : ", ") + name;
+    return finish("invalid_input",
+                  "unknown configuration '" + goal->name + "' (known: " + known + ")");
+  }
+  std::string error;
+  CollisionWorld world = *arm_.robot_world;
+  if (!buildScene(goal->world_blocks, goal->obstacles, world, error)) {
+    return finish("invalid_input", error);
+  }
+  JointValues start;
+  if (!startConfiguration(goal->start_positions, start, error)) {
+    return finish(goal->start_positions.empty() ? "no_joint_states" : "invalid_input", error);
+  }
+  PickPlaceResult plan;
+  {
+    std::lock_guard<std::mutex> lock(planning_mutex_);
+    plan = planner_->planMoveTo(world, start, named->second);
+  }
+  result.planning_time_s = plan.planning_time_s;
+  if (!plan.success) return finish(failureName(plan.failure), plan.message);
+  result.trajectory = ros_conversions::concatenate(plan.segments, arm_.model->jointNames());
+  publish(plan);
+  if (goal->execute) {
+    const Outcome outcome = execute(plan);
+    if (!outcome.success) return finish(outcome.reason, outcome.message);
+  }
+  finish("", "");
+}
+
+}  // namespace shoring_arm

@@ -1,0 +1,216 @@
+// rostest of the arm_planner node: pick/place and move actions over a real master and tf2,
+// with this test serving the FollowJointTrajectory controller.
+#include <actionlib/client/simple_action_client.h>
+#include <actionlib/server/simple_action_server.h>
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
+#include <shoring_msgs/FollowJointTrajectoryAction.h>
+#include <shoring_msgs/MoveArmToAction.h>
+#include <shoring_msgs/PlanPickPlaceAction.h>
+#include <tf2_ros/static_transform_broadcaster.h>
+
+#include <cmath>
+#include <mutex>
+
+namespace {
+
+using PickPlaceClient = actionlib::SimpleActionClient<shoring_msgs::PlanPickPlaceAction>;
+using MoveClient = actionlib::SimpleActionClient<shoring_msgs::MoveArmToAction>;
+using ControllerServer = actionlib::SimpleActionServer<shoring_msgs::FollowJointTrajectoryAction>;
+
+const std::vector<double> kTransport{0.0, -0.3, 2.0, 0.0, 1.44, 0.0};
+
+geometry_msgs::PoseStamped poseAt(double x, double y, double z, double yaw) {
+  geometry_msgs::PoseStamped pose;
+  pose.header.frame_id = "base_link";
+  pose.pose.position.x = x;
+  pose.pose.position.y = y;
+  pose.pose.position.z = z;
+  pose.pose.orientation.z = std::sin(yaw / 2);
+  pose.pose.orientation.w = std::cos(yaw / 2);
+  return pose;
+}
+
+shoring_msgs::CollisionBox boxAt(const std::string& id, double x, double y, double z, double yaw,
+                                 double sx, double sy, double sz) {
+  shoring_msgs::CollisionBox box;
+  box.id = id;
+  box.pose = poseAt(x, y, z, yaw);
+  box.size_m.x = sx;
+  box.size_m.y = sy;
+  box.size_m.z = sz;
+  return box;
+}
+
+// The controller: records every trajectory and reports success.
+struct FakeController {
+  std::mutex mutex;
+  std::vector<trajectory_msgs::JointTrajectory> received;
+  std::unique_ptr<ControllerServer> server;
+  explicit FakeController(ros::NodeHandle& nh) {
+    server = std::make_unique<ControllerServer>(
+        nh, "test_controller/follow_joint_trajectory",
+        [this](const shoring_msgs::FollowJointTrajectoryGoalConstPtr& goal) {
+          {
+            std::lock_guard<std::mutex> lock(mutex);
+            received.push_back(goal->trajectory);
+          }
+          shoring_msgs::FollowJointTrajectoryResult result;
+          result.error_code = shoring_msgs::FollowJointTrajectoryResult::SUCCESSFUL;
+          server->setSucceeded(result);
+        },
+        false);
+    server->start();
+  }
+};
+
+class ArmPlannerNode : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(pick_place.waitForServer(ros::Duration(60.0))) << "arm_planner/pick_place";
+    ASSERT_TRUE(move.waitForServer(ros::Duration(10.0))) << "arm_planner/move_to";
+  }
+  shoring_msgs::PlanPickPlaceResult send(const shoring_msgs::PlanPickPlaceGoal& goal) {
+    pick_place.sendGoal(goal);
+    EXPECT_TRUE(pick_place.waitForResult(ros::Duration(60.0)));
+    EXPECT_EQ(pick_place.getState(), actionlib::SimpleClientGoalState::SUCCEEDED);
+    return *pick_place.getResult();
+  }
+  // Level 1 of the tower: two blocks along the robot's x, at y = +-0.25.
+  static std::vector<shoring_msgs::CollisionBox> levelOne() {
+    return {boxAt("l1_1", 0.90, 0.25, 0.05, M_PI / 2, 0.10, 0.60, 0.10),
+            boxAt("l1_2", 0.90, -0.25, 0.05, M_PI / 2, 0.10, 0.60, 0.10)};
+  }
+  PickPlaceClient pick_place{"arm_planner/pick_place", true};
+  MoveClient move{"arm_planner/move_to", true};
+};
+
+TEST_F(ArmPlannerNode, PlacesOntoATwoLevelTowerWithABlockHeld) {
+  shoring_msgs::PlanPickPlaceGoal goal;
+  goal.operation = shoring_msgs::PlanPickPlaceGoal::PLACE;
+  goal.block_pose = poseAt(0.65, 0.0, 0.15, 0.0);
+  goal.world_blocks = levelOne();
+  goal.start_positions = kTransport;
+  const auto result = send(goal);
+  ASSERT_TRUE(result.success) << result.reason << ": " << result.message;
+  EXPECT_EQ(result.reason, "");
+  ASSERT_EQ(result.segment_names.size(), 3u);
+  EXPECT_EQ(result.segment_names[1], "descend");
+  EXPECT_EQ(result.segments.size(), 3u);
+  EXPECT_DOUBLE_EQ(result.gripper_widths_m[1], 0.110);  // opened at the bottom
+  ASSERT_FALSE(result.trajectory.points.empty());
+  EXPECT_EQ(result.trajectory.joint_names[0], "arm_1_joint");
+  EXPECT_GT(result.trajectory.points.back().time_from_start.toSec(), 1.0);
+  EXPECT_GT(result.planning_time_s, 0.0);
+}
+
+TEST_F(ArmPlannerNode, RefusesAPlaceIntoAnObstacleWithTheReason) {
+  shoring_msgs::PlanPickPlaceGoal goal;
+  goal.operation = shoring_msgs::PlanPickPlaceGoal::PLACE;
+  goal.block_pose = poseAt(0.65, 0.0, 0.15, 0.0);
+  goal.world_blocks = levelOne();
+  goal.obstacles = {boxAt("crate", 0.65, 0.25, 0.25, 0.0, 0.3, 0.2, 0.2)};
+  goal.start_positions = kTransport;
+  const auto result = send(goal);
+  EXPECT_FALSE(result.success);
+  EXPECT_EQ(result.reason, "goal_in_collision") << result.message;
+  EXPECT_NE(result.message.find("octree"), std::string::npos) << result.message;
+  EXPECT_TRUE(result.trajectory.points.empty());
+}
+
+TEST_F(ArmPlannerNode, PicksABlockGivenAsATfFrameFromTheJointStates) {
+  ros::NodeHandle nh;
+  tf2_ros::StaticTransformBroadcaster broadcaster;
+  geometry_msgs::TransformStamped frame;
+  frame.header.stamp = ros::Time::now();
+  frame.header.frame_id = "base_link";
+  frame.child_frame_id = "block_a";
+  frame.transform.translation.x = 0.8;
+  frame.transform.translation.z = 0.05;
+  frame.transform.rotation.w = 1.0;
+  broadcaster.sendTransform(frame);
+  ros::Publisher joints = nh.advertise<sensor_msgs::JointState>("joint_states", 1, true);
+  sensor_msgs::JointState state;
+  state.header.stamp = ros::Time::now();
+  state.name = {"arm_1_joint", "arm_2_joint", "arm_3_joint",
+                "arm_4_joint", "arm_5_joint", "arm_6_joint"};
+  state.position = {0, 0, 0, 0, 0, 0};
+  joints.publish(state);
+  ros::Duration(1.0).sleep();
+
+  shoring_msgs::PlanPickPlaceGoal goal;
+  goal.operation = shoring_msgs::PlanPickPlaceGoal::PICK;
+  goal.block_frame = "block_a";
+  auto result = send(goal);
+  ASSERT_TRUE(result.success) << result.reason << ": " << result.message;
+  EXPECT_EQ(result.segment_names[2], "lift");
+  // It started from the published joint state (home).
+  for (double q : result.trajectory.points.front().positions) EXPECT_NEAR(q, 0.0, 1e-9);
+
+  goal.block_frame = "no_such_block";
+  result = send(goal);
+  EXPECT_EQ(result.reason, "tf_lookup_failed") << result.message;
+  EXPECT_NE(result.message.find("no_such_block"), std::string::npos);
+}
+
+TEST_F(ArmPlannerNode, UnreachableBlockIsNoIkSolution) {
+  shoring_msgs::PlanPickPlaceGoal goal;
+  goal.operation = shoring_msgs::PlanPickPlaceGoal::PICK;
+  goal.block_pose = poseAt(1.6, 0.0, 0.05, 0.0);
+  goal.start_positions = std::vector<double>(6, 0.0);
+  const auto result = send(goal);
+  EXPECT_EQ(result.reason, "no_ik_solution") << result.message;
+  goal.start_positions = {0.0, 0.0};
+  EXPECT_EQ(send(goal).reason, "invalid_input");
+}
+
+TEST_F(ArmPlannerNode, ExecutesEverySegmentOnTheController) {
+  ros::NodeHandle nh;
+  FakeController controller(nh);
+  shoring_msgs::PlanPickPlaceGoal goal;
+  goal.operation = shoring_msgs::PlanPickPlaceGoal::PICK;
+  goal.block_pose = poseAt(0.8, 0.0, 0.05, 0.0);
+  goal.start_positions = std::vector<double>(6, 0.0);
+  goal.execute = true;
+  const auto result = send(goal);
+  ASSERT_TRUE(result.success) << result.reason << ": " << result.message;
+  std::lock_guard<std::mutex> lock(controller.mutex);
+  ASSERT_EQ(controller.received.size(), 3u);
+  for (const auto& trajectory : controller.received) {
+    ASSERT_EQ(trajectory.joint_names.size(), 6u);
+    EXPECT_EQ(trajectory.joint_names[5], "arm_6_joint");
+    ASSERT_FALSE(trajectory.points.empty());
+  }
+  // The last segment ends where the whole plan ends.
+  const auto& last = controller.received.back().points.back().positions;
+  const auto& planned = result.trajectory.points.back().positions;
+  for (size_t i = 0; i < 6; ++i) EXPECT_NEAR(last[i], planned[i], 1e-9);
+}
+
+TEST_F(ArmPlannerNode, MovesToANamedConfiguration) {
+  shoring_msgs::MoveArmToGoal goal;
+  goal.name = "transport";
+  goal.start_positions = std::vector<double>(6, 0.0);
+  move.sendGoal(goal);
+  ASSERT_TRUE(move.waitForResult(ros::Duration(30.0)));
+  auto result = *move.getResult();
+  ASSERT_TRUE(result.success) << result.reason << ": " << result.message;
+  EXPECT_NEAR(result.trajectory.points.back().positions[2], 2.0, 1e-9);
+  goal.name = "dance";
+  move.sendGoal(goal);
+  ASSERT_TRUE(move.waitForResult(ros::Duration(30.0)));
+  result = *move.getResult();
+  EXPECT_EQ(result.reason, "invalid_input");
+  EXPECT_NE(result.message.find("home"), std::string::npos) << result.message;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "rostest_arm_planner");
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  return RUN_ALL_TESTS();
+}
