@@ -10,9 +10,10 @@ namespace shoring_arm {
 namespace {
 
 const char* const kUsage =
-    "usage: plan_queries QUERY_FILE [--planner NAME] [--timeout S] [--urdf PATH]\n"
+    "usage: plan_queries QUERY_FILE [--planner NAME] [--timeout S] [--no-direct] [--urdf PATH]\n"
     "Runs every query of the file (format: include/shoring_arm/plan_queries.h) and prints\n"
-    "one line per query: ID success reason seconds waypoints.\n";
+    "one line per query: ID success reason seconds waypoints. --no-direct: always plan the\n"
+    "transfer with OMPL, without trying the straight joint-space motion first.\n";
 
 struct Record {
   std::string id;
@@ -103,6 +104,8 @@ int planQueriesMain(const std::vector<std::string>& args, const std::string& def
       options.planner.planner = args[++i];
     } else if (arg == "--timeout" && has_value) {
       options.planner.timeout_s = std::atof(args[++i].c_str());
+    } else if (arg == "--no-direct") {
+      options.planner.try_direct = false;
     } else if (arg == "--urdf" && has_value) {
       urdf = args[++i];
     } else if (path.empty() && arg.rfind("--", 0) != 0) {

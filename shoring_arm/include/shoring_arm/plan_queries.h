@@ -7,7 +7,8 @@
 //   obstacle X Y Z YAW SX SY SZ                        an obstacle (octree), any number
 //   end
 // The target block has the size of the first "size SX SY SZ" line (default 0.10 0.60 0.10).
-// Output, one line per query: ID success reason seconds waypoints
+// Output, one line per query: ID success reason seconds waypoints. Options: --planner NAME,
+// --timeout S, --no-direct (always plan with OMPL), --urdf PATH.
 #pragma once
 
 #include <istream>

@@ -154,12 +154,14 @@
     <limit lower="-2.95" upper="2.95" velocity="1.26" effort="370"/>
   </joint>
   <link name="arm_2_link">
-    <!-- the upper arm runs along -y of this frame, the shoulder module along z -->
-    <visual><origin xyz="0 -0.175 0" rpy="1.5707963267948966 0 0"/>
-      <geometry><cylinder radius="0.045" length="0.21"/></geometry>
+    <!-- the upper arm runs along -y of this frame, the shoulder module along z; the tube stops
+         0.10 m before the elbow, where the elbow module (arm_3_link) takes over, so that the
+         arm can fold as far as its joint 3 limit allows without the two tubes touching -->
+    <visual><origin xyz="0 -0.16 0" rpy="1.5707963267948966 0 0"/>
+      <geometry><cylinder radius="0.045" length="0.18"/></geometry>
       <material name="schunk_grey"/></visual>
-    <collision><origin xyz="0 -0.175 0" rpy="1.5707963267948966 0 0"/>
-      <geometry><cylinder radius="0.045" length="0.21"/></geometry></collision>
+    <collision><origin xyz="0 -0.16 0" rpy="1.5707963267948966 0 0"/>
+      <geometry><cylinder radius="0.045" length="0.18"/></geometry></collision>
     <collision><geometry><cylinder radius="0.06" length="0.13"/></geometry></collision>
   </link>
 
@@ -186,10 +188,10 @@
   </joint>
   <link name="arm_4_link">
     <!-- the forearm, along z of this frame -->
-    <visual><origin xyz="0 0 0.16"/><geometry><cylinder radius="0.04" length="0.19"/></geometry>
+    <visual><origin xyz="0 0 0.175"/><geometry><cylinder radius="0.04" length="0.15"/></geometry>
       <material name="schunk_grey"/></visual>
-    <collision><origin xyz="0 0 0.16"/>
-      <geometry><cylinder radius="0.04" length="0.19"/></geometry></collision>
+    <collision><origin xyz="0 0 0.175"/>
+      <geometry><cylinder radius="0.04" length="0.15"/></geometry></collision>
   </link>
 
   <joint name="arm_5_joint" type="revolute">
