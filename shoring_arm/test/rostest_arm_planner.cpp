@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
+#include <sensor_msgs/point_cloud2_iterator.h>
 #include <shoring_msgs/FollowJointTrajectoryAction.h>
 #include <shoring_msgs/MoveArmToAction.h>
 #include <shoring_msgs/PlanPickPlaceAction.h>
@@ -117,6 +118,49 @@ TEST_F(ArmPlannerNode, RefusesAPlaceIntoAnObstacleWithTheReason) {
   EXPECT_EQ(result.reason, "goal_in_collision") << result.message;
   EXPECT_NE(result.message.find("octree"), std::string::npos) << result.message;
   EXPECT_TRUE(result.trajectory.points.empty());
+}
+
+// A cloud of points on a 1 cm grid filling an axis-aligned box (centre, size), in base_link.
+sensor_msgs::PointCloud2 boxCloud(double cx, double cy, double cz, double sx, double sy,
+                                  double sz) {
+  std::vector<std::array<float, 3>> points;
+  for (double x = cx - sx / 2; x <= cx + sx / 2; x += 0.01) {
+    for (double y = cy - sy / 2; y <= cy + sy / 2; y += 0.01) {
+      for (double z = cz - sz / 2; z <= cz + sz / 2; z += 0.01) {
+        points.push_back({static_cast<float>(x), static_cast<float>(y), static_cast<float>(z)});
+      }
+    }
+  }
+  sensor_msgs::PointCloud2 cloud;
+  cloud.header.frame_id = "base_link";
+  cloud.header.stamp = ros::Time::now();
+  sensor_msgs::PointCloud2Modifier modifier(cloud);
+  modifier.setPointCloud2FieldsByString(1, "xyz");
+  modifier.resize(points.size());
+  sensor_msgs::PointCloud2Iterator<float> x(cloud, "x"), y(cloud, "y"), z(cloud, "z");
+  for (const auto& p : points) {
+    *x = p[0], *y = p[1], *z = p[2];
+    ++x, ++y, ++z;
+  }
+  return cloud;
+}
+
+TEST_F(ArmPlannerNode, PointCloudObstaclesGoIntoTheOctree) {
+  ros::NodeHandle nh;
+  ros::Publisher cloud = nh.advertise<sensor_msgs::PointCloud2>("cloud", 1, true);
+  shoring_msgs::PlanPickPlaceGoal goal;
+  goal.operation = shoring_msgs::PlanPickPlaceGoal::PLACE;
+  goal.block_pose = poseAt(0.65, 0.0, 0.05, 0.0);
+  goal.start_positions = kTransport;
+  cloud.publish(boxCloud(0.65, 0.2, 0.1, 0.1, 0.1, 0.2));  // where the block's end goes
+  ros::Duration(1.0).sleep();
+  auto result = send(goal);
+  EXPECT_EQ(result.reason, "goal_in_collision") << result.message;
+  EXPECT_NE(result.message.find("octree"), std::string::npos) << result.message;
+  cloud.publish(boxCloud(1.5, 1.5, 0.1, 0.05, 0.05, 0.05));  // far away
+  ros::Duration(1.0).sleep();
+  result = send(goal);
+  EXPECT_TRUE(result.success) << result.reason << ": " << result.message;
 }
 
 TEST_F(ArmPlannerNode, PicksABlockGivenAsATfFrameFromTheJointStates) {

@@ -1,6 +1,7 @@
 #include "shoring_arm/ros/arm_planner_node.h"
 
 #include <ros/package.h>
+#include <sensor_msgs/point_cloud2_iterator.h>
 #include <std_msgs/Float64.h>
 #include <trajectory_msgs/JointTrajectory.h>
 #include <visualization_msgs/Marker.h>
@@ -88,6 +89,7 @@ ArmPlannerNode::ArmPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   octree_resolution_m_ = private_nh_.param("octree_resolution_m", 0.02);
   tf_timeout_s_ = private_nh_.param("tf_timeout_s", 0.5);
   controller_wait_s_ = private_nh_.param("controller_wait_s", 2.0);
+  cloud_timeout_s_ = private_nh_.param("cloud_timeout_s", 5.0);
 
   named_ = defaultNamedConfigurations();
   XmlRpc::XmlRpcValue configured;
@@ -109,6 +111,7 @@ ArmPlannerNode::ArmPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   }
 
   joint_state_sub_ = nh_.subscribe("joint_states", 10, &ArmPlannerNode::onJointStates, this);
+  cloud_sub_ = nh_.subscribe("cloud", 1, &ArmPlannerNode::onCloud, this);
   trajectory_pub_ =
       private_nh_.advertise<trajectory_msgs::JointTrajectory>("planned_trajectory", 1, true);
   tcp_path_pub_ = private_nh_.advertise<visualization_msgs::Marker>("planned_tcp_path", 1, true);
@@ -146,6 +149,38 @@ void ArmPlannerNode::onJointStates(const sensor_msgs::JointState::ConstPtr& msg)
   latest_joints_ = q;
 }
 
+void ArmPlannerNode::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
+  Eigen::Isometry3d to_base = Eigen::Isometry3d::Identity();
+  const std::string frame = msg->header.frame_id.empty() ? base_frame_ : msg->header.frame_id;
+  if (frame != base_frame_) {
+    try {
+      to_base = toEigen(
+          tf_buffer_
+              .lookupTransform(base_frame_, frame, msg->header.stamp, ros::Duration(tf_timeout_s_))
+              .transform);
+    } catch (const tf2::TransformException& ex) {
+      ROS_WARN_STREAM_THROTTLE(5.0, "arm_planner: cloud dropped, no transform from '"
+                                        << frame << "' to '" << base_frame_ << "': " << ex.what());
+      return;
+    }
+  }
+  std::vector<Eigen::Vector3d> points;
+  try {
+    points.reserve(static_cast<size_t>(msg->width) * msg->height);
+    sensor_msgs::PointCloud2ConstIterator<float> x(*msg, "x"), y(*msg, "y"), z(*msg, "z");
+    for (; x != x.end(); ++x, ++y, ++z) {
+      const Eigen::Vector3d p(*x, *y, *z);
+      if (p.allFinite()) points.push_back(to_base * p);
+    }
+  } catch (const std::runtime_error& ex) {
+    ROS_WARN_STREAM_THROTTLE(5.0, "arm_planner: cloud without float x, y, z fields: " << ex.what());
+    return;
+  }
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  cloud_points_m_ = std::move(points);
+  cloud_stamp_ = ros::Time::now();
+}
+
 bool ArmPlannerNode::toBase(const std::string& frame, const geometry_msgs::Pose& pose,
                             Eigen::Isometry3d& out, std::string& error) const {
   const std::string source = frame.empty() ? base_frame_ : frame;
@@ -174,6 +209,12 @@ bool ArmPlannerNode::buildScene(const std::vector<shoring_msgs::CollisionBox>& b
       Eigen::Isometry3d pose;
       if (!toBase(msg.pose.header.frame_id, msg.pose.pose, pose, error)) return false;
       (list == &blocks ? scene.blocks : scene.obstacles).push_back(toBox(msg, pose));
+    }
+  }
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    if (!cloud_points_m_.empty() && (ros::Time::now() - cloud_stamp_).toSec() <= cloud_timeout_s_) {
+      scene.points_m = cloud_points_m_;
     }
   }
   try {

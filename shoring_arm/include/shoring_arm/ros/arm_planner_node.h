@@ -6,6 +6,7 @@
 #include <actionlib/server/simple_action_server.h>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
+#include <sensor_msgs/PointCloud2.h>
 #include <shoring_msgs/FollowJointTrajectoryAction.h>
 #include <shoring_msgs/MoveArmToAction.h>
 #include <shoring_msgs/PlanPickPlaceAction.h>
@@ -38,6 +39,7 @@ class ArmPlannerNode {
   };
 
   void onJointStates(const sensor_msgs::JointState::ConstPtr& msg);
+  void onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg);
   void onPickPlace(const shoring_msgs::PlanPickPlaceGoalConstPtr& goal);
   void onMoveTo(const shoring_msgs::MoveArmToGoalConstPtr& goal);
 
@@ -64,7 +66,7 @@ class ArmPlannerNode {
 
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
-  ros::Subscriber joint_state_sub_;
+  ros::Subscriber joint_state_sub_, cloud_sub_;
   ros::Publisher trajectory_pub_, tcp_path_pub_, gripper_pub_;
   std::unique_ptr<ControllerClient> controller_;
   std::unique_ptr<PickPlaceServer> pick_place_server_;
@@ -72,6 +74,9 @@ class ArmPlannerNode {
 
   mutable std::mutex state_mutex_;
   std::optional<JointValues> latest_joints_;
+  std::vector<Eigen::Vector3d> cloud_points_m_;  // latest cloud, in the planning frame
+  ros::Time cloud_stamp_;
+  double cloud_timeout_s_ = 5.0;
   std::mutex planning_mutex_;  // one plan at a time: the two action servers share the planner
 };
 
