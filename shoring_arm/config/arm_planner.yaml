@@ -13,6 +13,7 @@ block_size_m: [0.10, 0.60, 0.10]
 octree_resolution_m: 0.02
 tf_timeout_s: 0.5
 cloud_timeout_s: 5.0            # a cloud on `cloud` older than this is not used
+cloud_self_filter_m: 0.03       # cloud points this close to the arm (at the latest joint_states) are dropped
 controller_action: arm_controller/follow_joint_trajectory
 controller_wait_s: 2.0
 named_configurations:

@@ -2,6 +2,8 @@
 
 #include <fcl/geometry/octree/octree.h>
 #include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
 
 #include <algorithm>
@@ -58,6 +60,47 @@ std::shared_ptr<octomap::OcTree> makeOctree(const std::vector<Box>& boxes,
   }
   tree->updateInnerOccupancy();
   return tree;
+}
+
+namespace {
+// Whether a point (in the shape's frame) lies within padding of the primitive.
+bool insideShape(const fcl::CollisionGeometryd& geometry, const Eigen::Vector3d& p,
+                 double padding) {
+  if (const auto* box = dynamic_cast<const fcl::Boxd*>(&geometry)) {
+    return ((p.cwiseAbs() - 0.5 * box->side).array() <= padding).all();
+  }
+  if (const auto* cylinder = dynamic_cast<const fcl::Cylinderd*>(&geometry)) {
+    return std::abs(p.z()) <= 0.5 * cylinder->lz + padding &&
+           std::hypot(p.x(), p.y()) <= cylinder->radius + padding;
+  }
+  if (const auto* sphere = dynamic_cast<const fcl::Sphered*>(&geometry)) {
+    return p.norm() <= sphere->radius + padding;
+  }
+  return false;
+}
+}  // namespace
+
+std::vector<Eigen::Vector3d> removeRobotPoints(const RobotModel& model, const JointValues& q,
+                                               double gripper_opening_m,
+                                               const std::vector<Eigen::Vector3d>& points_m,
+                                               double padding_m) {
+  std::vector<Eigen::Isometry3d> poses;
+  model.linkPoses(q, gripper_opening_m, poses);
+  std::vector<std::pair<const fcl::CollisionGeometryd*, Eigen::Isometry3d>> shapes;
+  for (size_t i = 0; i < model.links().size(); ++i) {
+    for (const auto& shape : model.links()[i].shapes) {
+      shapes.emplace_back(shape.geometry.get(), (poses[i] * shape.origin).inverse());
+    }
+  }
+  std::vector<Eigen::Vector3d> kept;
+  kept.reserve(points_m.size());
+  for (const auto& point : points_m) {
+    const bool on_robot = std::any_of(shapes.begin(), shapes.end(), [&](const auto& shape) {
+      return insideShape(*shape.first, shape.second * point, padding_m);
+    });
+    if (!on_robot) kept.push_back(point);
+  }
+  return kept;
 }
 
 CollisionWorld::Part CollisionWorld::makePart(

@@ -219,7 +219,7 @@ TEST_F(ArmPlannerNode, ExecutesEverySegmentOnTheController) {
   goal.execute = true;
   const auto result = send(goal);
   ASSERT_TRUE(result.success) << result.reason << ": " << result.message;
-  std::lock_guard<std::mutex> lock(controller.mutex);
+  std::unique_lock<std::mutex> lock(controller.mutex);
   ASSERT_EQ(controller.received.size(), 3u);
   for (const auto& trajectory : controller.received) {
     ASSERT_EQ(trajectory.joint_names.size(), 6u);
@@ -229,7 +229,30 @@ TEST_F(ArmPlannerNode, ExecutesEverySegmentOnTheController) {
   // The last segment ends where the whole plan ends.
   const auto& last = controller.received.back().points.back().positions;
   const auto& planned = result.trajectory.points.back().positions;
+  const std::vector<double> planned_end = planned;
   for (size_t i = 0; i < 6; ++i) EXPECT_NEAR(last[i], planned[i], 1e-9);
+  lock.unlock();  // the controller records the next goals under this lock
+
+  // The executed pick left the block in the gripper: a named move now carries it, and a box
+  // where the block's end would hang at transport (clear of the arm) blocks the move.
+  shoring_msgs::MoveArmToGoal move_goal;
+  move_goal.name = "transport";
+  move_goal.start_positions = planned_end;
+  move_goal.obstacles = {boxAt("ledge", 0.5, 0.28, 0.65, 0.0, 0.05, 0.05, 0.05)};
+  move.sendGoal(move_goal);
+  ASSERT_TRUE(move.waitForResult(ros::Duration(30.0)));
+  EXPECT_EQ(move.getResult()->reason, "goal_in_collision") << move.getResult()->message;
+  EXPECT_NE(move.getResult()->message.find("held block"), std::string::npos)
+      << move.getResult()->message;
+
+  // Placing it (executed) empties the gripper; then the same move is free.
+  goal.operation = shoring_msgs::PlanPickPlaceGoal::PLACE;
+  const auto placed = send(goal);
+  ASSERT_TRUE(placed.success) << placed.reason << ": " << placed.message;
+  move_goal.start_positions = placed.trajectory.points.back().positions;
+  move.sendGoal(move_goal);
+  ASSERT_TRUE(move.waitForResult(ros::Duration(30.0)));
+  EXPECT_TRUE(move.getResult()->success) << move.getResult()->message;
 }
 
 TEST_F(ArmPlannerNode, MovesToANamedConfiguration) {

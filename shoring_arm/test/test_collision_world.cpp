@@ -101,6 +101,22 @@ TEST(CollisionWorld, HeldBlockCollidesWithTheTower) {
   EXPECT_TRUE(world.isValid(inside)) << "without the block the gripper is above the tower";
 }
 
+TEST(CollisionWorld, RobotPointsAreRemovedFromACloud) {
+  const RobotModel& model = *robot().model;
+  const JointValues forward{0.0, kPi / 2, 0.0, 0.0, 0.0, 0.0};  // arm horizontal at z 0.565
+  const std::vector<Eigen::Vector3d> points{
+      {0.30, 0.0, 0.20},   // inside the base body
+      {0.80, 0.0, 0.60},   // on the forearm's top (radius 0.04, within 3 cm padding)
+      {0.80, 0.0, 0.70},   // 0.135 m above the forearm axis: not on the robot
+      {1.50, 0.5, 0.30}};  // far away
+  const auto kept = removeRobotPoints(model, forward, 0.11, points, 0.03);
+  ASSERT_EQ(kept.size(), 2u);
+  EXPECT_EQ(kept[0], points[2]);
+  EXPECT_EQ(kept[1], points[3]);
+  // Folded straight up, the arm no longer covers the forearm point.
+  EXPECT_EQ(removeRobotPoints(model, home(), 0.11, points, 0.03).size(), 3u);
+}
+
 TEST(CollisionWorld, MalformedBoxIsRejected) {
   CollisionWorld world = *robot().robot_world;
   EXPECT_THROW(world.addBox(box("flat", {1, 0, 0}, {0.1, 0.0, 0.1})), InputError);

@@ -37,6 +37,13 @@ std::shared_ptr<octomap::OcTree> makeOctree(const std::vector<Box>& boxes,
                                             const std::vector<Eigen::Vector3d>& points_m,
                                             double resolution_m);
 
+// The points that do not lie on the robot in configuration q (gripper at gripper_opening_m):
+// every point within padding_m of a link's primitive is dropped (a sensor's view of the arm).
+std::vector<Eigen::Vector3d> removeRobotPoints(const RobotModel& model, const JointValues& q,
+                                               double gripper_opening_m,
+                                               const std::vector<Eigen::Vector3d>& points_m,
+                                               double padding_m);
+
 class CollisionWorld {
  public:
   // The default allowed-collision matrix: links that never move against each other (all fixed

@@ -90,6 +90,7 @@ ArmPlannerNode::ArmPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   tf_timeout_s_ = private_nh_.param("tf_timeout_s", 0.5);
   controller_wait_s_ = private_nh_.param("controller_wait_s", 2.0);
   cloud_timeout_s_ = private_nh_.param("cloud_timeout_s", 5.0);
+  cloud_self_filter_m_ = private_nh_.param("cloud_self_filter_m", 0.03);
 
   named_ = defaultNamedConfigurations();
   XmlRpc::XmlRpcValue configured;
@@ -177,6 +178,15 @@ void ArmPlannerNode::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
     return;
   }
   std::lock_guard<std::mutex> lock(state_mutex_);
+  if (latest_joints_) {
+    // The arm as it stands now, with the widest gripper: its own points are no obstacles.
+    points = removeRobotPoints(*arm_.model, *latest_joints_, arm_.model->maxGripperOpeningM(),
+                               points, cloud_self_filter_m_);
+  } else {
+    ROS_WARN_STREAM_THROTTLE(10.0,
+                             "arm_planner: cloud used without removing the arm's own "
+                             "points: no joint_states yet");
+  }
   cloud_points_m_ = std::move(points);
   cloud_stamp_ = ros::Time::now();
 }
@@ -270,7 +280,8 @@ void ArmPlannerNode::publish(const PickPlaceResult& result) {
   tcp_path_pub_.publish(marker);
 }
 
-ArmPlannerNode::Outcome ArmPlannerNode::execute(const PickPlaceResult& result) {
+ArmPlannerNode::Outcome ArmPlannerNode::execute(const PickPlaceResult& result,
+                                                const std::function<bool()>& preempted) {
   Outcome outcome;
   if (!controller_->waitForServer(ros::Duration(controller_wait_s_))) {
     outcome.reason = "controller_unavailable";
@@ -284,8 +295,24 @@ ArmPlannerNode::Outcome ArmPlannerNode::execute(const PickPlaceResult& result) {
     goal.trajectory.header.stamp = ros::Time::now();
     goal.goal_time_tolerance_s = 0.5;
     const double duration = segment.trajectory.empty() ? 0.0 : segment.trajectory.back().time_s;
-    const auto state =
-        controller_->sendGoalAndWait(goal, ros::Duration(duration + 10.0), ros::Duration(1.0));
+    const ros::Time deadline = ros::Time::now() + ros::Duration(duration + 10.0);
+    controller_->sendGoal(goal);
+    while (!controller_->waitForResult(ros::Duration(0.05))) {
+      if (preempted()) {
+        controller_->cancelGoal();
+        outcome.reason = "preempted";
+        outcome.message = "cancelled during segment '" + segment.name + "'";
+        return outcome;
+      }
+      if (ros::Time::now() > deadline || !ros::ok()) {
+        controller_->cancelGoal();
+        outcome.reason = "execution_failed";
+        outcome.message =
+            "segment '" + segment.name + "' did not finish within its duration + 10 s";
+        return outcome;
+      }
+    }
+    const auto state = controller_->getState();
     const auto controller_result = controller_->getResult();
     if (state != actionlib::SimpleClientGoalState::SUCCEEDED || !controller_result ||
         controller_result->error_code != shoring_msgs::FollowJointTrajectoryResult::SUCCESSFUL) {
@@ -311,6 +338,7 @@ void ArmPlannerNode::onPickPlace(const shoring_msgs::PlanPickPlaceGoalConstPtr& 
     result.reason = reason;
     result.message = message;
     if (!reason.empty()) ROS_WARN_STREAM("arm_planner: " << reason << ": " << message);
+    if (reason == "preempted") return pick_place_server_->setPreempted(result);
     pick_place_server_->setSucceeded(result);
   };
   const bool pick = goal->operation == shoring_msgs::PlanPickPlaceGoal::PICK;
@@ -324,7 +352,10 @@ void ArmPlannerNode::onPickPlace(const shoring_msgs::PlanPickPlaceGoalConstPtr& 
   Box block;
   block.id = goal->block_frame.empty() ? "target_block" : goal->block_frame;
   block.size_m = Eigen::Vector3d(goal->block_size_m.x, goal->block_size_m.y, goal->block_size_m.z);
-  if (block.size_m.isZero()) block.size_m = block_size_m_;
+  if (block.size_m.isZero()) {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    block.size_m = !pick && held_block_ ? held_block_->size_m : block_size_m_;
+  }
   geometry_msgs::Pose identity;
   identity.orientation.w = 1.0;
   const bool located =
@@ -370,8 +401,15 @@ void ArmPlannerNode::onPickPlace(const shoring_msgs::PlanPickPlaceGoalConstPtr& 
   if (goal->execute) {
     feedback.stage = "executing";
     pick_place_server_->publishFeedback(feedback);
-    const Outcome outcome = execute(plan);
+    const Outcome outcome =
+        execute(plan, [this] { return pick_place_server_->isPreemptRequested(); });
     if (!outcome.success) return finish(outcome.reason, outcome.message);
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    if (pick) {
+      held_block_ = block;
+    } else {
+      held_block_.reset();
+    }
   }
   finish("", "");
 }
@@ -383,6 +421,7 @@ void ArmPlannerNode::onMoveTo(const shoring_msgs::MoveArmToGoalConstPtr& goal) {
     result.reason = reason;
     result.message = message;
     if (!reason.empty()) ROS_WARN_STREAM("arm_planner: " << reason << ": " << message);
+    if (reason == "preempted") return move_server_->setPreempted(result);
     move_server_->setSucceeded(result);
   };
   auto named = named_.find(goal->name);
@@ -401,6 +440,15 @@ void ArmPlannerNode::onMoveTo(const shoring_msgs::MoveArmToGoalConstPtr& goal) {
   if (!startConfiguration(goal->start_positions, start, error)) {
     return finish(goal->start_positions.empty() ? "no_joint_states" : "invalid_input", error);
   }
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    if (held_block_) {  // an executed pick: the block moves with the gripper
+      Box held = planner_->clearedBox(*held_block_);
+      held.pose = planner_->nominalGraspInTool();
+      world.attachBox(held);
+      world.setGripperOpening(std::min(held_block_->size_m.x(), arm_.model->maxGripperOpeningM()));
+    }
+  }
   PickPlaceResult plan;
   {
     std::lock_guard<std::mutex> lock(planning_mutex_);
@@ -411,7 +459,7 @@ void ArmPlannerNode::onMoveTo(const shoring_msgs::MoveArmToGoalConstPtr& goal) {
   result.trajectory = ros_conversions::concatenate(plan.segments, arm_.model->jointNames());
   publish(plan);
   if (goal->execute) {
-    const Outcome outcome = execute(plan);
+    const Outcome outcome = execute(plan, [this] { return move_server_->isPreemptRequested(); });
     if (!outcome.success) return finish(outcome.reason, outcome.message);
   }
   finish("", "");

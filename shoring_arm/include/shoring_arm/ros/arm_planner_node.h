@@ -13,6 +13,7 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -52,7 +53,9 @@ class ArmPlannerNode {
   bool startConfiguration(const std::vector<double>& given, JointValues& start,
                           std::string& error) const;
   void publish(const PickPlaceResult& result);
-  Outcome execute(const PickPlaceResult& result);
+  // Runs the segments on the controller; `preempted` tells whether the caller's goal was
+  // cancelled (the controller goal is then cancelled too).
+  Outcome execute(const PickPlaceResult& result, const std::function<bool()>& preempted);
 
   ros::NodeHandle nh_, private_nh_;
   Arm arm_;
@@ -77,7 +80,9 @@ class ArmPlannerNode {
   std::vector<Eigen::Vector3d> cloud_points_m_;  // latest cloud, in the planning frame
   ros::Time cloud_stamp_;
   double cloud_timeout_s_ = 5.0;
-  std::mutex planning_mutex_;  // one plan at a time: the two action servers share the planner
+  double cloud_self_filter_m_ = 0.03;
+  std::optional<Box> held_block_;  // set by an executed pick, cleared by an executed place
+  std::mutex planning_mutex_;      // one plan at a time: the two action servers share the planner
 };
 
 }  // namespace shoring_arm
