@@ -92,6 +92,10 @@ if(CATKIN_ENABLE_TESTING)
     SHORING_URDF="${CMAKE_CURRENT_SOURCE_DIR}/../src/shoring_description/urdf/shoring_robot.urdf")
   target_link_libraries(test_arm_core shoring_arm_core)
 
+  # The launch files parse and name existing packages, nodes and files.
+  find_package(roslaunch REQUIRED)
+  roslaunch_add_file_check(launch)
+
   # --- rostest: tests of the nodes ------------------------------------------------------
   find_package(rostest REQUIRED)
   add_rostest_gtest(rostest_arm_planner test/arm_planner.test test/rostest_arm_planner.cpp)

@@ -34,6 +34,7 @@
   <depend>std_msgs</depend>
   <depend>visualization_msgs</depend>
 
+  <test_depend>roslaunch</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>
 </package>

@@ -186,6 +186,10 @@ TEST_F(ArmPlannerNode, PicksABlockGivenAsATfFrameFromTheJointStates) {
   shoring_msgs::PlanPickPlaceGoal goal;
   goal.operation = shoring_msgs::PlanPickPlaceGoal::PICK;
   goal.block_frame = "block_a";
+  // The abstract state's blocks include the one to pick (given in its own frame).
+  shoring_msgs::CollisionBox itself = boxAt("a", 0, 0, 0, 0, 0.1, 0.6, 0.1);
+  itself.pose.header.frame_id = "block_a";
+  goal.world_blocks = {itself};
   auto result = send(goal);
   ASSERT_TRUE(result.success) << result.reason << ": " << result.message;
   EXPECT_EQ(result.segment_names[2], "lift");
@@ -193,6 +197,7 @@ TEST_F(ArmPlannerNode, PicksABlockGivenAsATfFrameFromTheJointStates) {
   for (double q : result.trajectory.points.front().positions) EXPECT_NEAR(q, 0.0, 1e-9);
 
   goal.block_frame = "no_such_block";
+  goal.world_blocks.clear();
   result = send(goal);
   EXPECT_EQ(result.reason, "tf_lookup_failed") << result.message;
   EXPECT_NE(result.message.find("no_such_block"), std::string::npos);

@@ -14,4 +14,5 @@
   <exec_depend>robot_state_publisher</exec_depend>
 
   <test_depend>liburdfdom-tools</test_depend>
+  <test_depend>roslaunch</test_depend>
 </package>

@@ -18,6 +18,8 @@ using ros_conversions::toEigen;
 
 namespace {
 
+constexpr double kSameBlockM = 0.02;  // a world block this close to the target is the target
+
 std::string readRobotDescription(ros::NodeHandle& nh, ros::NodeHandle& private_nh) {
   std::string urdf;
   if (nh.getParam("robot_description", urdf) && !urdf.empty()) return urdf;
@@ -363,8 +365,19 @@ void ArmPlannerNode::onPickPlace(const shoring_msgs::PlanPickPlaceGoalConstPtr& 
           ? toBase(goal->block_pose.header.frame_id, goal->block_pose.pose, block.pose, error)
           : toBase(goal->block_frame, identity, block.pose, error);
   if (!located) return finish("tf_lookup_failed", error);
+  // The abstract state may list the block to pick among the world's blocks: it is the target.
+  std::vector<shoring_msgs::CollisionBox> others;
+  for (const auto& msg : goal->world_blocks) {
+    Eigen::Isometry3d pose;
+    if (pick && toBase(msg.pose.header.frame_id, msg.pose.pose, pose, error) &&
+        (pose.translation() - block.pose.translation()).norm() < kSameBlockM) {
+      continue;
+    }
+    others.push_back(msg);
+  }
+  error.clear();
   CollisionWorld world = *arm_.robot_world;
-  if (!buildScene(goal->world_blocks, goal->obstacles, world, error)) {
+  if (!buildScene(others, goal->obstacles, world, error)) {
     return finish(
         error.find("transform") != std::string::npos ? "tf_lookup_failed" : "invalid_input", error);
   }
