@@ -5,6 +5,7 @@
 #include <std_msgs/Float64.h>
 #include <trajectory_msgs/JointTrajectory.h>
 #include <visualization_msgs/Marker.h>
+#include <visualization_msgs/MarkerArray.h>
 
 #include <fstream>
 #include <sstream>
@@ -118,6 +119,7 @@ ArmPlannerNode::ArmPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   trajectory_pub_ =
       private_nh_.advertise<trajectory_msgs::JointTrajectory>("planned_trajectory", 1, true);
   tcp_path_pub_ = private_nh_.advertise<visualization_msgs::Marker>("planned_tcp_path", 1, true);
+  scene_pub_ = private_nh_.advertise<visualization_msgs::MarkerArray>("collision_boxes", 1, true);
   gripper_pub_ = nh_.advertise<std_msgs::Float64>("gripper/width_command_m", 1, true);
   controller_ = std::make_unique<ControllerClient>(
       nh_,
@@ -179,17 +181,43 @@ void ArmPlannerNode::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
     ROS_WARN_STREAM_THROTTLE(5.0, "arm_planner: cloud without float x, y, z fields: " << ex.what());
     return;
   }
-  std::lock_guard<std::mutex> lock(state_mutex_);
-  if (latest_joints_) {
+  std::optional<JointValues> joints;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    joints = latest_joints_;
+  }
+  if (joints) {
     // The arm as it stands now, with the widest gripper: its own points are no obstacles.
-    points = removeRobotPoints(*arm_.model, *latest_joints_, arm_.model->maxGripperOpeningM(),
-                               points, cloud_self_filter_m_);
+    points = removeRobotPoints(*arm_.model, *joints, arm_.model->maxGripperOpeningM(), points,
+                               cloud_self_filter_m_);
   } else {
     ROS_WARN_STREAM_THROTTLE(10.0,
                              "arm_planner: cloud used without removing the arm's own "
                              "points: no joint_states yet");
   }
-  cloud_points_m_ = std::move(points);
+  // One point per occupied octree cell: later plans insert cells, not the raw cloud.
+  std::vector<Eigen::Vector3d> cells;
+  if (!points.empty()) {
+    const auto tree = makeOctree({}, points, octree_resolution_m_);
+    for (auto leaf = tree->begin_leafs(); leaf != tree->end_leafs(); ++leaf) {
+      if (!tree->isNodeOccupied(*leaf)) continue;
+      // A pruned leaf covers several cells: one point per cell of it.
+      const int per_side =
+          std::max(1, static_cast<int>(std::lround(leaf.getSize() / octree_resolution_m_)));
+      const double corner = -0.5 * leaf.getSize() + 0.5 * octree_resolution_m_;
+      for (int i = 0; i < per_side; ++i) {
+        for (int j = 0; j < per_side; ++j) {
+          for (int k = 0; k < per_side; ++k) {
+            cells.emplace_back(leaf.getX() + corner + i * octree_resolution_m_,
+                               leaf.getY() + corner + j * octree_resolution_m_,
+                               leaf.getZ() + corner + k * octree_resolution_m_);
+          }
+        }
+      }
+    }
+  }
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  cloud_points_m_ = std::move(cells);
   cloud_stamp_ = ros::Time::now();
 }
 
@@ -229,6 +257,7 @@ bool ArmPlannerNode::buildScene(const std::vector<shoring_msgs::CollisionBox>& b
       scene.points_m = cloud_points_m_;
     }
   }
+  publishScene(scene.blocks, scene.obstacles);
   try {
     world = buildWorld(arm_, scene);
   } catch (const InputError& ex) {
@@ -255,6 +284,36 @@ bool ArmPlannerNode::startConfiguration(const std::vector<double>& given, JointV
   }
   start = *latest_joints_;
   return true;
+}
+
+void ArmPlannerNode::publishScene(const std::vector<Box>& blocks,
+                                  const std::vector<Box>& obstacles) const {
+  visualization_msgs::MarkerArray markers;
+  visualization_msgs::Marker clear;
+  clear.action = visualization_msgs::Marker::DELETEALL;
+  markers.markers.push_back(clear);
+  int id = 0;
+  for (const auto* list : {&blocks, &obstacles}) {
+    for (const Box& box : *list) {
+      visualization_msgs::Marker marker;
+      marker.header.frame_id = base_frame_;
+      marker.header.stamp = ros::Time::now();
+      marker.ns = list == &blocks ? "blocks" : "obstacles";
+      marker.id = id++;
+      marker.type = visualization_msgs::Marker::CUBE;
+      marker.action = visualization_msgs::Marker::ADD;
+      marker.pose = ros_conversions::toPoseMsg(box.pose);
+      marker.scale.x = box.size_m.x();
+      marker.scale.y = box.size_m.y();
+      marker.scale.z = box.size_m.z();
+      marker.color.r = list == &blocks ? 0.2f : 0.8f;
+      marker.color.g = list == &blocks ? 0.7f : 0.2f;
+      marker.color.b = 0.2f;
+      marker.color.a = 0.6f;
+      markers.markers.push_back(marker);
+    }
+  }
+  scene_pub_.publish(markers);
 }
 
 void ArmPlannerNode::publish(const PickPlaceResult& result) {

@@ -53,6 +53,7 @@ class ArmPlannerNode {
   bool startConfiguration(const std::vector<double>& given, JointValues& start,
                           std::string& error) const;
   void publish(const PickPlaceResult& result);
+  void publishScene(const std::vector<Box>& blocks, const std::vector<Box>& obstacles) const;
   // Runs the segments on the controller; `preempted` tells whether the caller's goal was
   // cancelled (the controller goal is then cancelled too).
   Outcome execute(const PickPlaceResult& result, const std::function<bool()>& preempted);
@@ -70,7 +71,7 @@ class ArmPlannerNode {
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
   ros::Subscriber joint_state_sub_, cloud_sub_;
-  ros::Publisher trajectory_pub_, tcp_path_pub_, gripper_pub_;
+  ros::Publisher trajectory_pub_, tcp_path_pub_, scene_pub_, gripper_pub_;
   std::unique_ptr<ControllerClient> controller_;
   std::unique_ptr<PickPlaceServer> pick_place_server_;
   std::unique_ptr<MoveServer> move_server_;
