@@ -89,6 +89,25 @@ TEST(MotionPlanner, StartAndGoalInCollisionAreNamed) {
   EXPECT_NE(bad.message.find("NoSuchPlanner"), std::string::npos);
 }
 
+TEST(TimeParameterization, CollinearWaypointsAreOneRunWithoutStops) {
+  const auto& limits = robot().model->limits();
+  std::vector<JointValues> line;
+  for (int k = 0; k <= 10; ++k) {
+    JointValues q = home();
+    for (int j = 0; j < kArmDof; ++j) q[j] += 0.1 * k * (j + 1) / 6.0;
+    line.push_back(q);
+  }
+  const auto fine = timeParameterize(line, limits, 0.01);
+  const auto coarse = timeParameterize({line.front(), line.back()}, limits, 0.01);
+  EXPECT_NEAR(fine.back().time_s, coarse.back().time_s, 1e-9);
+  // Halfway the arm moves at cruise speed, not at rest at a waypoint.
+  const auto& middle = fine[fine.size() / 2];
+  EXPECT_GT(std::abs(middle.velocities[5]), 0.5 * limits[5].velocity_rad_s);
+  // A corner stops the arm: there and back takes exactly twice one way.
+  const auto corner = timeParameterize({line.front(), line.back(), line.front()}, limits, 0.01);
+  EXPECT_NEAR(corner.back().time_s, 2.0 * coarse.back().time_s, 1e-9);
+}
+
 TEST(TimeParameterization, RespectsTheJointLimitsAndEndsAtRest) {
   const auto& limits = robot().model->limits();
   const std::vector<JointValues> path = {home(), transport(), kLeft, kRight};
