@@ -167,7 +167,7 @@ void CollisionWorld::buildAcm(int samples) {
       }
     }
   }
-  // Pairs that touch in every sampled configuration are built that way (parts of one module).
+  // Pairs that touch in every sampled configuration are built that way (parts of one module)...
   if (samples > 0) {
     std::vector<int> hits(candidates.size(), 0);
     std::mt19937 rng(11);
@@ -190,8 +190,12 @@ void CollisionWorld::buildAcm(int samples) {
         hits[c] += touching ? 1 : 0;
       }
     }
+    // ... and pairs that never touch in any of them cannot reach each other (MoveIt's
+    // "never in collision"): checking them would only cost time.
     for (size_t c = 0; c < candidates.size(); ++c) {
-      if (hits[c] == samples) acm_.allow(candidates[c].first, candidates[c].second);
+      if (hits[c] == samples || hits[c] == 0) {
+        acm_.allow(candidates[c].first, candidates[c].second);
+      }
     }
   }
   for (const auto& pair : candidates) {

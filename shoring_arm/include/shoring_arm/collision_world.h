@@ -48,9 +48,9 @@ class CollisionWorld {
  public:
   // The default allowed-collision matrix: links that never move against each other (all fixed
   // to the base), adjacent links (joined by a joint, skipping links without geometry), links
-  // that touch in every one of `acm_samples` random configurations, and the gripper's links
-  // with the held block.
-  explicit CollisionWorld(std::shared_ptr<const RobotModel> model, int acm_samples = 2000);
+  // that touch in every one or in none of `acm_samples` random configurations, and the
+  // gripper's links with the held block.
+  explicit CollisionWorld(std::shared_ptr<const RobotModel> model, int acm_samples = 10000);
 
   const RobotModel& model() const { return *model_; }
   const AllowedCollisionMatrix& acm() const { return acm_; }
