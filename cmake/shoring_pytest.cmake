@@ -1,10 +1,15 @@
-# shoring_add_pytest(): run a package's pytest unit tests (test/test_*.py) as a catkin test.
+# shoring_add_pytest([DIRECTORY dir]): run a package's pytest tests (dir/test_*.py, dir
+# defaults to test) as a catkin test.
 #
 # Include from a package's CMakeLists.txt inside if(CATKIN_ENABLE_TESTING):
 #   include("${CMAKE_CURRENT_SOURCE_DIR}/../cmake/shoring_pytest.cmake")
 #   shoring_add_pytest()
 # The package needs a pytest.ini beside its CMakeLists.txt.
 function(shoring_add_pytest)
+  cmake_parse_arguments(ARG "" "DIRECTORY" "" ${ARGN})
+  if(NOT ARG_DIRECTORY)
+    set(ARG_DIRECTORY test)
+  endif()
   # pytest comes from the workspace's virtual environment: the Makefile passes
   # -DPYTEST_EXECUTABLE=<repo>/.venv/bin/pytest; otherwise the first pytest on PATH is used.
   # pytest.ini makes pytest collect only test_*.py and put src/ on sys.path. A test file that
@@ -22,7 +27,7 @@ function(shoring_add_pytest)
       " -o junit_suite_name=${PROJECT_NAME}"
       " --continue-on-collection-errors"
       " --junitxml=${_pytest_results_dir}/${_pytest_xml}"
-      " ${CMAKE_CURRENT_SOURCE_DIR}/test")
+      " ${CMAKE_CURRENT_SOURCE_DIR}/${ARG_DIRECTORY}")
     string(CONCAT _pytest_cmd ${_pytest_cmd})
   else()
     # No pytest: the build still works, but the test run reports a failure (missing results).

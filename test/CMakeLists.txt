@@ -6,6 +6,10 @@ find_package(catkin REQUIRED)
 catkin_package()
 
 if(CATKIN_ENABLE_TESTING)
+  # pytest: consistency checks across packages' files (consistency/test_*.py)
+  include("${CMAKE_CURRENT_SOURCE_DIR}/../cmake/shoring_pytest.cmake")
+  shoring_add_pytest(DIRECTORY consistency)
+
   find_package(rostest REQUIRED)
 
   # --- rostest system tests -------------------------------------------------------------

@@ -10,7 +10,10 @@
 
   <buildtool_depend>catkin</buildtool_depend>
 
+  <test_depend>python3-yaml</test_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>shoring_can_driver</test_depend>
+  <test_depend>shoring_description</test_depend>
   <test_depend>shoring_bringup</test_depend>
   <test_depend>shoring_grounding</test_depend>
   <test_depend>shoring_msgs</test_depend>

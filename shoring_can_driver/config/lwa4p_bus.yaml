@@ -17,7 +17,7 @@ bus:
 drive_defaults:
   mode: interpolated_position
   position_unit: millidegree
-  max_velocity_rad_s: 1.0
+  max_velocity_rad_s: 1.26
   quick_stop_option_code: 6        # stop on the quick stop ramp, stay in Quick stop active
   rpdo:                            # set-point and controlword, applied at each SYNC
     - number: 1
@@ -36,10 +36,12 @@ drive_defaults:
       mapping:
         - {index: 0x606C, sub: 0, bits: 32}   # velocity actual value (mdeg/s)
 
+# Joint limits and speed: those of the URDF (src/shoring_description), which the arm planner
+# plans with; shoring_tests checks that the two agree.
 drives:
-  - {name: arm_1_joint, node_id: 3, min_position_rad: -2.967, max_position_rad: 2.967}
-  - {name: arm_2_joint, node_id: 4, min_position_rad: -2.094, max_position_rad: 2.094}
-  - {name: arm_3_joint, node_id: 5, min_position_rad: -2.705, max_position_rad: 2.705}
-  - {name: arm_4_joint, node_id: 6, min_position_rad: -2.967, max_position_rad: 2.967}
-  - {name: arm_5_joint, node_id: 7, min_position_rad: -2.094, max_position_rad: 2.094}
-  - {name: arm_6_joint, node_id: 8, min_position_rad: -2.967, max_position_rad: 2.967}
+  - {name: arm_1_joint, node_id: 3, min_position_rad: -2.95, max_position_rad: 2.95}
+  - {name: arm_2_joint, node_id: 4, min_position_rad: -2.95, max_position_rad: 2.95}
+  - {name: arm_3_joint, node_id: 5, min_position_rad: -2.69, max_position_rad: 2.69}
+  - {name: arm_4_joint, node_id: 6, min_position_rad: -2.95, max_position_rad: 2.95}
+  - {name: arm_5_joint, node_id: 7, min_position_rad: -2.95, max_position_rad: 2.95}
+  - {name: arm_6_joint, node_id: 8, min_position_rad: -2.95, max_position_rad: 2.95}
