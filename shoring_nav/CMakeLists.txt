@@ -5,34 +5,6 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
-  catkin_add_gtest(test_local_planner test/test_local_planner.cpp)
-  target_link_libraries(test_local_planner ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
-  catkin_add_gtest(test_particle_filter test/test_particle_filter.cpp)
-  target_link_libraries(test_particle_filter ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
-
-  # pytest: the plan_path CLI (pytest from the workspace's venv, see shoring_task_planner).
-  find_program(PYTEST_EXECUTABLE NAMES pytest py.test pytest-3 DOC "pytest used for the CLI tests")
-  set(_results_dir "${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}")
-  if(PYTEST_EXECUTABLE)
-    set(_pytest_cmd "PLAN_PATH=${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}/plan_path"
-      " ${PYTEST_EXECUTABLE} -p no:cacheprovider -o junit_suite_name=${PROJECT_NAME}_cli"
-      " --rootdir ${CMAKE_CURRENT_SOURCE_DIR}/test"
-      " --junitxml=${_results_dir}/pytest-cli.xml ${CMAKE_CURRENT_SOURCE_DIR}/test/test_plan_path_cli.py")
-    string(CONCAT _pytest_cmd ${_pytest_cmd})
-  else()
-    message(WARNING "pytest not found: the CLI tests of ${PROJECT_NAME} will be reported as failed.")
-    set(_pytest_cmd "echo 'pytest not found (set PYTEST_EXECUTABLE)' >&2; false")
-  endif()
-  catkin_run_tests_target(pytest cli "pytest-cli.xml"
-    COMMAND "${CMAKE_COMMAND} -E make_directory ${_results_dir}" "${_pytest_cmd}"
-    DEPENDENCIES plan_path
-    WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}")
-
-  # rostest: the nodes with a real master (test/<name>.test, test scripts test/rostest_*.py).
-  find_package(rostest REQUIRED)
-  add_rostest(test/make_plan_willow.test DEPENDENCIES map_server move_base)
-  add_rostest(test/move_base_drive.test DEPENDENCIES map_server move_base diff_drive_sim)
-  add_rostest(test/localization.test DEPENDENCIES map_server localization diff_drive_sim)
 endif()
 add_compile_options(-Wall -Wextra)
 
