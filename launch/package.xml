@@ -12,6 +12,9 @@
   <buildtool_depend>catkin</buildtool_depend>
 
   <exec_depend>roslaunch</exec_depend>
+  <exec_depend>shoring_arm</exec_depend>
+  <exec_depend>shoring_description</exec_depend>
   <exec_depend>shoring_grounding</exec_depend>
+  <exec_depend>shoring_nav</exec_depend>
   <exec_depend>shoring_task_planner</exec_depend>
 </package>

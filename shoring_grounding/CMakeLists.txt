@@ -13,6 +13,7 @@ catkin_install_python(
     scripts/pose
     scripts/draw_world
     nodes/world_model
+    nodes/dispatcher
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 
@@ -28,5 +29,7 @@ if(CATKIN_ENABLE_TESTING)
   # One add_rostest() line per launch file in test/ (test/<name>.test); the test nodes it
   # starts are test/rostest_*.py (executable, never collected by pytest).
   add_rostest(test/world_model.test)
+  add_rostest(test/dispatcher.test)
+  add_rostest(test/dispatcher_unavailable.test)
   # --- end of rostest lines -------------------------------------------------------------
 endif()

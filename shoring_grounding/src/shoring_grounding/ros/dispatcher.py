@@ -1,0 +1,276 @@
+"""dispatcher node: the shoring_msgs/GeometricCheck server of thesis 5.3.
+
+Each goal is turned into one geometric query by :mod:`shoring_grounding.dispatch`; this module
+only talks to the planners: move_base's ``make_plan`` for moveTo (the placed blocks published
+on ``known_objects`` first) and the arm planner's ``pick_place`` action (execute false) for
+grabFromHeap, putFirst and putParallel. Parameters and interfaces: see the package README.
+"""
+
+import threading
+
+import actionlib
+import rospy
+from actionlib_msgs.msg import GoalStatus
+from geometry_msgs.msg import PoseStamped, Vector3
+from nav_msgs.srv import GetPlan
+from visualization_msgs.msg import Marker, MarkerArray
+
+from shoring_msgs.msg import (
+    CollisionBox,
+    GeometricCheckAction,
+    GeometricCheckFeedback,
+    GeometricCheckResult,
+    PlanPickPlaceAction,
+    PlanPickPlaceGoal,
+)
+from shoring_task_planner.ros.conversions import msg_to_action, msg_to_atoms
+from shoring_task_planner.terms import format_term
+
+from ..dispatch import (
+    PICK,
+    ArmQuery,
+    DispatchError,
+    NavigationQuery,
+    NoMotion,
+    geometric_query,
+    path_length_m,
+)
+from ..grounding import Grounding
+from .world_model import load_world_from_parameters
+
+HOME = [0.0] * 6
+TRANSPORT = [0.0, -0.3, 2.0, 0.0, 1.44, 0.0]  # shoring_arm's named `transport`: block carried
+
+
+class DispatcherConfigError(ValueError):
+    """A parameter is missing or wrong; the message names it."""
+
+
+class PlannerUnavailable(RuntimeError):
+    """A navigation or arm planner did not answer; the message names it."""
+
+
+def pose_stamped(frame, pose, stamp=None):
+    msg = PoseStamped()
+    msg.header.frame_id = frame
+    if stamp is not None:
+        msg.header.stamp = stamp
+    p, q = msg.pose.position, msg.pose.orientation
+    p.x, p.y, p.z = pose.position
+    q.x, q.y, q.z, q.w = pose.quaternion
+    return msg
+
+
+def obstacle_markers(boxes, frame, stamp):
+    """CUBE markers of the known-objects layer; DELETEALL first so that each set replaces."""
+    markers = [Marker(action=Marker.DELETEALL, ns="dispatcher_blocks")]
+    markers[0].header.frame_id = frame
+    for index, box in enumerate(boxes):
+        marker = Marker(type=Marker.CUBE, action=Marker.ADD, ns="dispatcher_blocks", id=index)
+        marker.header.frame_id, marker.header.stamp = frame, stamp
+        marker.pose = pose_stamped(frame, box.pose).pose
+        marker.scale = Vector3(*box.size_m)
+        marker.color.r, marker.color.g, marker.color.b, marker.color.a = 0.8, 0.5, 0.2, 0.8
+        markers.append(marker)
+    return MarkerArray(markers=markers)
+
+
+class DispatcherNode:
+    def __init__(self, params):
+        world = load_world_from_parameters(params)
+        self.global_frame = str(params.get("global_frame", "map"))
+        if world.frame != self.global_frame:
+            raise DispatcherConfigError(
+                f"the world's fixed frame {world.frame!r} differs from ~global_frame "
+                f"{self.global_frame!r}: navigation plans in {self.global_frame!r}, so give the "
+                f"world file `frame: {self.global_frame}` (or set ~global_frame)"
+            )
+        self.grounding = Grounding(world)
+        self.base_frame = str(params.get("robot_base_frame", "base_link"))
+        self.make_plan_name = str(params.get("make_plan_service", "move_base/make_plan"))
+        self.pick_place_name = str(params.get("pick_place_action", "arm_planner/pick_place"))
+        self.server_wait_s = float(params.get("server_wait_s", 2.0))
+        self.arm_timeout_s = float(params.get("arm_timeout_s", 30.0))
+        self.plan_tolerance_m = float(params.get("plan_tolerance_m", 0.0))
+        self.settle_s = float(params.get("known_objects_settle_s", 0.2))
+        self.start_pick = [float(v) for v in params.get("arm_start_pick", HOME)]
+        self.start_place = [float(v) for v in params.get("arm_start_place", TRANSPORT)]
+        for name, start in (
+            ("arm_start_pick", self.start_pick),
+            ("arm_start_place", self.start_place),
+        ):
+            if len(start) != 6:
+                raise DispatcherConfigError(f"~{name}: six joint positions, got {len(start)}")
+        self._published_objects = None
+        self._lock = threading.Lock()
+        self.known_objects_pub = rospy.Publisher(
+            "known_objects", MarkerArray, queue_size=1, latch=True
+        )
+        self.nav_goal_pub = rospy.Publisher(
+            "~navigation_goal", PoseStamped, queue_size=1, latch=True
+        )
+        self.arm_target_pub = rospy.Publisher("~arm_target", PoseStamped, queue_size=1, latch=True)
+        self.make_plan = rospy.ServiceProxy(self.make_plan_name, GetPlan)
+        self.arm = actionlib.SimpleActionClient(self.pick_place_name, PlanPickPlaceAction)
+        self.server = actionlib.SimpleActionServer(
+            str(params.get("action_name", "geometric_check")),
+            GeometricCheckAction,
+            execute_cb=self._on_goal,
+            auto_start=False,
+        )
+
+    @classmethod
+    def from_parameters(cls):
+        return cls(rospy.get_param("~"))
+
+    def start(self):
+        self.server.start()
+        rospy.loginfo(
+            "dispatcher: GeometricCheck server up; navigation %s, arm %s, frame %s",
+            self.make_plan_name,
+            self.pick_place_name,
+            self.global_frame,
+        )
+
+    # -- one goal ------------------------------------------------------------------------
+
+    def _on_goal(self, goal):
+        action = msg_to_action(goal.action)
+        label = format_term(action)
+        if goal.execute:
+            reason = f"{label}: execution is not built yet (the dispatcher only checks)"
+            rospy.logerr("dispatcher: %s", reason)
+            self.server.set_aborted(GeometricCheckResult(False, reason, 0.0), reason)
+            return
+        self.server.publish_feedback(GeometricCheckFeedback(stage="grounding"))
+        try:
+            query = geometric_query(self.grounding, msg_to_atoms(goal.state), action)
+            self.server.publish_feedback(GeometricCheckFeedback(stage="planning"))
+            result = self._check(query)
+        except DispatchError as error:
+            self._abort(f"cannot ground: {error}")
+            return
+        except PlannerUnavailable as error:
+            self._abort(f"{label}: {error}")
+            return
+        rospy.loginfo(
+            "dispatcher: %s %s%s",
+            label,
+            f"feasible (cost {result.cost:.3f})" if result.feasible else "infeasible: ",
+            "" if result.feasible else result.reason,
+        )
+        self.server.set_succeeded(result)
+
+    def _abort(self, reason):
+        rospy.logerr("dispatcher: %s", reason)
+        self.server.set_aborted(GeometricCheckResult(False, reason, 0.0), reason)
+
+    def _check(self, query):
+        if isinstance(query, NoMotion):
+            return GeometricCheckResult(True, query.reason, 0.0)
+        if isinstance(query, NavigationQuery):
+            return self._check_navigation(query)
+        if isinstance(query, ArmQuery):
+            return self._check_arm(query)
+        raise TypeError(f"unknown query {query!r}")
+
+    # -- navigation ----------------------------------------------------------------------
+
+    def _publish_known_objects(self, boxes):
+        key = tuple((b.id, tuple(round(v, 6) for v in b.pose.matrix.flat)) for b in boxes)
+        if key == self._published_objects:
+            return
+        deadline = rospy.Time.now() + rospy.Duration(self.server_wait_s)
+        while self.known_objects_pub.get_num_connections() == 0 and rospy.Time.now() < deadline:
+            rospy.sleep(0.05)
+        stamp = rospy.Time.now()
+        self.known_objects_pub.publish(obstacle_markers(boxes, self.global_frame, stamp))
+        self._published_objects = key
+        # move_base handles topics and services in one queue; give the markers a head start.
+        rospy.sleep(self.settle_s)
+
+    def _check_navigation(self, query):
+        self._publish_known_objects(query.obstacles)
+        start = pose_stamped(self.global_frame, query.start, rospy.Time.now())
+        goal = pose_stamped(self.global_frame, query.goal, rospy.Time.now())
+        self.nav_goal_pub.publish(goal)
+        try:
+            self.make_plan.wait_for_service(timeout=self.server_wait_s)
+        except rospy.ROSException:
+            raise PlannerUnavailable(
+                f"navigation service {self.make_plan_name} is not available "
+                f"(waited {self.server_wait_s:g} s)"
+            ) from None
+        try:
+            plan = self.make_plan(start, goal, self.plan_tolerance_m).plan
+        except rospy.ServiceException as error:
+            raise PlannerUnavailable(
+                f"navigation service {self.make_plan_name} failed: {error}"
+            ) from None
+        if not plan.poses:
+            return GeometricCheckResult(
+                False,
+                f"no path from {format_term(query.start_atom)} to {format_term(query.goal_atom)} "
+                f"({self.make_plan_name} returned an empty plan; see move_base's log)",
+                0.0,
+            )
+        points = [(p.pose.position.x, p.pose.position.y) for p in plan.poses]
+        return GeometricCheckResult(True, "", path_length_m(points))
+
+    # -- arm -----------------------------------------------------------------------------
+
+    def _arm_goal(self, query):
+        goal = PlanPickPlaceGoal()
+        goal.operation = PlanPickPlaceGoal.PICK if query.operation == PICK else goal.PLACE
+        goal.block_pose = pose_stamped(self.base_frame, query.block_pose)
+        goal.block_size_m = Vector3(*query.block_size_m)
+        goal.world_blocks = [
+            CollisionBox(box.id, pose_stamped(self.base_frame, box.pose), Vector3(*box.size_m))
+            for box in query.world_blocks
+        ]
+        goal.start_positions = self.start_pick if query.operation == PICK else self.start_place
+        goal.execute = False
+        return goal
+
+    def _check_arm(self, query):
+        target = self.grounding.world_matrix(query.robot_frame) @ query.block_pose.matrix
+        self.arm_target_pub.publish(
+            pose_stamped(self.global_frame, type(query.block_pose)(target), rospy.Time.now())
+        )
+        if not self.arm.wait_for_server(rospy.Duration(self.server_wait_s)):
+            raise PlannerUnavailable(
+                f"arm planner action {self.pick_place_name} is not available "
+                f"(waited {self.server_wait_s:g} s)"
+            )
+        self.arm.send_goal(self._arm_goal(query))
+        if not self.arm.wait_for_result(rospy.Duration(self.arm_timeout_s)):
+            self.arm.cancel_goal()
+            raise PlannerUnavailable(
+                f"arm planner action {self.pick_place_name} gave no answer within "
+                f"{self.arm_timeout_s:g} s"
+            )
+        status, result = self.arm.get_state(), self.arm.get_result()
+        if result is None or status not in (GoalStatus.SUCCEEDED, GoalStatus.ABORTED):
+            raise PlannerUnavailable(
+                f"arm planner action {self.pick_place_name} ended the goal without a plan "
+                f"(status {status}: {self.arm.get_goal_status_text()!r})"
+            )
+        if result.success:
+            points = result.trajectory.points
+            duration_s = points[-1].time_from_start.to_sec() if points else 0.0
+            return GeometricCheckResult(True, "", duration_s)
+        reason = result.reason or "arm planning failed"
+        if result.message:
+            reason = f"{reason}: {result.message}"
+        return GeometricCheckResult(False, reason, 0.0)
+
+
+def main():
+    rospy.init_node("dispatcher")
+    try:
+        node = DispatcherNode.from_parameters()
+    except ValueError as error:  # a bad world file or parameter: say which, then stop
+        rospy.logfatal("dispatcher: %s", error)
+        raise SystemExit(2) from None
+    node.start()
+    rospy.spin()

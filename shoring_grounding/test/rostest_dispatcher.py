@@ -1,0 +1,115 @@
+#!/usr/bin/python3
+"""The dispatcher against move_base and arm_planner in the room of dispatch_room.yaml."""
+
+import math
+import unittest
+
+import rospy
+import rostest
+from actionlib_msgs.msg import GoalStatus
+from dispatcher_client import DispatcherClient, heap_state
+from geometry_msgs.msg import PoseStamped
+from nav_msgs.srv import GetPlan
+from visualization_msgs.msg import Marker, MarkerArray
+
+
+def map_pose(x, y):
+    pose = PoseStamped()
+    pose.header.frame_id = "map"
+    pose.pose.position.x, pose.pose.position.y, pose.pose.orientation.w = x, y, 1.0
+    return pose
+
+
+class DispatcherChecks(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("rostest_dispatcher")
+        rospy.wait_for_service("/move_base/make_plan", timeout=60)
+        make_plan = rospy.ServiceProxy("/move_base/make_plan", GetPlan)
+        # move_base plans once it has the latched map
+        deadline = rospy.Time.now() + rospy.Duration(30)
+        while rospy.Time.now() < deadline:
+            if make_plan(map_pose(2, 2), map_pose(3, 3), 0.0).plan.poses:
+                break
+            rospy.sleep(0.5)
+        cls.dispatcher = DispatcherClient()
+
+    def check(self, state, *action, **kwargs):
+        return self.dispatcher.check(state, *action, **kwargs)
+
+    def test_move_from_heap_to_tower_is_feasible_with_its_path_length(self):
+        status, result = self.check(heap_state(), "moveTo", "tower", "n", 3)
+        self.assertEqual(status, GoalStatus.SUCCEEDED)
+        self.assertTrue(result.feasible, result.reason)
+        straight = math.hypot(11.1 - 6.8, 10.0 - 8.5)  # mpos_a_1 -> mpos_t1_3
+        self.assertGreaterEqual(result.cost, straight - 0.05)
+        self.assertLess(result.cost, 2 * straight)
+
+    def test_move_into_the_pillar_is_infeasible(self):
+        status, result = self.check(heap_state(), "moveTo", "heap", "c", 2)
+        self.assertEqual(status, GoalStatus.SUCCEEDED)
+        self.assertFalse(result.feasible)
+        self.assertIn("no path from position(heap,a,1) to position(heap,c,2)", result.reason)
+        # the free side of the same block is reachable
+        _, result = self.check(heap_state(), "moveTo", "heap", "c", 1)
+        self.assertTrue(result.feasible, result.reason)
+
+    def test_placed_blocks_are_published_as_known_objects(self):
+        state = heap_state(robot=("position", "tower", "n", 1), holding="c", on_tower=("a",))
+        status, result = self.check(state, "moveTo", "heap", "b", 1)
+        self.assertTrue(result.feasible, result.reason)
+        markers = rospy.wait_for_message("/known_objects", MarkerArray, timeout=5).markers
+        cubes = [m for m in markers if m.type == Marker.CUBE and m.action == Marker.ADD]
+        self.assertEqual(len(cubes), 3)  # a on the tower, b and d on the heap; c is held
+        self.assertTrue(all(m.header.frame_id == "map" for m in cubes))
+        on_tower = [m for m in cubes if m.pose.position.x > 10]
+        self.assertEqual(len(on_tower), 1)
+        self.assertAlmostEqual(on_tower[0].pose.position.x, 12.25, places=6)  # east slot 1
+        self.assertAlmostEqual(on_tower[0].pose.position.y, 10.0, places=6)
+        self.assertAlmostEqual(on_tower[0].scale.y, 0.6, places=6)
+
+    def test_put_first_from_the_matching_position_is_feasible(self):
+        state = heap_state(robot=("position", "tower", "n", 1), holding="a")
+        status, result = self.check(state, "putFirst", "a", 1, 1, 1)
+        self.assertEqual(status, GoalStatus.SUCCEEDED)
+        self.assertTrue(result.feasible, result.reason)
+        self.assertGreater(result.cost, 0.0)
+
+    def test_put_parallel_next_to_a_placed_block_is_feasible(self):
+        state = heap_state(robot=("position", "tower", "n", 3), holding="b", on_tower=("a",))
+        status, result = self.check(state, "putParallel", "b", "a", 1, 2, 1)
+        self.assertTrue(result.feasible, result.reason)
+
+    def test_put_first_onto_a_slot_beside_the_robot_is_infeasible(self):
+        state = heap_state(robot=("position", "tower", "n", 1), holding="a")
+        status, result = self.check(state, "putFirst", "a", 1, 1, 2)
+        self.assertEqual(status, GoalStatus.SUCCEEDED)
+        self.assertFalse(result.feasible)
+        self.assertTrue(result.reason.startswith("no_ik_solution"), result.reason)
+
+    def test_grab_from_heap_is_feasible(self):
+        status, result = self.check(heap_state(), "grabFromHeap", "a")
+        self.assertEqual(status, GoalStatus.SUCCEEDED)
+        self.assertTrue(result.feasible, result.reason)
+
+    def test_finish_level_needs_no_geometry(self):
+        state = heap_state(robot=("position", "tower", "n", 1), on_tower=("a", "b"))
+        status, result = self.check(state, "finishLevel", 1)
+        self.assertEqual(status, GoalStatus.SUCCEEDED)
+        self.assertTrue(result.feasible)
+        self.assertEqual(result.reason, "no geometry")
+
+    def test_a_state_without_robot_position_is_refused(self):
+        status, result = self.check(heap_state(robot=None), "moveTo", "tower", "n", 1)
+        self.assertEqual(status, GoalStatus.ABORTED)
+        self.assertFalse(result.feasible)
+        self.assertIn("no robot position", result.reason)
+
+    def test_execution_is_refused(self):
+        status, result = self.check(heap_state(), "moveTo", "tower", "n", 1, execute=True)
+        self.assertEqual(status, GoalStatus.ABORTED)
+        self.assertIn("execution is not built yet", result.reason)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("shoring_grounding", "dispatcher_checks_actions", DispatcherChecks)

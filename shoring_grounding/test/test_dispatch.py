@@ -1,0 +1,147 @@
+"""The dispatcher's logic on the thesis world: which query, which poses, which boxes."""
+
+import math
+
+import numpy as np
+import pytest
+from conftest import config_path
+
+from shoring_grounding.dispatch import (
+    PICK,
+    PLACE,
+    ArmQuery,
+    DispatchError,
+    NavigationQuery,
+    NoMotion,
+    geometric_query,
+    path_length_m,
+)
+from shoring_grounding.grounding import Grounding
+from shoring_grounding.transforms import inverse
+from shoring_grounding.world import load_world
+
+BLOCK_SIZE = (0.10, 0.60, 0.10)
+
+
+@pytest.fixture(scope="module")
+def grounding():
+    return Grounding(load_world(config_path("thesis_example.yaml")))
+
+
+def heap_state(robot=("position", "heap", "a", 1), holding=None):
+    atoms = [("block", b, "heap", 0, 0) for b in "abcde" if b != holding]
+    if holding:
+        atoms.append(("block", holding, "grab", 0, 0))
+    if robot:
+        atoms.append(robot)
+    atoms += [("direction", 1, 0), ("free", 1, 1), ("free", 1, 2), ("constructing", 1)]
+    return atoms
+
+
+def test_move_to_goes_from_the_robot_position_to_the_target(grounding):
+    query = geometric_query(grounding, heap_state(), ("moveTo", "tower", "n", 1))
+    assert isinstance(query, NavigationQuery)
+    np.testing.assert_allclose(query.start.matrix, grounding.world_matrix("mpos_a_1"))
+    np.testing.assert_allclose(query.goal.matrix, grounding.world_matrix("mpos_t1_1"))
+    assert query.goal_atom == ("position", "tower", "n", 1)
+    assert query.start_atom == ("position", "heap", "a", 1)
+
+
+def test_move_to_has_every_placed_block_as_a_world_obstacle(grounding):
+    atoms = heap_state(robot=("position", "tower", "n", 1), holding="b")
+    atoms = [a for a in atoms if a != ("block", "a", "heap", 0, 0) and a[0] != "direction"]
+    atoms += [("block", "a", "tower", 1, 1), ("direction", 1, 1)]
+    query = geometric_query(grounding, atoms, ("moveTo", "heap", "c", 2))
+    ids = [box.id for box in query.obstacles]
+    assert ids == ["block_a", "block_c", "block_d", "block_e"]  # b is in the gripper
+    a = query.obstacles[0]
+    np.testing.assert_allclose(a.pose.matrix, grounding.world_matrix("t1_l1_east_1"))
+    assert a.size_m == pytest.approx(BLOCK_SIZE)
+    np.testing.assert_allclose(
+        query.obstacles[1].pose.matrix, grounding.world_matrix("h1_slot_3"), atol=1e-12
+    )
+
+
+def test_move_to_without_a_robot_position_is_refused(grounding):
+    with pytest.raises(DispatchError, match="no robot position"):
+        geometric_query(grounding, heap_state(robot=None), ("moveTo", "tower", "n", 1))
+
+
+def test_move_to_an_unknown_position_is_refused(grounding):
+    with pytest.raises(DispatchError, match="names no position"):
+        geometric_query(grounding, heap_state(), ("moveTo", "tower", "n", 9))
+
+
+def test_put_first_from_the_matching_position_is_straight_ahead(grounding):
+    atoms = heap_state(robot=("position", "tower", "n", 1), holding="a")
+    query = geometric_query(grounding, atoms, ("putFirst", "a", 1, 1, 1))
+    assert isinstance(query, ArmQuery)
+    assert (query.operation, query.block, query.robot_frame) == (PLACE, "a", "mpos_t1_1")
+    assert query.block_pose.position == pytest.approx((0.65, 0.0, 0.05), abs=1e-9)
+    # the block lies across the robot's view: its length along the robot's y axis
+    assert abs(math.cos(query.block_pose.yaw)) == pytest.approx(1.0)
+    assert query.block_size_m == pytest.approx(BLOCK_SIZE)
+
+
+def test_put_first_of_another_direction_is_not_ahead(grounding):
+    atoms = heap_state(robot=("position", "tower", "n", 1), holding="a")
+    query = geometric_query(grounding, atoms, ("putFirst", "a", 1, 1, 2))
+    assert query.block_pose.position == pytest.approx((0.9, -0.25, 0.05), abs=1e-9)
+
+
+def test_world_blocks_are_the_other_blocks_in_the_robot_frame(grounding):
+    atoms = heap_state(robot=("position", "tower", "n", 3), holding="b")
+    atoms = [a for a in atoms if a != ("block", "a", "heap", 0, 0) and a[0] != "direction"]
+    atoms += [("block", "a", "tower", 1, 1), ("direction", 1, 1)]
+    query = geometric_query(grounding, atoms, ("putParallel", "b", "a", 1, 2, 1))
+    assert query.operation == PLACE
+    assert query.block_pose.position == pytest.approx((0.65, 0.0, 0.05), abs=1e-9)
+    boxes = {box.id: box for box in query.world_blocks}
+    assert sorted(boxes) == ["block_a", "block_c", "block_d", "block_e"]
+    robot = grounding.world_matrix("mpos_t1_3")
+    expected_a = inverse(robot) @ grounding.world_matrix("t1_l1_east_1")
+    np.testing.assert_allclose(boxes["block_a"].pose.matrix, expected_a, atol=1e-12)
+    assert boxes["block_a"].pose.x == pytest.approx(1.15)  # the other slot, 0.5 m further
+
+
+def test_grab_from_heap_picks_the_block_and_leaves_it_out_of_the_world(grounding):
+    query = geometric_query(grounding, heap_state(), ("grabFromHeap", "a"))
+    assert (query.operation, query.block, query.robot_frame) == (PICK, "a", "mpos_a_1")
+    assert query.block_pose.position == pytest.approx((0.8, 0.0, 0.05), abs=1e-9)
+    assert [box.id for box in query.world_blocks] == ["block_b", "block_c", "block_d", "block_e"]
+
+
+def test_grab_of_a_block_not_on_the_heap_is_refused(grounding):
+    atoms = heap_state(holding="a")
+    with pytest.raises(DispatchError, match=r"no block\(a,heap,0,0\)"):
+        geometric_query(grounding, atoms, ("grabFromHeap", "a"))
+
+
+def test_put_of_a_block_not_held_is_refused(grounding):
+    atoms = heap_state(robot=("position", "tower", "n", 1))
+    with pytest.raises(DispatchError, match=r"no block\(a,grab,0,0\)"):
+        geometric_query(grounding, atoms, ("putFirst", "a", 1, 1, 1))
+
+
+def test_put_onto_a_slot_that_does_not_exist_is_refused(grounding):
+    atoms = heap_state(robot=("position", "tower", "n", 1), holding="a")
+    with pytest.raises(DispatchError, match=r"tpos\(t1,1,1,3\) names no position"):
+        geometric_query(grounding, atoms, ("putFirst", "a", 1, 3, 1))
+
+
+def test_finish_level_needs_no_geometry(grounding):
+    query = geometric_query(grounding, heap_state(), ("finishLevel", 1))
+    assert query == NoMotion("no geometry")
+
+
+def test_unknown_action_and_wrong_arity_are_refused(grounding):
+    with pytest.raises(DispatchError, match="unknown action 'fly'"):
+        geometric_query(grounding, heap_state(), ("fly", "a"))
+    with pytest.raises(DispatchError, match="takes 3 arguments, got 1"):
+        geometric_query(grounding, heap_state(), ("moveTo", "tower"))
+
+
+def test_path_length():
+    assert path_length_m([(0, 0), (3, 4), (3, 5)]) == pytest.approx(6.0)
+    assert path_length_m([(1, 1)]) == 0.0
+    assert path_length_m([]) == 0.0
