@@ -31,5 +31,6 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/world_model.test)
   add_rostest(test/dispatcher.test)
   add_rostest(test/dispatcher_unavailable.test)
+  add_rostest(test/planner_dispatcher.test)
   # --- end of rostest lines -------------------------------------------------------------
 endif()
