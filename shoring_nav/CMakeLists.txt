@@ -53,10 +53,19 @@ target_link_libraries(plan_path ${PROJECT_NAME})
 # Measurements for bench/global_planner (not a test).
 add_executable(nav_bench src/tools/nav_bench.cpp)
 target_link_libraries(nav_bench ${PROJECT_NAME})
+# --- ROS glue: message conversions, log bridge and the node classes --------------------------
+add_library(${PROJECT_NAME}_ros
+  src/ros/ros_glue.cpp
+  src/ros/move_base_node.cpp
+  src/ros/localization_node.cpp
+  src/ros/diff_drive_sim_node.cpp
+)
+add_dependencies(${PROJECT_NAME}_ros ${catkin_EXPORTED_TARGETS})
+target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME} ${catkin_LIBRARIES})
+# The mains: init, construct, spin.
 foreach(_node map_server move_base localization diff_drive_sim)
   add_executable(${_node} src/nodes/${_node}.cpp)
-  target_link_libraries(${_node} ${PROJECT_NAME} ${catkin_LIBRARIES})
-  add_dependencies(${_node} ${catkin_EXPORTED_TARGETS})
+  target_link_libraries(${_node} ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
 endforeach()
 
 if(CATKIN_ENABLE_TESTING)

@@ -4,7 +4,7 @@
 #include <nav_msgs/MapMetaData.h>
 #include <ros/ros.h>
 
-#include "ros_glue.h"
+#include "shoring_nav/ros/ros_glue.h"
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "map_server");

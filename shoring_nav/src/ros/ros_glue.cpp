@@ -1,25 +1,17 @@
-// Conversions between ROS messages and the library's types, shared by the nodes, and the
-// bridge from the library's logging hook to rosout.
-#pragma once
+#include "shoring_nav/ros/ros_glue.h"
 
-#include <geometry_msgs/Pose.h>
-#include <geometry_msgs/Transform.h>
-#include <nav_msgs/OccupancyGrid.h>
-#include <ros/ros.h>
-#include <sensor_msgs/LaserScan.h>
+#include <ros/console.h>
 #include <tf2/utils.h>
 
-#include <string>
-#include <vector>
+#include <cmath>
+#include <cstddef>
+#include <stdexcept>
 
-#include "shoring_nav/costmap.h"
-#include "shoring_nav/geometry.h"
 #include "shoring_nav/log.h"
-#include "shoring_nav/map.h"
 
 namespace shoring_nav {
 
-inline void bridgeLogToRosout() {
+void bridgeLogToRosout() {
   setLogSink([](LogLevel level, const std::string& message) {
     switch (level) {
       case LogLevel::kDebug:
@@ -38,15 +30,15 @@ inline void bridgeLogToRosout() {
   });
 }
 
-inline Pose2D toPose2D(const geometry_msgs::Pose& pose) {
+Pose2D toPose2D(const geometry_msgs::Pose& pose) {
   return {pose.position.x, pose.position.y, tf2::getYaw(pose.orientation)};
 }
 
-inline Pose2D toPose2D(const geometry_msgs::Transform& t) {
+Pose2D toPose2D(const geometry_msgs::Transform& t) {
   return {t.translation.x, t.translation.y, tf2::getYaw(t.rotation)};
 }
 
-inline geometry_msgs::Pose toPoseMsg(const Pose2D& pose) {
+geometry_msgs::Pose toPoseMsg(const Pose2D& pose) {
   geometry_msgs::Pose msg;
   msg.position.x = pose.x;
   msg.position.y = pose.y;
@@ -55,7 +47,7 @@ inline geometry_msgs::Pose toPoseMsg(const Pose2D& pose) {
   return msg;
 }
 
-inline nav_msgs::OccupancyGrid toGridMsg(const OccupancyMap& map, const std::string& frame) {
+nav_msgs::OccupancyGrid toGridMsg(const OccupancyMap& map, const std::string& frame) {
   nav_msgs::OccupancyGrid msg;
   msg.header.frame_id = frame;
   msg.header.stamp = ros::Time::now();
@@ -68,7 +60,7 @@ inline nav_msgs::OccupancyGrid toGridMsg(const OccupancyMap& map, const std::str
   return msg;
 }
 
-inline OccupancyMap fromGridMsg(const nav_msgs::OccupancyGrid& msg) {
+OccupancyMap fromGridMsg(const nav_msgs::OccupancyGrid& msg) {
   OccupancyMap map;
   map.width = msg.info.width;
   map.height = msg.info.height;
@@ -81,7 +73,7 @@ inline OccupancyMap fromGridMsg(const nav_msgs::OccupancyGrid& msg) {
   return map;
 }
 
-inline nav_msgs::OccupancyGrid toGridMsg(const Costmap2D& costmap, const std::string& frame) {
+nav_msgs::OccupancyGrid toGridMsg(const Costmap2D& costmap, const std::string& frame) {
   nav_msgs::OccupancyGrid msg;
   msg.header.frame_id = frame;
   msg.header.stamp = ros::Time::now();
@@ -96,10 +88,7 @@ inline nav_msgs::OccupancyGrid toGridMsg(const Costmap2D& costmap, const std::st
   return msg;
 }
 
-// A footprint parameter: a string "[[x, y], ...]" or an XmlRpc list of pairs; else a circle
-// of ~robot_radius. Throws std::invalid_argument naming the parameter.
-inline Polygon readFootprint(const ros::NodeHandle& nh, const std::string& name,
-                             double default_radius) {
+Polygon readFootprint(const ros::NodeHandle& nh, const std::string& name, double default_radius) {
   XmlRpc::XmlRpcValue value;
   if (!nh.getParam(name, value)) {
     double radius = default_radius;

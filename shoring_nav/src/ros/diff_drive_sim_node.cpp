@@ -1,0 +1,118 @@
+#include "shoring_nav/ros/diff_drive_sim_node.h"
+
+#include <geometry_msgs/TransformStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <sensor_msgs/LaserScan.h>
+#include <std_msgs/Bool.h>
+
+#include <algorithm>
+#include <limits>
+
+#include "shoring_nav/ros/ros_glue.h"
+
+namespace shoring_nav {
+
+DiffDriveSimNode::DiffDriveSimNode(const OccupancyMap& world, const ros::NodeHandle& pnh)
+    : pnh_(pnh) {
+  LaserParams laser;
+  pnh_.param("laser_x", laser.mount.x, 0.2);
+  pnh_.param("laser_beams", laser.beams, 541);
+  pnh_.param("laser_range_max", laser.range_max_m, 20.0);
+  pnh_.param("laser_noise", laser.noise_stddev_m, 0.0);
+  DiffDriveParams params;
+  params.footprint = readFootprint(pnh_, "footprint", 0.3);
+  sim_ = std::make_unique<DiffDriveSim>(world, params, laser);
+  Pose2D start;
+  pnh_.param("x", start.x, 1.0);
+  pnh_.param("y", start.y, 1.0);
+  pnh_.param("yaw", start.yaw, 0.0);
+  sim_->setPose(start);
+  XmlRpc::XmlRpcValue boxes;
+  if (pnh_.getParam("boxes", boxes)) {
+    for (int i = 0; i < boxes.size(); ++i) {
+      auto num = [&](int k) {
+        XmlRpc::XmlRpcValue& v = boxes[i][k];
+        return v.getType() == XmlRpc::XmlRpcValue::TypeInt ? double(int(v)) : double(v);
+      };
+      if (boxes[i].size() != 5) {
+        throw std::invalid_argument("~boxes: each box is [x, y, yaw, size_x, size_y]");
+      }
+      sim_->addBox({"box" + std::to_string(i), {num(0), num(1), num(2)}, num(3), num(4)});
+    }
+  }
+  pnh_.param<std::string>("odom_frame", odom_frame_, "odom");
+  pnh_.param<std::string>("base_frame", base_frame_, "base_link");
+  pnh_.param<std::string>("laser_frame", laser_frame_, "base_laser");
+  double rate = 50.0, scan_rate = 10.0;
+  pnh_.param("rate", rate, 50.0);
+  pnh_.param("scan_rate", scan_rate, 10.0);
+  odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
+  truth_pub_ = pnh_.advertise<nav_msgs::Odometry>("ground_truth", 10);
+  scan_pub_ = nh_.advertise<sensor_msgs::LaserScan>("scan", 5);
+  collision_pub_ = pnh_.advertise<std_msgs::Bool>("in_collision", 10);
+  cmd_sub_ = nh_.subscribe("cmd_vel", 5, &DiffDriveSimNode::onCmd, this);
+  geometry_msgs::TransformStamped mount;
+  mount.header.stamp = ros::Time::now();
+  mount.header.frame_id = base_frame_;
+  mount.child_frame_id = laser_frame_;
+  mount.transform.translation.x = laser.mount.x;
+  mount.transform.rotation.w = 1.0;
+  static_broadcaster_.sendTransform(mount);
+  last_step_ = ros::Time::now();
+  step_timer_ =
+      nh_.createTimer(ros::Duration(1.0 / rate), [this](const ros::TimerEvent&) { step(); });
+  scan_timer_ = nh_.createTimer(ros::Duration(1.0 / scan_rate),
+                                [this](const ros::TimerEvent&) { publishScan(); });
+}
+
+void DiffDriveSimNode::onCmd(const geometry_msgs::Twist::ConstPtr& msg) {
+  sim_->setCommand({msg->linear.x, msg->angular.z}, ros::Time::now().toSec());
+}
+
+void DiffDriveSimNode::step() {
+  const ros::Time now = ros::Time::now();
+  const double dt = (now - last_step_).toSec();
+  last_step_ = now;
+  if (dt <= 0.0 || dt > 1.0) return;
+  sim_->step(now.toSec(), dt);
+  const Pose2D& p = sim_->pose();
+  nav_msgs::Odometry odom;
+  odom.header.stamp = now;
+  odom.header.frame_id = odom_frame_;
+  odom.child_frame_id = base_frame_;
+  odom.pose.pose = toPoseMsg(p);
+  odom.twist.twist.linear.x = sim_->velocity().v;
+  odom.twist.twist.angular.z = sim_->velocity().w;
+  odom_pub_.publish(odom);
+  truth_pub_.publish(odom);
+  geometry_msgs::TransformStamped t;
+  t.header = odom.header;
+  t.child_frame_id = base_frame_;
+  t.transform.translation.x = p.x;
+  t.transform.translation.y = p.y;
+  t.transform.rotation = odom.pose.pose.orientation;
+  broadcaster_.sendTransform(t);
+  std_msgs::Bool collision;
+  collision.data = sim_->inCollision();
+  if (collision.data) ROS_WARN_THROTTLE(1.0, "diff_drive_sim: the robot is in collision");
+  collision_pub_.publish(collision);
+}
+
+void DiffDriveSimNode::publishScan() {
+  const LaserParams& l = sim_->laser();
+  sensor_msgs::LaserScan scan;
+  scan.header.stamp = last_step_;
+  scan.header.frame_id = laser_frame_;
+  scan.angle_min = l.angle_min_rad;
+  scan.angle_max = l.angle_max_rad;
+  scan.angle_increment = (l.angle_max_rad - l.angle_min_rad) / std::max(1, l.beams - 1);
+  scan.range_min = l.range_min_m;
+  scan.range_max = l.range_max_m;
+  scan.ranges = sim_->scan();
+  for (float& r : scan.ranges) {
+    if (r > l.range_max_m) r = std::numeric_limits<float>::infinity();  // REP 117: no return
+  }
+  scan_pub_.publish(scan);
+}
+
+}  // namespace shoring_nav
