@@ -44,18 +44,7 @@ ArmDriverNode::ArmDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh
     ROS_INFO("arm_driver: %s is listen-only: publishing the recorded joint states",
              transport_->name().c_str());
   } else if (pnh_.param("auto_init", true)) {
-    try {
-      chain_->init();
-    } catch (const std::exception& e) {
-      // The drives may be powered later: retry the boot, but only the boot (a fault once
-      // running needs ~recover).
-      init_pending_ = true;
-      ROS_ERROR("arm_driver: %s (retrying every ~init_retry_period_s)", e.what());
-    }
-  }
-  const double retry_s = pnh_.param("init_retry_period_s", 2.0);
-  if (init_pending_ && retry_s > 0) {
-    init_timer_ = nh_.createTimer(ros::Duration(retry_s), &ArmDriverNode::retryInit, this);
+    boot_ = std::make_unique<ros_glue::BootRetry>(nh_, pnh_, *chain_, "arm_driver");
   }
   services_ = std::make_unique<ros_glue::ChainServices>(pnh_, *chain_);
   joint_states_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
@@ -177,23 +166,6 @@ void ArmDriverNode::update(const ros::TimerEvent&) {
 
 void ArmDriverNode::publishDiagnostics(const ros::TimerEvent&) {
   diagnostics_.publish(ros_glue::chainDiagnostics(ros::this_node::getName(), *chain_, *master_));
-}
-
-void ArmDriverNode::retryInit(const ros::TimerEvent&) {
-  if (!init_pending_) return;
-  if (chain_->state() != ChainState::kFault || chain_->faultCause().rfind("init:", 0) != 0) {
-    init_pending_ = false;  // initialized (or faulted later) through the services meanwhile
-    init_timer_.stop();
-    return;
-  }
-  try {
-    chain_->init();
-    init_pending_ = false;
-    init_timer_.stop();
-    ROS_INFO("arm_driver: initialized");
-  } catch (const std::exception& e) {
-    ROS_WARN_THROTTLE(10.0, "arm_driver: %s (retrying)", e.what());
-  }
 }
 
 }  // namespace shoring_can_driver

@@ -42,18 +42,7 @@ BaseDriverNode::BaseDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(
   if (!transport_->canTransmit()) {
     chain_->listen();
   } else if (pnh_.param("auto_init", true)) {
-    try {
-      chain_->init();
-    } catch (const std::exception& e) {
-      // The drives may be powered later: retry the boot, but only the boot (a fault once
-      // running needs ~recover).
-      init_pending_ = true;
-      ROS_ERROR("base_driver: %s (retrying every ~init_retry_period_s)", e.what());
-    }
-  }
-  const double retry_s = pnh_.param("init_retry_period_s", 2.0);
-  if (init_pending_ && retry_s > 0) {
-    init_timer_ = nh_.createTimer(ros::Duration(retry_s), &BaseDriverNode::retryInit, this);
+    boot_ = std::make_unique<ros_glue::BootRetry>(nh_, pnh_, *chain_, "base_driver");
   }
   services_ = std::make_unique<ros_glue::ChainServices>(pnh_, *chain_);
   odom_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
@@ -112,23 +101,6 @@ void BaseDriverNode::publish(const ros::TimerEvent&) {
 
 void BaseDriverNode::publishDiagnostics(const ros::TimerEvent&) {
   diagnostics_.publish(ros_glue::chainDiagnostics(ros::this_node::getName(), *chain_, *master_));
-}
-
-void BaseDriverNode::retryInit(const ros::TimerEvent&) {
-  if (!init_pending_) return;
-  if (chain_->state() != ChainState::kFault || chain_->faultCause().rfind("init:", 0) != 0) {
-    init_pending_ = false;  // initialized (or faulted later) through the services meanwhile
-    init_timer_.stop();
-    return;
-  }
-  try {
-    chain_->init();
-    init_pending_ = false;
-    init_timer_.stop();
-    ROS_INFO("base_driver: initialized");
-  } catch (const std::exception& e) {
-    ROS_WARN_THROTTLE(10.0, "base_driver: %s (retrying)", e.what());
-  }
 }
 
 }  // namespace shoring_can_driver

@@ -145,5 +145,37 @@ SimulationServices::SimulationServices(ros::NodeHandle& pnh, SimulatedChain& sim
   }
 }
 
+BootRetry::BootRetry(ros::NodeHandle& nh, ros::NodeHandle& private_nh, DriveChain& chain,
+                     std::string node_name)
+    : chain_(chain), node_name_(std::move(node_name)) {
+  try {
+    chain_.init();
+  } catch (const std::exception& e) {
+    pending_ = true;
+    ROS_ERROR("%s: %s (retrying every ~init_retry_period_s)", node_name_.c_str(), e.what());
+  }
+  const double retry_s = private_nh.param("init_retry_period_s", 2.0);
+  if (pending_ && retry_s > 0) {
+    timer_ = nh.createTimer(ros::Duration(retry_s), &BootRetry::retry, this);
+  }
+}
+
+void BootRetry::retry(const ros::TimerEvent&) {
+  if (!pending_) return;
+  if (chain_.state() != ChainState::kFault || chain_.faultCause().rfind("init:", 0) != 0) {
+    pending_ = false;  // initialized (or faulted later) through the services meanwhile
+    timer_.stop();
+    return;
+  }
+  try {
+    chain_.init();
+    pending_ = false;
+    timer_.stop();
+    ROS_INFO("%s: initialized", node_name_.c_str());
+  } catch (const std::exception& e) {
+    ROS_WARN_THROTTLE(10.0, "%s: %s (retrying)", node_name_.c_str(), e.what());
+  }
+}
+
 }  // namespace ros_glue
 }  // namespace shoring_can_driver

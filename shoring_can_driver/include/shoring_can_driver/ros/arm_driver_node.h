@@ -43,9 +43,7 @@ class ArmDriverNode {
   std::optional<GoalHandle> active_;
   uint64_t active_id_ = 0;
   ros::Publisher joint_states_, diagnostics_;
-  ros::Timer init_timer_;
-  bool init_pending_ = false;
-  void retryInit(const ros::TimerEvent&);
+  std::unique_ptr<ros_glue::BootRetry> boot_;
   ros::Timer update_timer_, diagnostics_timer_;
 };
 

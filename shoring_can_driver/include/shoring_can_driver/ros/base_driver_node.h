@@ -37,9 +37,7 @@ class BaseDriverNode {
   bool publish_tf_ = true;
   ros::Subscriber cmd_vel_;
   ros::Publisher odom_, diagnostics_;
-  ros::Timer init_timer_;
-  bool init_pending_ = false;
-  void retryInit(const ros::TimerEvent&);
+  std::unique_ptr<ros_glue::BootRetry> boot_;
   ros::Timer publish_timer_, diagnostics_timer_;
 };
 

@@ -39,6 +39,23 @@ class ChainServices {
   std::vector<ros::ServiceServer> servers_;
 };
 
+// Boots a chain at start; if the drives do not answer yet (powered later), retries the boot
+// every ~init_retry_period_s (0: never) until it succeeds, or until the chain has been
+// initialized or has faulted otherwise (through the services). A fault once running is not
+// retried: that needs ~recover.
+class BootRetry {
+ public:
+  BootRetry(ros::NodeHandle& nh, ros::NodeHandle& private_nh, DriveChain& chain,
+            std::string node_name);
+
+ private:
+  void retry(const ros::TimerEvent&);
+  DriveChain& chain_;
+  std::string node_name_;
+  ros::Timer timer_;
+  bool pending_ = false;
+};
+
 // One DiagnosticStatus for the bus and one per drive.
 diagnostic_msgs::DiagnosticArray chainDiagnostics(const std::string& node_name,
                                                   const DriveChain& chain,

@@ -23,6 +23,7 @@ from shoring_msgs.msg import (
     PlanPickPlaceAction,
     PlanPickPlaceGoal,
 )
+from shoring_task_planner.ros.action_client import wait_until_connected
 from shoring_task_planner.ros.conversions import msg_to_action, msg_to_atoms
 from shoring_task_planner.terms import format_term
 
@@ -36,6 +37,7 @@ from ..dispatch import (
     path_length_m,
 )
 from ..grounding import Grounding
+from .messages import marker, pose_msg
 from .world_model import load_world_from_parameters
 
 HOME = [0.0] * 6
@@ -55,9 +57,7 @@ def pose_stamped(frame, pose, stamp=None):
     msg.header.frame_id = frame
     if stamp is not None:
         msg.header.stamp = stamp
-    p, q = msg.pose.position, msg.pose.orientation
-    p.x, p.y, p.z = pose.position
-    q.x, q.y, q.z, q.w = pose.quaternion
+    pose_msg(pose, msg.pose)
     return msg
 
 
@@ -66,12 +66,10 @@ def obstacle_markers(boxes, frame, stamp):
     markers = [Marker(action=Marker.DELETEALL, ns="dispatcher_blocks")]
     markers[0].header.frame_id = frame
     for index, box in enumerate(boxes):
-        marker = Marker(type=Marker.CUBE, action=Marker.ADD, ns="dispatcher_blocks", id=index)
-        marker.header.frame_id, marker.header.stamp = frame, stamp
-        marker.pose = pose_stamped(frame, box.pose).pose
-        marker.scale = Vector3(*box.size_m)
-        marker.color.r, marker.color.g, marker.color.b, marker.color.a = 0.8, 0.5, 0.2, 0.8
-        markers.append(marker)
+        cube = marker(Marker.CUBE, "dispatcher_blocks", index, frame, stamp, box.pose)
+        cube.scale = Vector3(*box.size_m)
+        cube.color.r, cube.color.g, cube.color.b, cube.color.a = 0.8, 0.5, 0.2, 0.8
+        markers.append(cube)
     return MarkerArray(markers=markers)
 
 
@@ -237,7 +235,7 @@ class DispatcherNode:
         self.arm_target_pub.publish(
             pose_stamped(self.global_frame, type(query.block_pose)(target), rospy.Time.now())
         )
-        if not self.arm.wait_for_server(rospy.Duration(self.server_wait_s)):
+        if not wait_until_connected(self.arm, self.server_wait_s):
             raise PlannerUnavailable(
                 f"arm planner action {self.pick_place_name} is not available "
                 f"(waited {self.server_wait_s:g} s)"

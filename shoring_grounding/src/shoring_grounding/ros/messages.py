@@ -2,10 +2,11 @@
 
 import numpy as np
 from geometry_msgs.msg import Point, TransformStamped, Vector3
+from geometry_msgs.msg import Pose as PoseMsg
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker
 
-from ..transforms import Pose, quaternion_of
+from ..transforms import quaternion_of
 
 LEVEL_COLOURS = [(0.55, 0.34, 0.29), (0.74, 0.74, 0.13), (0.09, 0.75, 0.81), (0.89, 0.47, 0.76)]
 
@@ -40,17 +41,24 @@ def block_transforms(grounding, grounded_state, stamp):
     ]
 
 
-def _marker(kind, ns, marker_id, frame, stamp, pose=None):
-    marker = Marker(type=kind, ns=ns, id=marker_id, action=Marker.ADD)
-    marker.header.frame_id = frame
-    marker.header.stamp = stamp
-    marker.pose.orientation.w = 1.0
+def pose_msg(pose, msg=None):
+    """A grounding Pose as geometry_msgs/Pose (filling ``msg`` when given)."""
+    msg = PoseMsg() if msg is None else msg
+    msg.position.x, msg.position.y, msg.position.z = pose.position
+    q = pose.quaternion
+    msg.orientation.x, msg.orientation.y, msg.orientation.z, msg.orientation.w = q
+    return msg
+
+
+def marker(kind, ns, marker_id, frame, stamp, pose=None):
+    """A Marker to ADD; identity orientation unless ``pose`` is given."""
+    result = Marker(type=kind, ns=ns, id=marker_id, action=Marker.ADD)
+    result.header.frame_id = frame
+    result.header.stamp = stamp
+    result.pose.orientation.w = 1.0
     if pose is not None:
-        marker.pose.position.x, marker.pose.position.y, marker.pose.position.z = pose.position
-        q = pose.quaternion
-        marker.pose.orientation.x, marker.pose.orientation.y = q[0], q[1]
-        marker.pose.orientation.z, marker.pose.orientation.w = q[2], q[3]
-    return marker
+        pose_msg(pose, result.pose)
+    return result
 
 
 def markers(grounding, grounded_state, stamp):
@@ -66,7 +74,7 @@ def markers(grounding, grounded_state, stamp):
     for i, (block, placement) in enumerate(sorted(grounded_state.blocks.items())):
         if placement.pose is None:
             continue
-        cube = _marker(Marker.CUBE, "blocks", i, fixed, stamp, placement.pose)
+        cube = marker(Marker.CUBE, "blocks", i, fixed, stamp, placement.pose)
         cube.scale = Vector3(width, length, height)
         level = max(1, int(round(placement.pose.z / height + 0.5)))
         r, g, b = (
@@ -76,7 +84,7 @@ def markers(grounding, grounded_state, stamp):
         )
         cube.color = ColorRGBA(r, g, b, 1.0)
         result.append(cube)
-        label = _marker(Marker.TEXT_VIEW_FACING, "block_labels", i, fixed, stamp, placement.pose)
+        label = marker(Marker.TEXT_VIEW_FACING, "block_labels", i, fixed, stamp, placement.pose)
         label.pose.position.z += height
         label.scale.z = 0.08
         label.color = ColorRGBA(1.0, 1.0, 1.0, 1.0)
@@ -90,7 +98,7 @@ def markers(grounding, grounded_state, stamp):
             or frame in occupied
         ):
             continue
-        outline = _marker(Marker.LINE_STRIP, "tower_slots", slot_id, fixed, stamp)
+        outline = marker(Marker.LINE_STRIP, "tower_slots", slot_id, fixed, stamp)
         corners = [
             (-width / 2, -length / 2),
             (width / 2, -length / 2),
@@ -109,13 +117,13 @@ def markers(grounding, grounded_state, stamp):
         slot_id += 1
     robot_frames = [f for f in grounding.frames if f.startswith("mpos_")]
     for i, frame in enumerate(robot_frames):
-        arrow = _marker(Marker.ARROW, "robot_positions", i, fixed, stamp, grounding.pose(frame))
+        arrow = marker(Marker.ARROW, "robot_positions", i, fixed, stamp, grounding.pose(frame))
         arrow.scale = Vector3(0.3, 0.05, 0.05)
         arrow.color = ColorRGBA(0.17, 0.63, 0.17, 0.8)
         result.append(arrow)
     if world.tower.pole is not None:
         centre = grounding.pose(world.tower.name)
-        pole = _marker(Marker.CYLINDER, "pole", 0, fixed, stamp, Pose(centre.matrix.copy()))
+        pole = marker(Marker.CYLINDER, "pole", 0, fixed, stamp, centre)
         pole.pose.position.z = world.tower.pole.height_m / 2
         pole.scale = Vector3(
             2 * world.tower.pole.radius_m, 2 * world.tower.pole.radius_m, world.tower.pole.height_m

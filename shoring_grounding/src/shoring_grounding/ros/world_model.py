@@ -3,7 +3,7 @@
 Parameters (private):
   ~world_file (str)              world description YAML; or ~world (dict) with the same schema
   ~initial_state (list of str)   atoms; default: every block on the heap, the robot nowhere
-  ~publish_rate_hz (float, 10)   rate of the moving block frames and the markers
+  ~publish_rate_hz (float, 10)   rate of the moving block frames (markers: latched, on change)
   ~gripper_frame (str, gripper_tcp)  parent of a grasped block's frame
 Publishes: tf_static (every fixed frame), tf (block_<name> frames), ~markers
 (visualization_msgs/MarkerArray), ~state (shoring_msgs/AbstractState, latched).
@@ -70,6 +70,8 @@ class WorldModelNode:
         self.set_srv = rospy.Service("~set_state", SetAbstractState, self._on_set_state)
         self.get_srv = rospy.Service("~get_state", GetAbstractState, self._on_get_state)
         self.period = rospy.Duration(1.0 / float(params.get("publish_rate_hz", 10.0)))
+        with self._lock:
+            self._render(self.grounded)
 
     @classmethod
     def from_parameters(cls):
@@ -87,11 +89,21 @@ class WorldModelNode:
         self.timer = rospy.Timer(self.period, self._tick)
 
     def _tick(self, _event):
+        """Re-send the block frames with a fresh stamp; the markers change only with the state."""
         stamp = rospy.Time.now()
         with self._lock:
-            grounded = self.grounded
-        self.broadcaster.sendTransform(block_transforms(self.grounding, grounded, stamp))
-        self.marker_pub.publish(MarkerArray(markers=markers(self.grounding, grounded, stamp)))
+            transforms = self._block_transforms
+        for transform in transforms:
+            transform.header.stamp = stamp
+        self.broadcaster.sendTransform(transforms)
+
+    def _render(self, grounded):
+        """Build the block frames and markers of a state once (called with the lock held)."""
+        self._block_transforms = block_transforms(self.grounding, grounded, rospy.Time(0))
+        # Stamp 0: rviz draws the markers with the latest transforms; latched, sent on change.
+        self.marker_pub.publish(
+            MarkerArray(markers=markers(self.grounding, grounded, rospy.Time(0)))
+        )
 
     def _publish_state(self):
         with self._lock:
@@ -107,6 +119,7 @@ class WorldModelNode:
             return SetAbstractStateResponse(success=False, message=str(error))
         with self._lock:
             self.atoms, self.grounded = atoms, grounded
+            self._render(grounded)
         self._publish_state()
         robot = format_term(grounded.robot_atom) if grounded.robot_atom else "nowhere"
         message = f"{len(grounded.blocks)} blocks, robot at {robot}"

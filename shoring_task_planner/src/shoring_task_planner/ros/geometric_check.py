@@ -10,6 +10,7 @@ from shoring_msgs.msg import GeometricCheckAction, GeometricCheckGoal
 
 from ..search import Verdict
 from ..terms import format_term
+from .action_client import wait_until_connected
 from .conversions import action_to_msg, state_to_msg
 
 _STATUS_NAMES = {
@@ -37,7 +38,7 @@ class GeometricCheckVerifier:
         self._lock = threading.Lock()
 
     def wait_for_server(self, timeout_s):
-        if not self._client.wait_for_server(rospy.Duration(timeout_s)):
+        if not wait_until_connected(self._client, timeout_s):
             raise GeometricCheckUnavailable(
                 f"geometric check server {self.action_name} is not available "
                 f"(waited {timeout_s:g} s)"
