@@ -121,11 +121,14 @@ format: venv
 
 # Runs the run_tests target of every package (pytest, gtest, rostest), then sums up all JUnit
 # results with catkin_test_results; fails when a test failed or errored, or a target failed.
+# One package at a time (-p 1): the drivers' and simulators' tests run soft real-time loops
+# (SYNC, heartbeats, control at 10-50 ms) that another package's tests on the same 2 cores
+# can starve into false timeouts.
 run-tests:
 	@rm -rf $(WS)/build/*/test_results
 	@. $(DEVEL_SETUP) && \
 	rc=0; \
-	catkin test --workspace $(WS) $(CATKIN_UI) --continue-on-failure || rc=$$?; \
+	catkin test --workspace $(WS) $(CATKIN_UI) -p 1 --continue-on-failure || rc=$$?; \
 	echo; \
 	results_rc=0; \
 	catkin_test_results $(WS)/build --all --verbose 2>&1 | tee $(WS)/test_results.txt \

@@ -69,6 +69,7 @@ TEST(DiffDriveOdometry, SingleArcIsExactNotSampled) {
 TEST(BaseController, DrivesTheSimulatedBaseAndIntegratesOdometry) {
   BusConfig config = loadBusConfig(std::string(PACKAGE_SOURCE_DIR) + "/config/forbot_bus.yaml");
   config.heartbeat_producer = milliseconds(20);
+  config.heartbeat_timeout_factor = 10.0;  // 200 ms: no false heartbeat loss on a loaded machine
   auto bus = std::make_shared<VirtualBus>("base_test");
   SimulatedChain sims(bus, config);
   sims.powerOn();

@@ -37,6 +37,9 @@ BusConfig fastConfig() {
   config.sync_period = milliseconds(10);  // 5x the robot's rate keeps the tests short
   config.heartbeat_producer = milliseconds(20);
   config.master_heartbeat = milliseconds(20);
+  // 200 ms before a heartbeat counts as lost: on a loaded machine a 60 ms window (3 x 20 ms)
+  // expired between two scheduler slices and a lost heartbeat outran the fault under test.
+  config.heartbeat_timeout_factor = 10.0;
   return config;
 }
 
@@ -438,7 +441,7 @@ TEST(Replay, RecordedLogReplaysToTheSameJointStates) {
 // own, and the driver sees why once it is back.
 TEST_F(ArmTest, JointsStopWhenTheMastersHeartbeatStops) {
   chain_.init();
-  EXPECT_EQ(master_.uploadUnsigned(3, 0x1016, 1), (127u << 16) | 60u) << "127, 3 x 20 ms";
+  EXPECT_EQ(master_.uploadUnsigned(3, 0x1016, 1), (127u << 16) | 200u) << "127, 10 x 20 ms";
   std::this_thread::sleep_for(milliseconds(100));
   for (size_t i = 0; i < 6; ++i) EXPECT_EQ(sims_.at(i).state(), State::kOperationEnabled);
   master_.setHeartbeatProducer(127, milliseconds(0));  // the driver hangs
