@@ -14,6 +14,8 @@ add_message_files(
   AbstractAction.msg
   AbstractState.msg
   Atom.msg
+  BlockCheck.msg
+  BlockStates.msg
   CollisionBox.msg
   JointTolerance.msg
   Plan.msg
@@ -21,8 +23,11 @@ add_message_files(
 
 add_service_files(
   FILES
+  CheckTower.srv
   GetAbstractState.srv
+  Render.srv
   SetAbstractState.srv
+  Settle.srv
 )
 
 add_action_files(
