@@ -4,7 +4,7 @@
 #   make test   install what is missing, build, lint, run every test, print the totals
 #
 # Helper targets: deps (apt + venv), apt, venv, workspace, build, lint, format, run-tests,
-# clean (workspace), distclean (workspace and venv).
+# clean (workspace), distclean (workspace and venv). PKGS="a b" limits build and run-tests.
 #
 # Layout: the repository root is the catkin source space. The catkin_tools workspace lives in
 # .catkin_ws/ (build/, devel/, logs/, ros_home/), the PyPI tools in .venv/; both are
@@ -99,8 +99,11 @@ workspace: venv
 	  echo '$(CATKIN_CONFIG_ARGS)' > $(WS)/.config-args; \
 	fi
 
+# PKGS=pkg1 pkg2 limits build and run-tests to those packages (and what they depend on).
+PKGS ?=
+
 build: workspace
-	catkin build --workspace $(WS) $(CATKIN_UI) --summarize
+	catkin build --workspace $(WS) $(CATKIN_UI) --summarize $(PKGS)
 
 # ---------------------------------------------------------------------------------------------
 lint: venv
@@ -128,7 +131,7 @@ run-tests:
 	@rm -rf $(WS)/build/*/test_results
 	@. $(DEVEL_SETUP) && \
 	rc=0; \
-	catkin test --workspace $(WS) $(CATKIN_UI) -p 1 --continue-on-failure || rc=$$?; \
+	catkin test --workspace $(WS) $(CATKIN_UI) -p 1 --continue-on-failure $(PKGS) || rc=$$?; \
 	echo; \
 	results_rc=0; \
 	catkin_test_results $(WS)/build --all --verbose 2>&1 | tee $(WS)/test_results.txt \
