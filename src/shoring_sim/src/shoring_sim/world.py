@@ -24,13 +24,12 @@ import os
 from dataclasses import dataclass, field
 
 import numpy as np
-import pybullet
-from pybullet_utils import bullet_client
 
 from shoring_grounding.grounding import Grounding
 from shoring_grounding.transforms import matrix_of, quaternion_of, transform
 
 from . import checks
+from .bullet import bullet_client, pybullet
 from . import gripper as gripper_logic
 from . import trajectory as traj
 from .base import BaseLimits, DiffDriveBase, OdomDrift, footprint_corners, footprint_hits_grid

@@ -1,0 +1,1 @@
+"""ROS wrappers of the shoring_sim library (the node)."""
