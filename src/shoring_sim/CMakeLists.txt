@@ -27,7 +27,7 @@ if(CATKIN_ENABLE_TESTING)
   # One add_rostest() line per launch file in test/ (test/<name>.test); the test nodes it
   # starts are test/rostest_*.py (executable, never collected by pytest).
   add_rostest(test/base_laser.test)
-  #add_rostest(test/arm_gripper.test)
+  add_rostest(test/arm_gripper.test)
   #add_rostest(test/navigation.test)
   # --- end of rostest lines -------------------------------------------------------------
 endif()

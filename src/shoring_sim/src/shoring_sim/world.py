@@ -408,6 +408,7 @@ class SimWorld:
                 targetPosition=self._finger_target_m,
                 force=min(g.grip_force_n, lim.effort),
                 maxVelocity=min(g.speed_m_s / 2, lim.velocity_rad_s),
+                positionGain=0.5,
             )
 
     def joint_positions(self):
@@ -598,8 +599,8 @@ class SimWorld:
         self.joint_positions()
         speeds = [abs(self._joint_cache[n][1]) for n in FINGER_JOINTS]
         elapsed = self.time_s - command.started_s
-        reached = abs(self.gripper_width_m() - command.target_width_m) < 0.0005
-        still = max(speeds) < 0.002
+        reached = abs(self.gripper_width_m() - command.target_width_m) < 0.0002
+        still = max(speeds) < 0.0005
         if still and elapsed > 0.05:
             command.still_since_s = command.still_since_s or self.time_s
         else:
