@@ -28,6 +28,6 @@ if(CATKIN_ENABLE_TESTING)
   # starts are test/rostest_*.py (executable, never collected by pytest).
   add_rostest(test/base_laser.test)
   add_rostest(test/arm_gripper.test)
-  #add_rostest(test/navigation.test)
+  add_rostest(test/navigation.test)
   # --- end of rostest lines -------------------------------------------------------------
 endif()
