@@ -10,13 +10,14 @@ import actionlib
 import numpy as np
 import rospy
 import rostest
+from arm_poses import tool_down
 from geometry_msgs.msg import Point, Pose, Quaternion
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import JointState
+from shoring_sim.png import decode_png
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectoryPoint
 
-from arm_poses import tool_down
 from shoring_msgs.msg import (
     BlockStates,
     FollowJointTrajectoryAction,
@@ -24,7 +25,6 @@ from shoring_msgs.msg import (
     FollowJointTrajectoryResult,
 )
 from shoring_msgs.srv import CheckTower, Render, Settle
-from shoring_sim.png import decode_png
 
 TIMEOUT_S = 60.0
 ARM = [f"arm_{i}_joint" for i in range(1, 7)]
@@ -38,7 +38,10 @@ def joint_positions():
 
 def block_positions():
     msg = rospy.wait_for_message("sim/blocks", BlockStates, TIMEOUT_S)
-    return {n: np.array([p.position.x, p.position.y, p.position.z]) for n, p in zip(msg.names, msg.poses)}
+    return {
+        n: np.array([p.position.x, p.position.y, p.position.z])
+        for n, p in zip(msg.names, msg.poses)
+    }
 
 
 class ArmGripperTest(unittest.TestCase):
@@ -110,11 +113,17 @@ class ArmGripperTest(unittest.TestCase):
     def test_2_trajectory_ends_within_0_01_rad(self):
         target = tool_down(0.8, 0.0, 0.25)
         result = self.execute(self.goal([target], 4.0))
-        self.assertEqual(result.error_code, FollowJointTrajectoryResult.SUCCESSFUL, result.error_string)
+        self.assertEqual(
+            result.error_code, FollowJointTrajectoryResult.SUCCESSFUL, result.error_string
+        )
         positions = joint_positions()
         for name, q in zip(ARM, target):
             self.assertAlmostEqual(positions[name], q, delta=0.01, msg=name)
-        for name in ("gripper_finger_left_joint", "gripper_finger_right_joint", "wheel_front_left_joint"):
+        for name in (
+            "gripper_finger_left_joint",
+            "gripper_finger_right_joint",
+            "wheel_front_left_joint",
+        ):
             self.assertIn(name, positions)
 
     def test_3_grasp_of_nothing_fails(self):
@@ -133,13 +142,17 @@ class ArmGripperTest(unittest.TestCase):
         above = (here[0], here[1], 0.25)
         grasp_at = (here[0], here[1], a0[2])
         result = self.execute(self.line(above, grasp_at, 3.0))
-        self.assertEqual(result.error_code, FollowJointTrajectoryResult.SUCCESSFUL, result.error_string)
+        self.assertEqual(
+            result.error_code, FollowJointTrajectoryResult.SUCCESSFUL, result.error_string
+        )
         response = self.call("grasp")
         self.assertTrue(response.success, response.message)
         self.assertIn("holding a part", response.message)
         lifted = (grasp_at[0], grasp_at[1], grasp_at[2] + 0.1)
         result = self.execute(self.line(grasp_at, lifted, 2.0))
-        self.assertEqual(result.error_code, FollowJointTrajectoryResult.SUCCESSFUL, result.error_string)
+        self.assertEqual(
+            result.error_code, FollowJointTrajectoryResult.SUCCESSFUL, result.error_string
+        )
         a1 = block_positions()["a"]
         self.assertAlmostEqual(a1[2] - a0[2], 0.1, delta=0.005)
         self.assertLess(np.linalg.norm(a1[:2] - a0[:2]), 0.005)
@@ -163,7 +176,11 @@ class ArmGripperTest(unittest.TestCase):
         commanded = Pose(Point(b[0], b[1], b[2] + BLOCK_HEIGHT_M), Quaternion())
         blocks = rospy.wait_for_message("sim/blocks", BlockStates, TIMEOUT_S)
         commanded.orientation = blocks.poses[blocks.names.index("b")].orientation
-        response = self.check_tower(names=["a", "b"], expected_poses=[commanded, blocks.poses[blocks.names.index("b")]], position_tolerance_m=0.002)
+        response = self.check_tower(
+            names=["a", "b"],
+            expected_poses=[commanded, blocks.poses[blocks.names.index("b")]],
+            position_tolerance_m=0.002,
+        )
         self.assertTrue(response.settled)
         self.assertTrue(response.ok, response.message)
         self.assertLess(response.blocks[0].distance_m, 0.002)

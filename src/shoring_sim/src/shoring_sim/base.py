@@ -38,7 +38,7 @@ class OdomDrift:
     def check(self):
         for name, value in vars(self).items():
             if not math.isfinite(value) or ("noise" in name and value < 0):
-                raise ValueError(f"odometry drift {name} must be finite (noise >= 0), got {value!r}")
+                raise ValueError(f"odometry drift {name} must be finite (noise >= 0): {value!r}")
 
 
 def normalize_angle(a):

@@ -32,8 +32,9 @@ def yaw_error_mod_pi(matrix, expected):
     return min(d, math.pi - d)
 
 
-def check_block(name, matrix, expected, position_tolerance_m, yaw_tolerance_rad,
-                tilt_fell_rad=TILT_FELL_RAD):
+def check_block(
+    name, matrix, expected, position_tolerance_m, yaw_tolerance_rad, tilt_fell_rad=TILT_FELL_RAD
+):
     """Fell: tilted beyond ``tilt_fell_rad``, or farther than the tolerance from ``expected``."""
     tilt = tilt_of(matrix)
     if expected is None:

@@ -142,7 +142,8 @@ def _file(doc, key, base_dir, find_package):
 
 
 def _obstacle(doc, path):
-    doc.check_keys(path, OBSTACLE_KEYS | ({"type", "trigger_topic"} if path[0] == "faults" else set()))
+    fault_keys = {"type", "trigger_topic"} if path[0] == "faults" else set()
+    doc.check_keys(path, OBSTACLE_KEYS | fault_keys)
     size = doc.get(path + ("size_m",))
     if not isinstance(size, list) or len(size) != 3:
         raise doc.error(path + ("size_m",), f"must be a list of 3 numbers, got {size!r}")

@@ -29,11 +29,17 @@ from shoring_grounding.grounding import Grounding
 from shoring_grounding.transforms import matrix_of, quaternion_of, transform
 
 from . import checks
-from .bullet import bullet_client, pybullet
 from . import gripper as gripper_logic
 from . import trajectory as traj
-from .base import BaseLimits, DiffDriveBase, OdomDrift, footprint_corners, footprint_hits_grid
-from .base import rectangles_overlap
+from .base import (
+    BaseLimits,
+    DiffDriveBase,
+    OdomDrift,
+    footprint_corners,
+    footprint_hits_grid,
+    rectangles_overlap,
+)
+from .bullet import bullet_client, pybullet
 from .occupancy import wall_boxes
 
 LOG = logging.getLogger("shoring_sim")
@@ -94,9 +100,7 @@ class WorldParams:
     base: BaseLimits = field(default_factory=BaseLimits)
     drift: OdomDrift = field(default_factory=OdomDrift)
     gripper: gripper_logic.GripperLimits = field(default_factory=gripper_logic.GripperLimits)
-    trajectory: traj.TrajectoryDefaults = field(
-        default_factory=traj.TrajectoryDefaults
-    )
+    trajectory: traj.TrajectoryDefaults = field(default_factory=traj.TrajectoryDefaults)
 
     def check(self):
         if not (math.isfinite(self.time_step_s) and 0 < self.time_step_s <= 0.05):
@@ -197,6 +201,7 @@ class SimWorld:
         )
         self._load_robot(urdf_path)
         self.trajectory_run = None
+        self.last_collision = None  # what the base hit last (a wall or an obstacle name)
         self.gripper_command = None
         self.held = None  # (block name, constraint id, time held)
         self.slip_faults = [f for f in scenario.faults if f.type == "block_slip"]
@@ -268,7 +273,8 @@ class SimWorld:
         world = self.scenario.world
         half = [s / 2 for s in world.block_size_m]
         col = c.createCollisionShape(pybullet.GEOM_BOX, halfExtents=half)
-        vis = c.createVisualShape(pybullet.GEOM_BOX, halfExtents=half, rgbaColor=[0.76, 0.6, 0.4, 1])
+        wood = [0.76, 0.6, 0.4, 1]
+        vis = c.createVisualShape(pybullet.GEOM_BOX, halfExtents=half, rgbaColor=wood)
         placements = [(name, self.heap_matrix(slot)) for name, slot in self.scenario.heap.items()]
         placements += [
             (t.block, self.expected_block_matrix(t.level, t.direction, t.slot))
@@ -302,7 +308,8 @@ class SimWorld:
                 self.joint_limits[name] = traj.JointLimits(
                     name, info[8], info[9], info[11], info[10]
                 )
-        missing = [j for j in ARM_JOINTS + FINGER_JOINTS + WHEEL_JOINTS if j not in self.joint_index]
+        wanted = ARM_JOINTS + FINGER_JOINTS + WHEEL_JOINTS
+        missing = [j for j in wanted if j not in self.joint_index]
         if missing or "gripper_tcp" not in self.link_index or "laser_link" not in self.link_index:
             raise ValueError(
                 f"{urdf_path}: the robot lacks {', '.join(missing) or 'gripper_tcp or laser_link'}"
@@ -333,11 +340,11 @@ class SimWorld:
             c.setCollisionFilterGroupMask(self.robot, self.link_index[link], BASE_GROUP, 1)
         c.setCollisionFilterPair(self.robot, self.floor_body, -1, -1, 0)
         # the laser's pose on the base, from the URDF (the base is still at the origin)
-        state = c.getLinkState(self.robot, self.link_index["laser_link"], computeForwardKinematics=1)
+        laser_link = self.link_index["laser_link"]
+        state = c.getLinkState(self.robot, laser_link, computeForwardKinematics=1)
         self.laser_offset = matrix_of(state[4], state[5])
-        self._laser_local = np.column_stack(
-            [np.cos(self.params.laser.angles), np.sin(self.params.laser.angles), 0 * self.params.laser.angles]
-        )
+        angles = self.params.laser.angles
+        self._laser_local = np.column_stack([np.cos(angles), np.sin(angles), np.zeros_like(angles)])
         self._move_base_body()
 
     # -- the base ----------------------------------------------------------------------------
@@ -369,9 +376,7 @@ class SimWorld:
         hit = self.footprint_collides(pose) if pose != self.base.pose else None
         if hit:
             if self.base.wheel_rad_s != (0.0, 0.0) or self.base.collisions == 0:
-                LOG.warning(
-                    "the base hit %s at (%.2f, %.2f) and stopped", hit, *self.base.pose[:2]
-                )
+                LOG.warning("the base hit %s at (%.2f, %.2f) and stopped", hit, *self.base.pose[:2])
             self.base.stop()
             self.last_collision = hit
             return
@@ -416,9 +421,7 @@ class SimWorld:
         if self._joint_cache is None:
             indices = self.arm_indices + self.finger_indices
             states = self.client.getJointStates(self.robot, indices)
-            self._joint_cache = {
-                name: s for name, s in zip(ARM_JOINTS + FINGER_JOINTS, states)
-            }
+            self._joint_cache = {name: s for name, s in zip(ARM_JOINTS + FINGER_JOINTS, states)}
         return {name: s[0] for name, s in self._joint_cache.items()}
 
     def joint_state(self):
@@ -711,7 +714,8 @@ class SimWorld:
     def render(self, eye, target, up=(0.0, 0.0, 1.0), width=640, height=480, fov_deg=60.0):
         """RGB image [height, width, 3] (uint8) from TinyRenderer."""
         c = self.client
-        view = c.computeViewMatrix(list(map(float, eye)), list(map(float, target)), list(map(float, up)))
+        eye, target, up = ([float(v) for v in vector] for vector in (eye, target, up))
+        view = c.computeViewMatrix(eye, target, up)
         projection = c.computeProjectionMatrixFOV(fov_deg, width / height, 0.05, 60.0)
         _, _, rgba, _, _ = c.getCameraImage(
             width,

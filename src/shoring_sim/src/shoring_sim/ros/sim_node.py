@@ -187,15 +187,13 @@ class SimNode:
         self.use_sim_time = bool(rospy.get_param("/use_sim_time", False))
         self.publish_clock = bool(rospy.get_param("~publish_clock", True))
         self.publish_map_odom = bool(rospy.get_param("~publish_map_odom", False))
-        self.frames = {
-            k: rospy.get_param(f"~{k}_frame", k) for k in ("map", "odom")
-        } | {"base": rospy.get_param("~base_frame", "base_link")}
+        self.frames = {k: rospy.get_param(f"~{k}_frame", k) for k in ("map", "odom")} | {
+            "base": rospy.get_param("~base_frame", "base_link")
+        }
         self.lock = threading.Lock()
         self.waits = []
         self.goal_count = 0
-        self.fail_goals = {
-            f.goal_index for f in self.scenario.faults if f.type == "arm_goal_fails"
-        }
+        self.fail_goals = {f.goal_index for f in self.scenario.faults if f.type == "arm_goal_fails"}
         self.active_goal = None  # (goal handle, TrajectoryRun)
         self._wire()
 
@@ -327,7 +325,8 @@ class SimNode:
 
     def _on_settle(self, request):
         if not (math.isfinite(request.timeout_s) and request.timeout_s >= 0):
-            return SettleResponse(False, 0.0, [], f"timeout_s must be >= 0, got {request.timeout_s}")
+            text = f"timeout_s must be >= 0, got {request.timeout_s}"
+            return SettleResponse(False, 0.0, [], text)
         outcome = self._settle(request.timeout_s or self.settle_timeout_s)
         if outcome is None:
             return SettleResponse(False, 0.0, [], "the simulation did not answer in time")
@@ -361,7 +360,8 @@ class SimNode:
             )
         unknown = [n for n in request.names if n not in self.world.blocks]
         if unknown:
-            return refuse(f"unknown block {unknown[0]!r} (the world has {', '.join(self.world.blocks)})")
+            known = ", ".join(self.world.blocks)
+            return refuse(f"unknown block {unknown[0]!r} (the world has {known})")
         expected = {}
         for name, pose in zip(request.names, request.expected_poses):
             p, q = pose.position, pose.orientation
@@ -369,7 +369,8 @@ class SimNode:
             norm = math.sqrt(q.x**2 + q.y**2 + q.z**2 + q.w**2)
             if not all(math.isfinite(v) for v in values) or not 0.5 < norm < 1.5:
                 return refuse(f"expected pose of {name} is not finite or its quaternion not unit")
-            expected[name] = matrix_of((p.x, p.y, p.z), (q.x / norm, q.y / norm, q.z / norm, q.w / norm))
+            unit = (q.x / norm, q.y / norm, q.z / norm, q.w / norm)
+            expected[name] = matrix_of((p.x, p.y, p.z), unit)
         for field, value in (
             ("position_tolerance_m", request.position_tolerance_m),
             ("yaw_tolerance_rad", request.yaw_tolerance_rad),
@@ -394,7 +395,8 @@ class SimNode:
             why = (
                 f"tilted {math.degrees(bad.tilt_rad):.1f} deg"
                 if bad.tilt_rad > checks.TILT_FELL_RAD
-                else f"{bad.distance_m * 1000:.1f} mm and {math.degrees(bad.yaw_error_rad):.1f} deg "
+                else f"{bad.distance_m * 1000:.1f} mm and "
+                f"{math.degrees(bad.yaw_error_rad):.1f} deg "
                 f"from its expected pose (tolerances {pos_tol * 1000:.1f} mm, "
                 f"{math.degrees(yaw_tol):.1f} deg)"
             )

@@ -1,0 +1,175 @@
+"""The Bullet world without ROS: laser rays, base motion and collisions, grasping, checks."""
+
+import math
+
+import numpy as np
+import pytest
+from arm_poses import tool_down
+from conftest import URDF, package_path
+from shoring_sim.base import BaseLimits
+from shoring_sim.gripper import held_block
+from shoring_sim.png import decode_png, encode_png
+from shoring_sim.scenario import load_scenario, load_scenario_text
+from shoring_sim.trajectory import TrajectoryGoal, TrajectoryPoint
+from shoring_sim.world import SimWorld, WorldParams
+
+from shoring_sim import checks
+
+WALL_X_M = 3.0
+
+
+@pytest.fixture(scope="module")
+def wall_world(tmp_path_factory):
+    """A 5 m x 5 m map at 0.05 m with one wall face at x = 3.0 m, the robot at (1, 2.5)."""
+    folder = tmp_path_factory.mktemp("wall")
+    pixels = np.full((100, 100), 254, dtype=np.uint8)
+    pixels[:, 60:62] = 0  # columns 60-61: x 3.00-3.10 m
+    (folder / "wall.pgm").write_bytes(b"P5\n100 100\n255\n" + pixels.tobytes())
+    (folder / "wall.yaml").write_text("image: wall.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n")
+    text = (
+        f"map: {folder / 'wall.yaml'}\n"
+        f"world: {package_path('scenarios', 'test_room_world.yaml')}\n"
+        "robot_start: {x: 1.0, y: 2.5, yaw: 0.0}\n"
+    )
+    world = SimWorld(load_scenario_text(text, str(folder / "s.yaml")), URDF)
+    yield world
+    world.close()
+
+
+def test_a_ray_hits_the_wall_at_its_distance_to_1_cm(wall_world):
+    laser_x = wall_world.laser_matrix()[0, 3]
+    assert laser_x == pytest.approx(1.43, abs=1e-6)  # the URDF's laser_joint
+    ranges = wall_world.scan()
+    assert ranges.shape == (541,)
+    assert ranges[270] == pytest.approx(WALL_X_M - laser_x, abs=0.01)
+    angles = wall_world.params.laser.angles
+    for k in (230, 250, 290, 310):  # slanted beams meet the same face further out
+        assert ranges[k] == pytest.approx((WALL_X_M - laser_x) / math.cos(angles[k]), abs=0.01)
+    assert np.isinf(ranges[0]) and np.isinf(ranges[540])  # backwards: nothing within 20 m
+
+
+def test_the_base_drives_and_stops_at_the_wall(wall_world):
+    w = wall_world
+    dt = w.params.time_step_s
+    for _ in range(int(1.0 / dt)):
+        w.command_velocity(0.3, 0.0)
+        w.step()
+    x1 = w.base.pose[0]
+    # 1 s at 0.3 m/s minus the ramp-up of 0.3 / 2.5 s: 0.3 - 0.018 m
+    assert x1 - 1.0 == pytest.approx(0.3 - 0.3**2 / (2 * 2.5), abs=0.003)
+    assert w.base.odom[0] == pytest.approx(x1 - 1.0, abs=1e-9)  # no drift configured
+    assert w.joint_state()[1][-1] > 0  # wheels turned
+    for _ in range(int(1.0 / dt)):  # no new command: stops after cmd_timeout_s
+        w.step()
+    assert w.base.wheel_rad_s == (0.0, 0.0)
+    # 0.5 s more at 0.3 m/s, then braking at 2.5 m/s^2
+    assert w.base.pose[0] - x1 == pytest.approx(0.3 * 0.5 + 0.3**2 / (2 * 2.5), abs=0.003)
+    collisions = w.base.collisions
+    for _ in range(int(12.0 / dt)):  # 3.6 m more would cross the wall
+        w.command_velocity(0.3, 0.0)
+        w.step()
+    front = w.base.pose[0] + w.params.footprint_m[0] / 2
+    assert front <= WALL_X_M + 1e-9
+    assert front > WALL_X_M - 0.02
+    assert w.base.collisions > collisions
+
+
+def test_speed_limits_scale_both_wheels():
+    from shoring_sim.base import DiffDriveBase
+
+    base = DiffDriveBase(BaseLimits())
+    left, right = base.wheel_speeds_for(5.0, 1.0)
+    assert max(abs(left), abs(right)) == pytest.approx(12.0)
+    assert right / left == pytest.approx((5.0 + 0.25) / (5.0 - 0.25))
+    assert base.wheel_speeds_for(math.nan, 0.0) == (0.0, 0.0)
+
+
+def test_grasp_rule_two_fingers_hold_one_does_not():
+    assert held_block([(7, 40.0)], [(7, 35.0)], 60.0) == 7
+    assert held_block([(7, 40.0)], [], 60.0) is None  # one finger
+    assert held_block([(7, 40.0)], [(8, 40.0)], 60.0) is None  # two different bodies
+    assert held_block([(7, 20.0)], [(7, 40.0)], 60.0) is None  # below half the grip force
+    assert held_block([(7, 20.0), (7, 15.0)], [(7, 31.0)], 60.0) == 7  # contact points add up
+    assert held_block([(3, 50.0)], [(3, 50.0)], 60.0, candidates={7}) is None  # not a block
+
+
+@pytest.fixture(scope="module")
+def room_world():
+    world = SimWorld(load_scenario(package_path("scenarios", "test_room.yaml")), URDF)
+    yield world
+    world.close()
+
+
+def run_until(world, done, limit_s=20.0):
+    end = world.time_s + limit_s
+    while not done() and world.time_s < end:
+        world.step()
+    assert done(), "not done in time"
+
+
+def move_tool(world, start, end, duration_s, steps=10):
+    start, end = np.asarray(start, float), np.asarray(end, float)
+    points = [
+        TrajectoryPoint(tool_down(*(start + (end - start) * k / steps)), [], duration_s * k / steps)
+        for k in range(1, steps + 1)
+    ]
+    run = world.start_trajectory(TrajectoryGoal(list(world.arm_limits), points))
+    run_until(world, lambda: run.phase != run.ACTIVE)
+    assert run.phase == run.SUCCEEDED, run.message
+    final = world.joint_positions()
+    assert max(abs(final[n] - q) for n, q in zip(world.arm_limits, points[-1].positions)) < 0.01
+
+
+def gripper(world, kind):
+    command = world.start_gripper(kind)
+    run_until(world, lambda: command.done)
+    return command
+
+
+def test_grasp_needs_a_block_between_both_fingers(room_world):
+    w = room_world
+    assert not gripper(w, "grasp").success  # arm up: nothing between the fingers
+    gripper(w, "open")
+    a0 = w.block_matrix("a")[:3, 3]
+    move_tool(w, (0.8, 0.0, 0.25), (0.8, 0.0, 0.25), 3.0, steps=1)
+    move_tool(w, (0.8, 0.0, 0.25), (0.8, 0.0, 0.05), 2.0)
+    command = gripper(w, "grasp")
+    assert command.success and "holding a part" in command.message
+    assert w.held[0] == "a"
+    assert w.gripper_width_m() == pytest.approx(0.10, abs=0.002)  # the block's width
+    move_tool(w, (0.8, 0.0, 0.05), (0.8, 0.0, 0.15), 2.0)
+    assert w.block_matrix("a")[2, 3] - a0[2] == pytest.approx(0.10, abs=0.003)
+    command = gripper(w, "open")
+    assert command.success and w.held is None
+    run_until(w, w.blocks_at_rest, limit_s=5.0)
+    assert w.block_matrix("a")[2, 3] == pytest.approx(0.05, abs=0.002)  # dropped back down
+
+
+def test_checks_tilt_distance_and_yaw_modulo_pi():
+    from shoring_grounding.transforms import rotation_x, transform
+
+    expected = transform(1.0, 2.0, 0.05, 0.3)
+    turned = transform(1.0, 2.0, 0.05, 0.3 + math.pi)  # symmetric block: the same place
+    r = checks.check_block("a", turned, expected, 0.02, 0.05)
+    assert r.within and not r.fell and r.yaw_error_rad == pytest.approx(0.0, abs=1e-9)
+    r = checks.check_block("a", transform(1.03, 2.0, 0.05, 0.3), expected, 0.02, 0.05)
+    assert r.fell and r.distance_m == pytest.approx(0.03)
+    tilted = transform(1.0, 2.0, 0.05, 0.3) @ rotation_x(math.radians(30))
+    r = checks.check_block("a", tilted, None, 0.02, 0.05)
+    assert r.fell and math.isnan(r.distance_m) and r.tilt_rad == pytest.approx(math.radians(30))
+
+
+def test_render_and_png_round_trip(room_world):
+    eye, target, up = room_world.named_camera("top")
+    image = room_world.render(eye, target, up, 64, 48)
+    assert image.shape == (48, 64, 3) and len(np.unique(image.reshape(-1, 3), axis=0)) > 3
+    np.testing.assert_array_equal(decode_png(encode_png(image)), image)
+    with pytest.raises(KeyError, match="unknown camera"):
+        room_world.named_camera("side")
+
+
+def test_world_parameters_are_checked():
+    with pytest.raises(ValueError, match="time_step_s"):
+        WorldParams(time_step_s=math.nan).check()
+    with pytest.raises(ValueError, match="wheel_radius_m"):
+        BaseLimits(wheel_radius_m=-1.0).check()
