@@ -16,5 +16,6 @@ if(CATKIN_ENABLE_TESTING)
   # One line per launch file, relative to this directory; results land in catkin's test
   # results dir and are counted by `make test`. Example:
   add_rostest(system/plan_grounds_to_frames.test)
+  add_rostest(sim/sim_world_tf.test)
   # --- end of rostest system tests ------------------------------------------------------
 endif()

@@ -17,6 +17,7 @@
   <test_depend>shoring_bringup</test_depend>
   <test_depend>shoring_grounding</test_depend>
   <test_depend>shoring_msgs</test_depend>
+  <test_depend>shoring_sim</test_depend>
   <test_depend>tf2_ros</test_depend>
   <test_depend>shoring_task_planner</test_depend>
 </package>
