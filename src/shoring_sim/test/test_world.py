@@ -173,3 +173,27 @@ def test_world_parameters_are_checked():
         WorldParams(time_step_s=math.nan).check()
     with pytest.raises(ValueError, match="wheel_radius_m"):
         BaseLimits(wheel_radius_m=-1.0).check()
+
+
+def test_footprint_grid_check_matches_a_cell_by_cell_reference():
+    from shoring_sim.base import footprint_corners, footprint_hits_grid, rectangles_overlap
+    from shoring_sim.occupancy import OccupancyMap
+
+    rng = np.random.default_rng(3)
+    grid = OccupancyMap(rng.random((60, 60)) < 0.02, 0.1, (0.0, 0.0))
+
+    def reference(pose):
+        corners = footprint_corners(pose, 0.8, 0.5)
+        for r, c in zip(*np.nonzero(grid.occupied)):
+            x, y = c * 0.1, r * 0.1
+            cell = np.array([[x + 0.1, y + 0.1], [x, y + 0.1], [x, y], [x + 0.1, y]])
+            if rectangles_overlap(corners, cell):
+                return True
+        return False
+
+    answers = []
+    for _ in range(300):
+        pose = (rng.uniform(0.5, 5.5), rng.uniform(0.5, 5.5), rng.uniform(-math.pi, math.pi))
+        answers.append(footprint_hits_grid(pose, 0.8, 0.5, grid))
+        assert answers[-1] == reference(pose), pose
+    assert 0 < sum(answers) < len(answers)  # both answers occur

@@ -161,20 +161,34 @@ def rectangles_overlap(a, b):
     return True
 
 
-def footprint_hits_grid(corners, grid):
-    """True when an occupied cell of the occupancy grid lies inside the footprint."""
+def footprint_hits_grid(pose, length_m, width_m, grid):
+    """True when an occupied cell of the grid overlaps the rectangular footprint at ``pose``.
+
+    Separating-axis test of every occupied cell near the footprint, vectorised: the footprint's
+    bounding box against the cells' (world axes), then the cells' centres projected on the
+    footprint's own axes against its half sizes plus the cells' projected half extent.
+    """
+    corners = footprint_corners(pose, length_m, width_m)
     x0, y0 = corners.min(axis=0)
     x1, y1 = corners.max(axis=0)
-    if not grid.any_occupied_in(x0, y0, x1, y1):
-        return False
     res, (ox, oy) = grid.resolution_m, grid.origin_xy_m
     r0, c0 = grid.cell_of(x0, y0)
     r1, c1 = grid.cell_of(x1, y1)
     r0, c0, r1, c1 = max(r0, 0), max(c0, 0), min(r1, grid.rows - 1), min(c1, grid.cols - 1)
+    if r0 > r1 or c0 > c1:
+        return False
     rows, cols = np.nonzero(grid.occupied[r0 : r1 + 1, c0 : c1 + 1])
-    for r, c in zip(rows + r0, cols + c0):
-        cx, cy = ox + c * res, oy + r * res
-        cell = np.array([[cx + res, cy + res], [cx, cy + res], [cx, cy], [cx + res, cy]])
-        if rectangles_overlap(corners, cell):
-            return True
-    return False
+    if rows.size == 0:
+        return False
+    cx = ox + (cols + c0 + 0.5) * res
+    cy = oy + (rows + r0 + 0.5) * res
+    half = res / 2
+    # world axes: the footprint's bounding box against each cell (touching is not overlapping)
+    near = (cx + half > x0) & (cx - half < x1) & (cy + half > y0) & (cy - half < y1)
+    x, y, yaw = pose
+    c, s = math.cos(yaw), math.sin(yaw)
+    du = (cx - x) * c + (cy - y) * s
+    dv = -(cx - x) * s + (cy - y) * c
+    reach = half * (abs(c) + abs(s))
+    inside = (np.abs(du) < length_m / 2 + reach) & (np.abs(dv) < width_m / 2 + reach)
+    return bool(np.any(near & inside))

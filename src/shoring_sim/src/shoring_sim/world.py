@@ -50,8 +50,11 @@ WHEEL_JOINTS = tuple(
     f"wheel_{pos}_{side}_joint" for side in ("left", "right") for pos in ("front", "middle", "rear")
 )
 BASE_LINKS = ("forbot_body", "laser_link") + tuple(j[: -len("_joint")] for j in WHEEL_JOINTS)
-BASE_GROUP = 4  # collision filter group of the base body: the laser's rays skip it
-RAY_MASK = 0xFFFF & ~BASE_GROUP
+# The base body, wheels and laser collide with nothing in Bullet (filter group 0): the base moves
+# kinematically and is checked in the plane against walls, obstacles and blocks instead, and the
+# laser's rays skip it cheaply (rejected in the broadphase, before any narrow-phase test).
+BASE_GROUP = 0
+BASE_TOP_M = 0.36  # the URDF's forbot_body top: blocks centred higher pass over the base
 GEAR_RATIO = -1.0  # equal finger positions (the joints' axes point opposite ways)
 
 
@@ -337,7 +340,7 @@ class SimWorld:
         )
         c.changeConstraint(gear, gearRatio=GEAR_RATIO, maxForce=1000, erp=0.8)
         for link in BASE_LINKS:
-            c.setCollisionFilterGroupMask(self.robot, self.link_index[link], BASE_GROUP, 1)
+            c.setCollisionFilterGroupMask(self.robot, self.link_index[link], BASE_GROUP, 0)
         c.setCollisionFilterPair(self.robot, self.floor_body, -1, -1, 0)
         # the laser's pose on the base, from the URDF (the base is still at the origin)
         laser_link = self.link_index["laser_link"]
@@ -359,13 +362,33 @@ class SimWorld:
         self.base.command(linear_m_s, angular_rad_s, self.time_s)
 
     def footprint_collides(self, pose):
-        corners = footprint_corners(pose, *self.params.footprint_m)
-        if footprint_hits_grid(corners, self.scenario.grid):
+        """What the base footprint at ``pose`` would overlap: a wall, an obstacle, a block."""
+        length, width = self.params.footprint_m
+        if footprint_hits_grid(pose, length, width, self.scenario.grid):
             return "a wall"
+        corners = None
+        reach = math.hypot(length, width) / 2
         for name, (_, o) in self.obstacles.items():
+            if math.hypot(o.x_m - pose[0], o.y_m - pose[1]) > reach + math.hypot(*o.size_m[:2]) / 2:
+                continue
+            corners = footprint_corners(pose, length, width) if corners is None else corners
             box = footprint_corners((o.x_m, o.y_m, o.yaw_rad), o.size_m[0], o.size_m[1])
             if rectangles_overlap(corners, box):
                 return f"obstacle {name}"
+        held = self.held[0] if self.held is not None else None
+        size = self.scenario.world.block_size_m
+        for name, body in self.blocks.items():
+            position, orientation = self.client.getBasePositionAndOrientation(body)
+            if name == held or position[2] > BASE_TOP_M:
+                continue  # in the hand, or above the base (on a tower level the base clears)
+            if math.hypot(position[0] - pose[0], position[1] - pose[1]) > reach + size[1] / 2:
+                continue
+            matrix = matrix_of(position, orientation)
+            yaw = math.atan2(matrix[1, 0], matrix[0, 0])
+            corners = footprint_corners(pose, length, width) if corners is None else corners
+            box = footprint_corners((matrix[0, 3], matrix[1, 3], yaw), size[0], size[1])
+            if rectangles_overlap(corners, box):
+                return f"block {name}"
         return None
 
     def _step_base(self, dt):
@@ -655,10 +678,9 @@ class SimWorld:
         origin = m[:3, 3]
         starts = origin + directions * laser.range_min_m
         ends = origin + directions * laser.range_max_m
-        hits = self.client.rayTestBatch(
-            starts.tolist(), ends.tolist(), numThreads=1, collisionFilterMask=RAY_MASK
-        )
-        fraction = np.array([h[2] if h[0] >= 0 else np.inf for h in hits])
+        hits = self.client.rayTestBatch(starts.tolist(), ends.tolist(), numThreads=1)
+        fraction = np.fromiter((h[2] for h in hits), float, len(hits))
+        fraction[np.fromiter((h[0] for h in hits), int, len(hits)) < 0] = np.inf
         ranges = laser.range_min_m + fraction * (laser.range_max_m - laser.range_min_m)
         if laser.noise_std_m > 0:
             finite = np.isfinite(ranges)
