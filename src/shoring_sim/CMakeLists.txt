@@ -29,5 +29,6 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/base_laser.test)
   add_rostest(test/arm_gripper.test)
   add_rostest(test/navigation.test)
+  add_rostest(test/faults.test)
   # --- end of rostest lines -------------------------------------------------------------
 endif()

@@ -146,3 +146,23 @@ def test_a_world_not_in_map_is_refused(tmp_path):
 def test_yaml_syntax_error_names_the_line():
     with pytest.raises(ScenarioError, match=r"inline.yaml:\d+"):
         load("map: [unclosed\n")
+
+
+def test_check_scenario_exits_2_on_a_bad_file(tmp_path):
+    import subprocess
+    import sys
+
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(GOOD.replace("../maps/willow-full.yaml", "nowhere.yaml"))
+    script = package_path("scripts", "check_scenario")
+    env_path = ":".join(sys.path)
+    good = package_path("scenarios", "test_room.yaml")
+    run = subprocess.run(
+        [sys.executable, script, good, str(bad)],
+        capture_output=True,
+        text=True,
+        env={"PYTHONPATH": env_path, "PATH": "/usr/bin:/bin"},
+    )
+    assert run.returncode == 2
+    assert "test_room.yaml: ok" in run.stdout
+    assert "bad.yaml" in run.stderr and "key 'map'" in run.stderr
