@@ -29,6 +29,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/base_laser.test)
   add_rostest(test/arm_gripper.test)
   add_rostest(test/navigation.test)
+  add_rostest(test/navigation_localization.test)
   add_rostest(test/faults.test)
   # --- end of rostest lines -------------------------------------------------------------
 endif()

@@ -1,5 +1,9 @@
 #!/usr/bin/python3
-"""move_base drives the simulated robot to a goal 5 m away on the Willow map."""
+"""move_base drives the simulated robot to a goal 5 m away on the Willow map.
+
+~localization (bool, false): the localization node runs; its estimate must end near the truth.
+~goal_tolerance_m (0.2): how far from the goal the true pose may end.
+"""
 
 import math
 import unittest
@@ -9,6 +13,7 @@ import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
 from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
+from geometry_msgs.msg import PoseWithCovarianceStamped
 from nav_msgs.msg import Odometry
 
 GOAL_XY = (8.0, 5.75)
@@ -31,7 +36,13 @@ class NavigationTest(unittest.TestCase):
         self.assertEqual(client.get_state(), GoalStatus.SUCCEEDED, client.get_goal_status_text())
         truth = rospy.wait_for_message("sim/ground_truth", Odometry, 10.0).pose.pose.position
         miss = math.hypot(truth.x - GOAL_XY[0], truth.y - GOAL_XY[1])
-        self.assertLess(miss, 0.2, f"the robot stopped {miss:.2f} m from the goal")
+        tolerance = rospy.get_param("~goal_tolerance_m", 0.2)
+        self.assertLess(miss, tolerance, f"the robot stopped {miss:.2f} m from the goal")
+        if rospy.get_param("~localization", False):
+            estimate = rospy.wait_for_message("amcl_pose", PoseWithCovarianceStamped, 30.0)
+            p = estimate.pose.pose.position
+            error = math.hypot(p.x - truth.x, p.y - truth.y)
+            self.assertLess(error, tolerance, f"the estimate is {error:.2f} m off")
 
 
 if __name__ == "__main__":
