@@ -31,5 +31,6 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/navigation.test)
   add_rostest(test/navigation_localization.test)
   add_rostest(test/faults.test)
+  add_rostest(test/pick_place_can.test)
   # --- end of rostest lines -------------------------------------------------------------
 endif()

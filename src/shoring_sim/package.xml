@@ -23,6 +23,7 @@
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>shoring_can_driver</exec_depend>
   <exec_depend>shoring_description</exec_depend>
   <exec_depend>shoring_grounding</exec_depend>
   <exec_depend>shoring_msgs</exec_depend>

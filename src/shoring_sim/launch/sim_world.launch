@@ -4,8 +4,11 @@
 <launch>
   <arg name="scenario" default="$(find shoring_sim)/scenarios/test_room.yaml" />
   <arg name="real_time_factor" default="1.0" />
-  <!-- direct: the simulator offers the arm and gripper interfaces itself. can (the CAN drivers
-       in the loop) is not built yet: the node refuses it. -->
+  <!-- direct: the simulator offers the arm and gripper interfaces itself. can: shoring_can_driver's
+       arm_driver and gripper_driver offer them, on their buses with simulated CiA 402 drives and
+       a simulated WSG (~simulate), and the Bullet arm and fingers follow their joint_states; a
+       block between the fingers is reported to the gripper (gripper_driver/sim/insert_part).
+       The drivers run on wall-clock time: use real_time_factor 1 with drivers:=can. -->
   <arg name="drivers" default="direct" />
   <arg name="use_sim_time" default="true" />
   <arg name="publish_map_odom" default="false" />
@@ -17,5 +20,23 @@
     <param name="drivers" value="$(arg drivers)" />
     <param name="publish_map_odom" value="$(arg publish_map_odom)" />
   </node>
+  <group if="$(eval drivers == 'can')">
+    <node pkg="shoring_can_driver" type="arm_driver" name="arm_driver" output="screen">
+      <param name="bus" value="virtual:arm" />
+      <param name="simulate" value="true" />
+      <param name="sim_speed_factor" value="1.5" />
+    </node>
+    <node pkg="shoring_can_driver" type="gripper_driver" name="gripper_driver" output="screen">
+      <param name="bus" value="virtual:gripper" />
+      <param name="simulate" value="true" />
+      <param name="max_force_n" value="60.0" />
+      <param name="open_width_mm" value="110.0" />
+      <param name="closed_width_mm" value="50.0" />
+      <!-- one finger's travel, the URDF's left finger (the right one mimics it) -->
+      <param name="joint_name" value="gripper_finger_left_joint" />
+      <param name="publish_rate_hz" value="50.0" />
+      <param name="sim_part_width_mm" value="100.0" />
+    </node>
+  </group>
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher" />
 </launch>

@@ -182,6 +182,7 @@ class SimWorld:
         self.params.check()
         self.scenario = scenario
         self.grounding = Grounding(scenario.world)
+        self.follow_drivers = False  # drivers:=can: arm and fingers follow the drivers' positions
         self.time_s = 0.0
         self.steps = 0
         self._rng = np.random.default_rng(self.params.seed)
@@ -215,6 +216,7 @@ class SimWorld:
         self._apply_arm_targets()
         self._apply_finger_target()
         self._joint_cache = None
+        self.part = None  # follow mode: the block between the fingers (name) or None
 
     # -- building ------------------------------------------------------------------------
 
@@ -435,7 +437,10 @@ class SimWorld:
                 pybullet.POSITION_CONTROL,
                 targetPosition=self._finger_target_m,
                 force=min(g.grip_force_n, lim.effort),
-                maxVelocity=min(g.speed_m_s / 2, lim.velocity_rad_s),
+                # following the CAN drivers: as fast as the URDF allows, to keep up with them
+                maxVelocity=lim.velocity_rad_s
+                if self.follow_drivers
+                else min(g.speed_m_s / 2, lim.velocity_rad_s),
                 positionGain=0.5,
             )
 
@@ -447,10 +452,11 @@ class SimWorld:
             self._joint_cache = {name: s for name, s in zip(ARM_JOINTS + FINGER_JOINTS, states)}
         return {name: s[0] for name, s in self._joint_cache.items()}
 
-    def joint_state(self):
-        """(names, positions, velocities, efforts) of the arm, fingers and wheels."""
+    def joint_state(self, arm=True):
+        """(names, positions, velocities, efforts) of the arm and fingers (unless ``arm`` is
+        false: the CAN drivers publish those) and the wheels."""
         self.joint_positions()
-        names = list(ARM_JOINTS + FINGER_JOINTS)
+        names = list(ARM_JOINTS + FINGER_JOINTS) if arm else []
         states = [self._joint_cache[n] for n in names]
         positions = [s[0] for s in states]
         velocities = [s[1] for s in states]
@@ -650,6 +656,63 @@ class SimWorld:
                 self.slipped.add(name)
                 return
 
+    # -- following the CAN drivers (drivers:=can) ------------------------------------------
+
+    def follow_arm(self, positions):
+        """Arm targets from the drivers' joint_states (name -> rad); unknown names are ignored."""
+        changed = False
+        for k, name in enumerate(ARM_JOINTS):
+            if name in positions and math.isfinite(positions[name]):
+                lim = self.arm_limits[name]
+                self._arm_target[k] = min(max(positions[name], lim.lower_rad), lim.upper_rad)
+                self._arm_velocity_target[k] = 0.0
+                changed = True
+        if changed:
+            self._apply_arm_targets()
+
+    def follow_fingers(self, finger_travel_m):
+        """Finger targets from gripper_driver's joint state (one finger's travel, m).
+
+        When the drivers' width reaches the block between the fingers, the fingers are driven
+        2 mm into it, so that they press it with the grip force as the real fingers would.
+        """
+        if not math.isfinite(finger_travel_m):
+            return
+        g = self.params.gripper
+        target = min(max(finger_travel_m, 0.0), g.open_width_m / 2)
+        if self.part is not None and self.held is None:
+            half = self.scenario.world.block_width_m / 2
+            if target <= half + 0.001:
+                target = half - 0.002
+        elif self.held is not None:
+            half = self.scenario.world.block_width_m / 2
+            if target > half + 0.003:
+                self._release()
+            else:
+                target = half - 0.002
+        self._finger_target_m = target
+        self._apply_finger_target()
+
+    def block_between_fingers(self):
+        """The block a ray from the left finger's inner face to the right one's meets, or None."""
+        c = self.client
+        ends = []
+        for j in self.finger_indices:
+            state = c.getLinkState(self.robot, j, computeForwardKinematics=1)
+            m = matrix_of(state[4], state[5])
+            ends.append([(m @ np.array([0.0, 0.0, z, 1.0]))[:3].tolist() for z in (0.02, 0.045)])
+        hits = c.rayTestBatch(ends[0], ends[1], numThreads=1)
+        for hit in hits:
+            if hit[0] in self.block_of_body:
+                return self.block_of_body[hit[0]]
+        return None
+
+    def _step_follow(self):
+        self.part = self.block_between_fingers()
+        if self.held is None and self.part is not None:
+            if self.gripper_width_m() <= self.scenario.world.block_width_m + 0.001:
+                self._grip()
+
     # -- stepping ------------------------------------------------------------------------
 
     def step(self):
@@ -660,8 +723,11 @@ class SimWorld:
         self.time_s = (self.steps + 1) * dt
         self.steps += 1
         self._joint_cache = None
-        self._check_arm()
-        self._step_gripper()
+        if self.follow_drivers:
+            self._step_follow()
+        else:
+            self._check_arm()
+            self._step_gripper()
         self._step_faults()
 
     # -- the laser -------------------------------------------------------------------------

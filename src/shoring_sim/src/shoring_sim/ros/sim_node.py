@@ -160,10 +160,9 @@ class _Wait:
 class SimNode:
     def __init__(self):
         self.drivers = rospy.get_param("~drivers", "direct")
-        if self.drivers != "direct":
+        if self.drivers not in ("direct", "can"):
             raise ParameterError(
-                f"parameter ~drivers is {self.drivers!r}: only 'direct' is built (drivers:=can, "
-                "the CAN drivers in the loop, is not built yet)"
+                f"parameter ~drivers must be 'direct' or 'can', got {self.drivers!r}"
             )
         path = rospy.get_param("~scenario", "")
         if not path:
@@ -195,6 +194,8 @@ class SimNode:
         self.goal_count = 0
         self.fail_goals = {f.goal_index for f in self.scenario.faults if f.type == "arm_goal_fails"}
         self.active_goal = None  # (goal handle, TrajectoryRun)
+        self.part_told = None  # drivers:=can: the part the simulated gripper was told about
+        self.world.follow_drivers = self.drivers == "can"
         self._wire()
 
     @staticmethod
@@ -221,10 +222,18 @@ class SimNode:
         self.blocks_pub = rospy.Publisher("sim/blocks", BlockStates, queue_size=5)
         self.tf = tf2_ros.TransformBroadcaster()
         rospy.Subscriber("cmd_vel", Twist, self._on_cmd_vel, queue_size=10)
-        self.services = [
-            rospy.Service(f"gripper_driver/{kind}", Trigger, self._gripper_handler(kind))
-            for kind in ("open", "close", "grasp", "stop", "home")
-        ]
+        self.services = []
+        if self.drivers == "direct":
+            self.services = [
+                rospy.Service(f"gripper_driver/{kind}", Trigger, self._gripper_handler(kind))
+                for kind in ("open", "close", "grasp", "stop", "home")
+            ]
+        else:  # the CAN drivers offer the arm and the gripper; Bullet follows their positions
+            rospy.Subscriber("joint_states", JointState, self._on_driver_joints, queue_size=20)
+            self.part_services = {
+                kind: rospy.ServiceProxy(f"gripper_driver/sim/{kind}_part", Trigger)
+                for kind in ("insert", "remove")
+            }
         self.services += [
             rospy.Service("~settle", Settle, self._on_settle),
             rospy.Service("~check_tower", CheckTower, self._on_check_tower),
@@ -238,6 +247,8 @@ class SimNode:
                         fault.trigger_topic, rospy.AnyMsg, self._fault_trigger(fault), queue_size=1
                     )
                 )
+        if self.drivers != "direct":
+            return
         self.server = actionlib.ActionServer(
             "arm_driver/follow_joint_trajectory",
             FollowJointTrajectoryAction,
@@ -257,6 +268,29 @@ class SimNode:
     def _on_cmd_vel(self, msg):
         with self.lock:
             self.world.command_velocity(msg.linear.x, msg.angular.z)
+
+    def _on_driver_joints(self, msg):
+        if "arm_1_joint" not in msg.name and "gripper_finger_left_joint" not in msg.name:
+            return  # e.g. the wheels this node publishes itself
+        positions = dict(zip(msg.name, msg.position))
+        with self.lock:
+            self.world.follow_arm(positions)
+            if "gripper_finger_left_joint" in positions:
+                self.world.follow_fingers(positions["gripper_finger_left_joint"])
+
+    def _tell_gripper(self, part):
+        """drivers:=can: tell the simulated gripper whether a part is between its fingers."""
+        kind = "insert" if part else "remove"
+
+        def call():
+            try:
+                self.part_services[kind].wait_for_service(10.0)
+                self.part_services[kind]()
+                rospy.loginfo("shoring_sim: told the gripper: %s part (%s)", kind, part or "-")
+            except (rospy.ServiceException, rospy.ROSException) as error:
+                rospy.logwarn("shoring_sim: gripper_driver/sim/%s_part failed: %s", kind, error)
+
+        threading.Thread(target=call, daemon=True).start()
 
     def _wait(self, check, wall_s=WAIT_WALL_S):
         """Registers a check run after every step; blocks until it returns non-None."""
@@ -548,9 +582,13 @@ class SimNode:
                 self._update_goal(stamp, due["joints"])
             base = self.world.base
             truth, odom, wheels = base.pose, base.odom, base.twist()
-            joints = self.world.joint_state() if due["joints"] else None
+            joints = self.world.joint_state(arm=self.drivers == "direct") if due["joints"] else None
+            part = self.world.part if self.drivers == "can" else None
             ranges = self.world.scan() if due["scan"] else None
             blocks = self.world.block_matrices() if due["blocks"] else None
+        if self.drivers == "can" and part != self.part_told:
+            self.part_told = part
+            self._tell_gripper(part)
         if self.publish_clock:
             self.clock_pub.publish(Clock(clock=rospy.Time.from_sec(now)))
         if due["odom"]:
