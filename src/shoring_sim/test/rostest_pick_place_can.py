@@ -28,6 +28,9 @@ class PickPlaceCanTest(SimClient, unittest.TestCase):
         response = self.call("grasp")  # the simulated gripper was told about the block
         self.assertTrue(response.success, response.message)
         self.assertIn("holding a part", response.message)
+        # gripper_driver publishes the new width only after its grasp command returned (its
+        # poll skips while a command runs); Bullet's fingers follow that joint state
+        rospy.sleep(0.5)
         high = 0.35
         result = self.execute(self.line(grasp_at, (here[0], here[1], high), 2.0, steps=5))
         self.assertEqual(result.error_code, 0, result.error_string)
