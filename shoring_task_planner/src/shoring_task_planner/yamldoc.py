@@ -3,9 +3,18 @@
 :class:`YamlDocument` parses a file once for its data and once for the line of every
 key and list item, so that a validator can say ``world.yaml:12: key 'tower.pose':
 must be a list of 3 numbers``.
+
+Input is refused before it can hurt: text that is not UTF-8, nesting deeper than
+:data:`MAX_DEPTH`, aliases that refer to themselves or expand to more than :data:`MAX_NODES`
+nodes, duplicate keys, and numbers that are not finite.
 """
 
+import math
+
 import yaml
+
+MAX_DEPTH = 64  # nesting of mappings and lists; real input files need fewer than 10
+MAX_NODES = 100_000  # nodes after alias expansion; guards against exponential aliases
 
 
 class YamlFileError(ValueError):
@@ -29,23 +38,56 @@ class YamlDocument:
         self.error_class = error_class
         try:
             node = yaml.compose(text, Loader=yaml.SafeLoader)
-            self.data = yaml.safe_load(text)
         except yaml.YAMLError as error:
             mark = getattr(error, "problem_mark", None)
             line = mark.line + 1 if mark else None
             problem = getattr(error, "problem", None) or str(error)
             raise error_class(source, f"YAML does not parse: {problem}", line=line) from None
+        except RecursionError:
+            raise error_class(source, f"nesting deeper than {MAX_DEPTH} levels") from None
         self.lines = {}
+        self._visited = 0
         if node is not None:
-            self._index(node, ())
+            self._index(node, (), set())
+        # Only now, with depth, aliases and keys checked, is the data built.
+        try:
+            self.data = yaml.SafeLoader.construct_document(_Constructor(), node) if node else None
+        except (yaml.YAMLError, ValueError, OverflowError) as error:
+            mark = getattr(error, "problem_mark", None)
+            problem = getattr(error, "problem", None) or str(error)
+            raise error_class(
+                source, f"YAML value not allowed: {problem}", line=mark.line + 1 if mark else None
+            ) from None
         if not isinstance(self.data, dict):
             raise error_class(source, "the file must hold a mapping of keys")
 
-    def _index(self, node, path):
-        self.lines[path] = node.start_mark.line + 1
+    def _index(self, node, path, ancestors):
+        line = node.start_mark.line + 1
+        self._visited += 1
+        if self._visited > MAX_NODES:
+            raise self.error_class(
+                self.source, f"more than {MAX_NODES} values (aliases that expand too far?)"
+            )
+        if len(path) > MAX_DEPTH:
+            raise self.error_class(
+                self.source, f"nesting deeper than {MAX_DEPTH} levels", line=line
+            )
+        if id(node) in ancestors:
+            raise self.error_class(self.source, "an alias refers to itself", line=line)
+        self.lines[path] = line
+        if not isinstance(node, (yaml.MappingNode, yaml.SequenceNode)):
+            return
+        ancestors = ancestors | {id(node)}
         if isinstance(node, yaml.MappingNode):
             seen = set()
             for key_node, value_node in node.value:
+                if not isinstance(key_node, yaml.ScalarNode):
+                    raise self.error_class(
+                        self.source,
+                        "a key must be a plain name, not a list or mapping",
+                        ".".join(str(p) for p in path) or None,
+                        key_node.start_mark.line + 1,
+                    )
                 key = key_node.value
                 dotted = ".".join(str(p) for p in path + (key,))
                 if key in seen:
@@ -53,11 +95,11 @@ class YamlDocument:
                         self.source, "appears twice", dotted, key_node.start_mark.line + 1
                     )
                 seen.add(key)
-                self._index(value_node, path + (key,))
+                self._index(value_node, path + (key,), ancestors)
                 self.lines[path + (key,)] = key_node.start_mark.line + 1
-        elif isinstance(node, yaml.SequenceNode):
+        else:
             for i, item in enumerate(node.value):
-                self._index(item, path + (i,))
+                self._index(item, path + (i,), ancestors)
 
     def error(self, path, message):
         key = ".".join(str(p) for p in path) if path else None
@@ -96,23 +138,46 @@ class YamlDocument:
                     tuple(path) + (key,), f"unknown key (allowed: {', '.join(sorted(allowed))})"
                 )
 
-    def number(self, path, minimum=None, required=True, default=None, exclusive=False):
-        """A float (an int is accepted); ``minimum`` is inclusive unless ``exclusive``."""
+    def number(
+        self, path, minimum=None, required=True, default=None, exclusive=False, maximum=None
+    ):
+        """A finite float (an int is accepted) in [minimum, maximum].
+
+        ``minimum`` is inclusive unless ``exclusive``; NaN and infinities are refused always.
+        """
         value = self.get(path, required, default)
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise self.error(path, f"must be a number, got {value!r}")
+        try:
+            value = float(value)
+        except OverflowError:  # an int beyond a float's range
+            raise self.error(path, "must be a finite number, got a number too large") from None
+        if not math.isfinite(value):
+            raise self.error(path, f"must be a finite number, got {value!r}")
         if minimum is not None and (value <= minimum if exclusive else value < minimum):
             relation = "greater than" if exclusive else "at least"
             raise self.error(path, f"must be {relation} {minimum:g}, got {value:g}")
-        return float(value)
+        if maximum is not None and value > maximum:
+            raise self.error(path, f"must be at most {maximum:g}, got {value:g}")
+        return value
 
-    def integer(self, path, minimum, required=True, default=None):
+    def integer(self, path, minimum, required=True, default=None, maximum=2**31 - 1):
+        """An int in [minimum, maximum]; the default maximum is a signed 32-bit int's."""
         value = self.get(path, required, default)
         if isinstance(value, bool) or not isinstance(value, int):
             raise self.error(path, f"must be an integer, got {value!r}")
         if value < minimum:
             raise self.error(path, f"must be at least {minimum}, got {value}")
+        if value > maximum:
+            raise self.error(path, f"must be at most {maximum}, got {value}")
         return value
+
+
+class _Constructor(yaml.SafeLoader):
+    """SafeLoader's constructor on an already composed node (no text of its own)."""
+
+    def __init__(self):
+        yaml.SafeLoader.__init__(self, "")
 
 
 def read_text(path, error_class=YamlFileError):
@@ -122,6 +187,10 @@ def read_text(path, error_class=YamlFileError):
             return stream.read()
     except OSError as error:
         raise error_class(path, f"cannot read the file: {error.strerror}") from None
+    except UnicodeDecodeError as error:
+        raise error_class(
+            path, f"is not UTF-8 text (byte {error.start} is 0x{error.object[error.start]:02x})"
+        ) from None
 
 
 def load_from_parameters(params, name, load_file, load_text):

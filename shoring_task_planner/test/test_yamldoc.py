@@ -1,0 +1,108 @@
+"""The YAML reader refuses input that would crash, hang or silently mislead its callers."""
+
+import pytest
+import yaml
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from shoring_task_planner.yamldoc import (
+    MAX_DEPTH,
+    MAX_NODES,
+    YamlDocument,
+    YamlFileError,
+    read_text,
+)
+
+
+def error_of(text):
+    with pytest.raises(YamlFileError) as caught:
+        YamlDocument(text, "in.yaml")
+    return str(caught.value)
+
+
+def test_a_plain_document_keeps_its_data_and_lines():
+    doc = YamlDocument("a: 1\nb:\n  - x\n  - {c: 2.5}\n", "in.yaml")
+    assert doc.data == {"a": 1, "b": ["x", {"c": 2.5}]}
+    assert doc.lines[("b", 1, "c")] == 4
+
+
+@pytest.mark.parametrize(
+    "text, fragment",
+    [
+        ("a: &x [*x]\n", "an alias refers to itself"),
+        ("a: " + "[" * 5000 + "]" * 5000 + "\n", "nesting deeper than"),
+        ("a: " + "[" * (MAX_DEPTH + 2) + "]" * (MAX_DEPTH + 2) + "\n", "nesting deeper than"),
+        ("{[1]: 2}\n", "a key must be a plain name"),
+        ("a: 1\na: 2\n", "key 'a': appears twice"),
+        ("- 1\n", "must hold a mapping"),
+        ("a: !!python/object:os.system x\n", "YAML value not allowed"),
+        ("a: [1\n", "YAML does not parse"),
+    ],
+)
+def test_malformed_documents_are_refused_by_name(text, fragment):
+    assert fragment in error_of(text)
+
+
+def test_exponential_aliases_stop_at_the_node_limit():
+    lines = ["l0: &l0 [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]"]
+    for level in range(1, 7):  # 10^7 values if expanded
+        refs = ", ".join([f"*l{level - 1}"] * 10)
+        lines.append(f"l{level}: &l{level} [{refs}]")
+    assert f"more than {MAX_NODES} values" in error_of("\n".join(lines) + "\n")
+
+
+@pytest.mark.parametrize("value", [".nan", ".inf", "-.inf", "1" + "0" * 400])
+def test_numbers_must_be_finite(value):
+    doc = YamlDocument(f"a: {value}\n", "in.yaml")
+    with pytest.raises(YamlFileError, match="key 'a': must be a finite number"):
+        doc.number(("a",))
+
+
+def test_number_and_integer_ranges():
+    doc = YamlDocument("x: 5.5\nn: 4294967296\nm: 3\n", "in.yaml")
+    assert doc.number(("x",), minimum=0, maximum=10) == 5.5
+    with pytest.raises(YamlFileError, match="at most 5"):
+        doc.number(("x",), maximum=5)
+    with pytest.raises(YamlFileError, match="key 'n': must be at most 2147483647"):
+        doc.integer(("n",), 0)
+    with pytest.raises(YamlFileError, match="must be at most 2"):
+        doc.integer(("m",), 0, maximum=2)
+
+
+def test_text_that_is_not_utf8_is_named(tmp_path):
+    path = tmp_path / "latin1.yaml"
+    path.write_bytes(b"name: caf\xe9\n")
+    with pytest.raises(YamlFileError, match=r"is not UTF-8 text \(byte 9 is 0xe9\)"):
+        read_text(str(path))
+
+
+yaml_values = st.recursive(
+    st.none() | st.booleans() | st.floats() | st.integers() | st.text(max_size=8),
+    lambda children: (
+        st.lists(children, max_size=4) | st.dictionaries(st.text(max_size=5), children, max_size=4)
+    ),
+    max_leaves=20,
+)
+
+
+@settings(max_examples=150, deadline=None)
+@given(yaml_values)
+def test_generated_documents_load_or_fail_with_the_loader_error(value):
+    text = yaml.safe_dump({"root": value})
+    try:
+        doc = YamlDocument(text, "gen.yaml")
+    except YamlFileError:
+        return
+    try:
+        doc.number(("root",))
+    except YamlFileError:
+        pass
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.text(max_size=60))
+def test_arbitrary_text_never_raises_anything_but_the_loader_error(text):
+    try:
+        YamlDocument(text, "gen.yaml")
+    except YamlFileError:
+        pass
