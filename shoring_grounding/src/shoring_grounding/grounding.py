@@ -147,31 +147,37 @@ class Grounding:
     def _build_frames(self):
         world, tower, heap = self.world, self.world.tower, self.world.heap
         for area in world.areas.values():
-            self.frames[area.name] = (
-                world.frame,
-                transform(area.pose[0], area.pose[1], 0.0, area.pose[2]),
+            self._add_frame(
+                area.name, world.frame, transform(area.pose[0], area.pose[1], 0.0, area.pose[2])
             )
-        self.frames[tower.name] = (
-            tower.area,
-            transform(tower.pose[0], tower.pose[1], 0.0, tower.pose[2]),
+        self._add_frame(
+            tower.name, tower.area, transform(tower.pose[0], tower.pose[1], 0.0, tower.pose[2])
         )
-        self.frames[heap.name] = (
-            heap.area,
-            transform(heap.pose[0], heap.pose[1], 0.0, heap.pose[2]),
+        self._add_frame(
+            heap.name, heap.area, transform(heap.pose[0], heap.pose[1], 0.0, heap.pose[2])
         )
         for level in range(1, tower.max_levels + 1):
             for direction in (1, 2):
                 for n in range(1, tower.blocks_per_level + 1):
                     frame = self.tower_slot_frame(level, direction, n)
-                    self.frames[frame] = (tower.name, self.tower_slot(level, direction, n))
+                    self._add_frame(frame, tower.name, self.tower_slot(level, direction, n))
         for n in range(1, tower.robot_positions + 1):
-            self.frames[self.tower_robot_frame(n)] = (tower.name, self.tower_robot_position(n))
+            self._add_frame(self.tower_robot_frame(n), tower.name, self.tower_robot_position(n))
         for index in range(1, len(heap.slots) + 1):
-            self.frames[self.heap_slot_frame(index)] = (heap.name, self.heap_slot(index))
+            self._add_frame(self.heap_slot_frame(index), heap.name, self.heap_slot(index))
         for block in world.blocks:
             slot = self.heap_slot_frame(world.heap_slot_of(block) + 1)
             for i in range(1, heap.grab_positions + 1):
-                self.frames[self.heap_robot_frame(block, i)] = (slot, self.heap_robot_position(i))
+                self._add_frame(self.heap_robot_frame(block, i), slot, self.heap_robot_position(i))
+
+    def _add_frame(self, name, parent, local):
+        """One frame of the tree; a name used twice (or the fixed frame's) would make a cycle."""
+        if name == self.world.frame or name in self.frames:
+            raise GroundingError(
+                f"frame name {name!r} is used twice (by the world's frames and areas, the tower,"
+                " the heap and their slot and robot-position frames); rename one of them"
+            )
+        self.frames[name] = (parent, local)
 
     # -- poses in the world ----------------------------------------------------------------
 
@@ -181,6 +187,8 @@ class Grounding:
         while frame != self.world.frame:
             if frame not in self.frames:
                 raise GroundingError(f"unknown frame {frame!r}")
+            if len(chain) > len(self.frames):
+                raise GroundingError(f"the frames above {frame!r} form a cycle")
             parent, local = self.frames[frame]
             chain.append(local)
             frame = parent

@@ -108,6 +108,13 @@ class World:
             raise KeyError(f"unknown block {block!r} (the world has {known})") from None
 
 
+# Bounds that keep every derived quantity small: a ceiling needs tens of levels, not millions.
+MAX_COORDINATE_M = 1.0e4
+MAX_STANDOFF_M = 10.0
+MAX_LEVELS = 200
+MAX_PER_LEVEL = 16
+MAX_POSITIONS = 64
+
 TOP_KEYS = {"frame", "block_size_m", "blocks", "areas", "tower", "heap", "gripper"}
 TOWER_KEYS = {
     "name",
@@ -135,6 +142,12 @@ class _WorldDocument(YamlDocument):
             or any(isinstance(v, bool) or not isinstance(v, (int, float)) for v in value)
         ):
             raise self.error(path, f"must be a list of {length} numbers, got {value!r}")
+        if not all(math.isfinite(v) for v in value):
+            raise self.error(path, f"every value must be a finite number, got {list(value)}")
+        if any(abs(v) > MAX_COORDINATE_M for v in value):
+            raise self.error(
+                path, f"every value must be within +-{MAX_COORDINATE_M:g}, got {list(value)}"
+            )
         if positive and any(v <= 0 for v in value):
             raise self.error(path, f"every value must be positive, got {list(value)}")
         return tuple(float(v) for v in value)
@@ -192,10 +205,12 @@ def _tower(doc, areas):
         name=doc.name(("tower", "name"), default="t1"),
         area=_area_name(doc, ("tower", "area"), areas),
         pose=doc.vector(("tower", "pose"), 3),
-        blocks_per_level=doc.integer(("tower", "blocks_per_level"), 1, False, 2),
-        max_levels=doc.integer(("tower", "max_levels"), 1, False, 4),
-        robot_positions=doc.integer(("tower", "robot_positions"), 1, False, 4),
-        standoff_m=doc.number(("tower", "standoff_m"), 0.0, False, 0.9, exclusive=True),
+        blocks_per_level=doc.integer(("tower", "blocks_per_level"), 1, False, 2, MAX_PER_LEVEL),
+        max_levels=doc.integer(("tower", "max_levels"), 1, False, 4, MAX_LEVELS),
+        robot_positions=doc.integer(("tower", "robot_positions"), 1, False, 4, MAX_POSITIONS),
+        standoff_m=doc.number(
+            ("tower", "standoff_m"), 0.0, False, 0.9, exclusive=True, maximum=MAX_STANDOFF_M
+        ),
         robot_faces_tower=doc.flag(("tower", "robot_faces_tower"), True),
         pole=_pole(doc),
     )
@@ -211,8 +226,10 @@ def _heap(doc, areas):
         area=_area_name(doc, ("heap", "area"), areas),
         pose=doc.vector(("heap", "pose"), 3),
         slots=tuple(doc.vector(("heap", "slots", i), 3) for i in range(len(slots))),
-        grab_positions=doc.integer(("heap", "grab_positions"), 1, False, 2),
-        standoff_m=doc.number(("heap", "standoff_m"), 0.0, False, 0.8, exclusive=True),
+        grab_positions=doc.integer(("heap", "grab_positions"), 1, False, 2, MAX_POSITIONS),
+        standoff_m=doc.number(
+            ("heap", "standoff_m"), 0.0, False, 0.8, exclusive=True, maximum=MAX_STANDOFF_M
+        ),
     )
 
 
@@ -260,9 +277,22 @@ def _inside(points, area, pose_in_area):
     return True
 
 
+def _check_frame_names(doc, world):
+    """Areas, tower and heap become tf frames under the fixed frame: one name each."""
+    owners = {world.frame: ("frame",)}
+    named = [(area, ("areas", area)) for area in world.areas]
+    named += [(world.tower.name, ("tower", "name")), (world.heap.name, ("heap", "name"))]
+    for name, path in named:
+        if name in owners:
+            first = ".".join(str(p) for p in owners[name])
+            raise doc.error(path, f"frame name {name!r} is already used by {first}")
+        owners[name] = path
+
+
 def _validate(doc, world):
     width, length, _ = world.block_size_m
     tower, heap = world.tower, world.heap
+    _check_frame_names(doc, world)
     footprint = _rectangle((0.0, 0.0, 0.0), length, length)
     area_x, area_y = world.areas[tower.area].size_m
     if not _inside(footprint, world.areas[tower.area], tower.pose):
@@ -317,7 +347,9 @@ def load_world_text(text, source="<string>"):
         areas=areas,
         tower=_tower(doc, areas),
         heap=_heap(doc, areas),
-        grasp_height_offset_m=doc.number(("gripper", "grasp_height_offset_m"), None, False, 0.0),
+        grasp_height_offset_m=doc.number(
+            ("gripper", "grasp_height_offset_m"), -1.0, False, 0.0, maximum=1.0
+        ),
     )
     _validate(doc, world)
     return world
