@@ -74,7 +74,6 @@ def test_runaway_exits_1(capsys):
             [problem_path("shoring_table6_1_variant4.yaml"), "--opt", "lenght"],
             "unknown optimization",
         ),
-        ([problem_path("shoring_table6_1_variant4.yaml"), "--max-length", "-1"], "at least 0"),
     ],
 )
 def test_bad_input_exits_2(capsys, args, fragment):

@@ -6,6 +6,8 @@ away or hit a cap), 2 bad input.
 
 import argparse
 import json
+import math
+import os
 import sys
 
 from .problem_io import ProblemFileError, load_problem
@@ -14,6 +16,34 @@ from .terms import format_term
 from .verifiers import VERIFIERS, CachingVerifier, make_verifier
 
 EXIT_FOUND, EXIT_NO_PLAN, EXIT_BAD_INPUT = 0, 1, 2
+MAX_LENGTH_BOUND = 100_000
+MAX_SEARCH_DEPTH = 1_000_000
+
+
+def bounded_int(low, high):
+    """An argparse type: an integer in [low, high]."""
+
+    def parse(text):
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"must be an integer, got {text!r}") from None
+        if not low <= value <= high:
+            raise argparse.ArgumentTypeError(f"must be in [{low}, {high}], got {value}")
+        return value
+
+    return parse
+
+
+def positive_seconds(text):
+    """An argparse type: a finite number of seconds greater than 0 (NaN would disable a limit)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number of seconds, got {text!r}") from None
+    if not math.isfinite(value) or value <= 0:
+        raise argparse.ArgumentTypeError(f"must be a finite number above 0, got {text!r}")
+    return value
 
 
 def build_parser():
@@ -31,14 +61,16 @@ def build_parser():
     parser.add_argument("--verifier", choices=VERIFIERS, default="none")
     parser.add_argument(
         "--max-length",
-        type=int,
+        type=bounded_int(0, MAX_LENGTH_BOUND),
         metavar="N",
         help="the literal length bound Max (plans of up to N+1 actions); default: the problem's",
     )
-    parser.add_argument("--max-seconds", type=float, help="stop the search after this long")
+    parser.add_argument(
+        "--max-seconds", type=positive_seconds, help="stop the search after this long"
+    )
     parser.add_argument(
         "--max-depth",
-        type=int,
+        type=bounded_int(1, MAX_SEARCH_DEPTH),
         default=SearchLimits.max_depth,
         help="depth at which an unbounded search counts as running away (default: %(default)s)",
     )
@@ -119,9 +151,6 @@ def main(argv=None):
     except ValueError as error:
         print(f"plan: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    if args.max_length is not None and args.max_length < 0:
-        print(f"plan: --max-length must be at least 0, got {args.max_length}", file=sys.stderr)
-        return EXIT_BAD_INPUT
     limits = SearchLimits(max_depth=args.max_depth, max_seconds=args.max_seconds)
     if args.cache_checks and verifier is not None:
         verifier = CachingVerifier(verifier)
@@ -132,7 +161,10 @@ def main(argv=None):
     if verifier is None:
         calls = 0
     summary = result_to_dict(problem, result, args.verifier, calls)
-    print(json.dumps(summary) if args.json else format_report(summary))
+    try:
+        print(json.dumps(summary) if args.json else format_report(summary), flush=True)
+    except BrokenPipeError:  # `plan ... | head`: the reader left; that is not an error of ours
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
     if not result.found and not args.json:
         print(f"plan: no plan: {result.message}", file=sys.stderr)
     return EXIT_FOUND if result.found else EXIT_NO_PLAN

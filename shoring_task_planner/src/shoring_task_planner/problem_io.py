@@ -59,6 +59,12 @@ class _Document(YamlDocument):
         return tuple(atoms)
 
 
+# Sizes that keep the compiled problem small; a tower to a 3 m ceiling needs 30 levels.
+MAX_LEVELS = 200
+MAX_PER_LEVEL = 16
+MAX_POSITIONS = 64
+MAX_LENGTH_BOUND = 100_000
+
 TOP_KEYS = {"name", "description", "domain", "length_bound", "tower", "init", "goal"}
 TOWER_KEYS = {
     "blocks",
@@ -90,7 +96,7 @@ def _length_bound(doc, required):
     value = doc.get(("length_bound",), required=required, default="auto")
     if value == "auto" and not required:
         return None
-    return doc.integer(("length_bound",), 0)
+    return doc.integer(("length_bound",), 0, maximum=MAX_LENGTH_BOUND)
 
 
 def _shoring(doc, name):
@@ -98,10 +104,10 @@ def _shoring(doc, name):
     if doc.get(("goal",), required=False) is not None:
         raise doc.error(("goal",), "a shoring goal is given by tower.height, not by atoms")
     blocks = _name_list(doc, ("tower", "blocks"))
-    height = doc.integer(("tower", "height"), 1)
-    per_level = doc.integer(("tower", "blocks_per_level"), 1, required=False, default=2)
-    positions = doc.integer(("tower", "robot_positions"), 1, required=False, default=2 * per_level)
-    grab = doc.integer(("tower", "grab_positions"), 1, required=False, default=2)
+    height = doc.integer(("tower", "height"), 1, maximum=MAX_LEVELS)
+    per_level = doc.integer(("tower", "blocks_per_level"), 1, False, 2, MAX_PER_LEVEL)
+    positions = doc.integer(("tower", "robot_positions"), 1, False, 2 * per_level, MAX_POSITIONS)
+    grab = doc.integer(("tower", "grab_positions"), 1, False, 2, MAX_POSITIONS)
     start_text = doc.get(("tower", "robot_start"), required=False, default="position(tower,n,1)")
     try:
         start = shoring.parse_robot_start(str(start_text))
@@ -138,7 +144,7 @@ def load_problem_text(text, source="<string>"):
     doc = _Document(text, source)
     doc.check_keys((), TOP_KEYS)
     domain = doc.get(("domain",))
-    if domain not in DOMAINS:
+    if not isinstance(domain, str) or domain not in DOMAINS:
         raise doc.error(("domain",), f"unknown domain {domain!r} (known: {', '.join(DOMAINS)})")
     default_name = os.path.splitext(os.path.basename(source))[0]
     name = str(doc.get(("name",), required=False, default=default_name))
