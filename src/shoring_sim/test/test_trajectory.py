@@ -33,6 +33,8 @@ def goal(points, **kw):
         (goal([([0, math.nan], [], 1)]), t.INVALID_GOAL, "outside its limits"),
         (goal([([0, 2.5], [], 1)]), t.INVALID_GOAL, "outside its limits"),
         (goal([([0, 0], [0, 3.0], 1)]), t.INVALID_GOAL, "exceeds its limit"),
+        (goal([([0, 0], [], 1)], path_tolerance_rad={"j1": math.nan}), t.INVALID_GOAL, "path_tol"),
+        (goal([([0, 0], [], 1)], goal_time_tolerance_s=math.inf), t.INVALID_GOAL, "not finite"),
     ],
 )
 def test_rejections(g, code, text):

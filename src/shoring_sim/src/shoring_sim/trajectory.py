@@ -79,6 +79,17 @@ def validate(goal, limits):
         seen.add(name)
     if not goal.points:
         raise GoalRejected(INVALID_GOAL, "trajectory has no points")
+    for field, given in (
+        ("path_tolerance", goal.path_tolerance_rad),
+        ("goal_tolerance", goal.goal_tolerance_rad),
+    ):
+        for name, value in given.items():
+            if not math.isfinite(value):
+                raise GoalRejected(INVALID_GOAL, f"{field} of '{name}' is not finite ({value})")
+    if not math.isfinite(goal.goal_time_tolerance_s):
+        raise GoalRejected(
+            INVALID_GOAL, f"goal_time_tolerance is not finite ({goal.goal_time_tolerance_s})"
+        )
     n = len(goal.joint_names)
     previous_t = -1.0
     for i, p in enumerate(goal.points):
