@@ -79,13 +79,13 @@ def validate(goal, limits):
         seen.add(name)
     if not goal.points:
         raise GoalRejected(INVALID_GOAL, "trajectory has no points")
-    for field, given in (
+    for kind, given in (
         ("path_tolerance", goal.path_tolerance_rad),
         ("goal_tolerance", goal.goal_tolerance_rad),
     ):
         for name, value in given.items():
             if not math.isfinite(value):
-                raise GoalRejected(INVALID_GOAL, f"{field} of '{name}' is not finite ({value})")
+                raise GoalRejected(INVALID_GOAL, f"{kind} of '{name}' is not finite ({value})")
     if not math.isfinite(goal.goal_time_tolerance_s):
         raise GoalRejected(
             INVALID_GOAL, f"goal_time_tolerance is not finite ({goal.goal_time_tolerance_s})"
