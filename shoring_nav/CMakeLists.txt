@@ -39,6 +39,7 @@ add_library(${PROJECT_NAME}
   src/map.cpp
   src/geometry.cpp
   src/costmap.cpp
+  src/move_base_config.cpp
   src/global_planner.cpp
   src/local_planner.cpp
   src/navigator.cpp

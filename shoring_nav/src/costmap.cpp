@@ -183,7 +183,14 @@ void LayeredCostmap::markAllDirty() {
   if (master_.width() == 0) dirty_ = false;
 }
 
-void LayeredCostmap::addScan(const LaserScanData& scan) {
+void LayeredCostmap::addScan(const LaserScan& scan) {
+  ScanUse use;
+  use.obstacle_range_m = params_.obstacle_range_m;
+  use.raytrace_range_m = params_.raytrace_range_m;
+  addScan(scan, use);
+}
+
+void LayeredCostmap::addScan(const LaserScan& scan, const ScanUse& use) {
   if (!params_.use_obstacle_layer || obstacles_.width() == 0) return;
   const Costmap2D& grid = obstacles_;
   int sx, sy;
@@ -194,19 +201,19 @@ void LayeredCostmap::addScan(const LaserScanData& scan) {
   std::vector<std::pair<int, int>> marks;
   for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
     const double r = scan.ranges_m[i];
-    if (std::isnan(r) || r < scan.range_min_m) continue;
+    if (std::isnan(r) || r < scan.range_min_m || (std::isinf(r) && !use.inf_is_valid)) continue;
     const bool max_reading = std::isinf(r) || r >= scan.range_max_m;
     const double angle = scan.sensor_pose.yaw + scan.angle_min_rad + i * scan.angle_increment_rad;
     const double c = std::cos(angle), s = std::sin(angle);
-    const double reach = max_reading ? std::min(scan.range_max_m, params_.raytrace_range_m)
-                                     : std::min(r, params_.raytrace_range_m);
+    const double reach = max_reading ? std::min(scan.range_max_m, use.raytrace_range_m)
+                                     : std::min(r, use.raytrace_range_m);
     int ex, ey;
     grid.worldToMapNoBounds(scan.sensor_pose.x + c * reach, scan.sensor_pose.y + s * reach, ex, ey);
-    const bool marks_end = !max_reading && r <= params_.obstacle_range_m;
+    const bool marks_end = use.marking && !max_reading && r <= use.obstacle_range_m;
     int hx, hy;
     grid.worldToMapNoBounds(scan.sensor_pose.x + c * r, scan.sensor_pose.y + s * r, hx, hy);
     // Clear every cell on the ray but the endpoint of a reading that hits something.
-    traceLine(sx, sy, ex, ey, [&](int x, int y) {
+    if (use.clearing) traceLine(sx, sy, ex, ey, [&](int x, int y) {
       if (!inside(x, y)) return !inside(sx, sy);  // left the grid: the rest stays outside
       if (!max_reading && x == hx && y == hy) return false;
       obstacles_.setCost(x, y, costs::kFree);

@@ -49,7 +49,131 @@ double GlobalPlanner::cellWeight(uint8_t cost) const {
   return params_.neutral_cost + params_.cost_factor * cost;
 }
 
-float GlobalPlanner::gValue(uint32_t i) const { return (stamp_[i] >> 1) == search_ ? g_[i] : kInf; }
+float GlobalPlanner::gValue(uint32_t i) const {
+  if (last_astar_) return (nodes_[i].stamp >> 1) == astar_search_ ? nodes_[i].g : kInf;
+  return (stamp_[i] >> 1) == search_ ? g_[i] : kInf;
+}
+
+bool GlobalPlanner::searchAStar(const Costmap2D& costmap, uint32_t start, uint32_t goal) {
+  const int w = static_cast<int>(costmap.width()), h = static_cast<int>(costmap.height());
+  const std::size_t n = std::size_t(w) * h;
+  if (nodes_.size() != n || astar_search_ >= (1u << 30)) {
+    nodes_.assign(n, Node{kInf, 0});
+    astar_search_ = 0;
+  }
+  ++astar_search_;
+  last_astar_ = true;
+  const uint32_t open_stamp = astar_search_ << 1, closed_stamp = open_stamp | 1u;
+  expanded_ = 0;
+  // Half weights: an edge of length len between a and b costs len * (hw(a) + hw(b)).
+  float half[256];
+  float min_weight = kInf;
+  for (int c = 0; c < 256; ++c) {
+    half[c] = lut_[c] < 0.0f ? -1.0f : 0.5f * lut_[c];
+    if (lut_[c] >= 0.0f) min_weight = std::min(min_weight, lut_[c]);
+  }
+  // Octile distance in cells times the cheapest weight: never more than the cost to go, and
+  // consistent (it drops by at most the cheapest cost of a step).
+  const float hs = min_weight, hd = min_weight * float(kSqrt2);
+  const int gx = goal % w, gy = goal / w;
+  auto heuristic = [&](int x, int y) -> float {
+    const int dx = std::abs(x - gx), dy = std::abs(y - gy);
+    return dx < dy ? hd * dx + hs * (dy - dx) : hd * dy + hs * (dx - dy);
+  };
+  // Keys: f in quanta of neutral_cost / 256 (at least 1/256 of the cheapest weight).
+  const double quantum = std::max(1e-6, double(min_weight) / 256.0);
+  const double inv_quantum = 1.0 / quantum;
+  for (auto& b : buckets_) b.clear();
+  uint64_t last = 0;
+  std::size_t size = 0;
+  auto bucketOf = [](uint64_t x) { return x == 0 ? 0 : 64 - __builtin_clzll(x); };
+  auto push = [&](float f, uint32_t cell) {
+    uint64_t key = static_cast<uint64_t>(double(f) * inv_quantum);
+    if (key < last) key = last;  // float rounding; the order is kept to within one quantum
+    buckets_[bucketOf(key ^ last)].push_back({key, cell});
+    ++size;
+  };
+  const uint8_t* cost = cost_;
+  nodes_[start] = {0.0f, open_stamp};
+  push(heuristic(start % w, start / w), start);
+  const int off[8] = {1, -1, w, -w, w + 1, w - 1, -w + 1, -w - 1};
+  static const int kDx[8] = {1, -1, 0, 0, 1, -1, 1, -1};
+  static const int kDy[8] = {0, 0, 1, -1, 1, 1, -1, -1};
+  static const float kLen[8] = {
+      1, 1, 1, 1, float(kSqrt2), float(kSqrt2), float(kSqrt2), float(kSqrt2)};
+  Node* nodes = nodes_.data();
+  while (size > 0) {
+    if (buckets_[0].empty()) {
+      int b = 1;
+      while (buckets_[b].empty()) ++b;
+      uint64_t lowest = buckets_[b].front().key;
+      for (const HeapEntry& e : buckets_[b]) lowest = std::min(lowest, e.key);
+      last = lowest;
+      for (const HeapEntry& e : buckets_[b]) buckets_[bucketOf(e.key ^ last)].push_back(e);
+      buckets_[b].clear();
+    }
+    const uint32_t i = buckets_[0].back().cell;
+    buckets_[0].pop_back();
+    --size;
+    Node& ni = nodes[i];
+    if (ni.stamp == closed_stamp) continue;  // an older entry of a cell expanded already
+    ni.stamp = closed_stamp;
+    ++expanded_;
+    if (i == goal) return true;
+    const int x = i % w, y = i / w;
+    const float gi = ni.g, hwi = half[cost[i]];
+    const bool border = x == 0 || y == 0 || x == w - 1 || y == h - 1;
+    for (int k = 0; k < 8; ++k) {
+      if (border) {
+        const int nx = x + kDx[k], ny = y + kDy[k];
+        if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+      }
+      const uint32_t j = i + off[k];
+      const float hwj = half[cost[j]];
+      if (hwj < 0.0f) continue;
+      const float ng = gi + kLen[k] * (hwi + hwj);
+      Node& nj = nodes[j];
+      if ((nj.stamp >> 1) != astar_search_ || ng < nj.g) {
+        nj.g = ng;
+        nj.stamp = open_stamp;  // (re)opened
+        push(ng + heuristic(x + kDx[k], y + kDy[k]), j);
+      }
+    }
+  }
+  return false;
+}
+
+std::vector<uint32_t> GlobalPlanner::descend(const Costmap2D& costmap, uint32_t start,
+                                             uint32_t goal) const {
+  // From the goal, step to the neighbour through which g is least: each step lowers g by at
+  // least the cheapest edge, so this ends at the start (g = 0) on a path of the search's cost.
+  const int w = static_cast<int>(costmap.width()), h = static_cast<int>(costmap.height());
+  std::vector<uint32_t> cells{goal};
+  uint32_t i = goal;
+  while (i != start && cells.size() <= std::size_t(w) * h) {
+    const int x = i % w, y = i / w;
+    const float wi = lut_[cost_[i]];
+    float best = kInf;
+    uint32_t next = i;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int nx = x + dx, ny = y + dy;
+        if ((!dx && !dy) || nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+        const uint32_t j = uint32_t(ny) * w + nx;
+        const float wj = lut_[cost_[j]];
+        const float gj = gValue(j);
+        if (wj < 0.0f || gj == kInf) continue;
+        const float through = gj + ((dx && dy) ? float(kSqrt2) : 1.0f) * 0.5f * (wi + wj);
+        if (through < best) best = through, next = j;
+      }
+    }
+    if (next == i || gValue(next) >= gValue(i)) break;  // cannot happen for a searched cell
+    cells.push_back(next);
+    i = next;
+  }
+  std::reverse(cells.begin(), cells.end());
+  return cells;
+}
 
 bool GlobalPlanner::search(const Costmap2D& costmap, uint32_t start, uint32_t goal,
                            bool to_goal_only) {
@@ -62,17 +186,9 @@ bool GlobalPlanner::search(const Costmap2D& costmap, uint32_t start, uint32_t go
     search_ = 0;
   }
   ++search_;
+  last_astar_ = false;
   const uint32_t open_stamp = search_ << 1, closed_stamp = open_stamp | 1u;
   expanded_ = 0;
-  const bool astar = !params_.use_dijkstra && to_goal_only;
-  const int gx = goal % w, gy = goal / w;
-  const float hscale = static_cast<float>(params_.neutral_cost);
-  auto heuristic = [&](int x, int y) -> float {
-    if (!astar) return 0.0f;
-    const int dx = std::abs(x - gx), dy = std::abs(y - gy);
-    const int lo = std::min(dx, dy), hi = std::max(dx, dy);
-    return hscale * ((hi - lo) + float(kSqrt2) * lo);
-  };
   using Entry = std::pair<float, uint32_t>;
   std::vector<Entry> heap_storage;
   heap_storage.reserve(1 << 16);
@@ -81,7 +197,7 @@ bool GlobalPlanner::search(const Costmap2D& costmap, uint32_t start, uint32_t go
   g_[start] = 0.0f;
   parent_[start] = kNoParent;
   stamp_[start] = open_stamp;
-  open.push({heuristic(start % w, start / w), start});
+  open.push({0.0f, start});
   static const int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   static const int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
   static const float kLen[8] = {
@@ -107,7 +223,7 @@ bool GlobalPlanner::search(const Costmap2D& costmap, uint32_t start, uint32_t go
         stamp_[j] = open_stamp;
         g_[j] = ng;
         parent_[j] = i;
-        open.push({ng + heuristic(nx, ny), j});
+        open.push({ng, j});
       }
     }
   }
@@ -218,7 +334,9 @@ PlanResult GlobalPlanner::makePlan(const Costmap2D& costmap, const Pose2D& start
     return result;
   }
   uint32_t reached = kNoParent;
-  if (goal_free && search(costmap, start_cell, goal_cell, true)) {
+  const bool astar = !params_.use_dijkstra;
+  if (goal_free && (astar ? searchAStar(costmap, start_cell, goal_cell)
+                          : search(costmap, start_cell, goal_cell, true))) {
     reached = goal_cell;
   } else if (candidates.size() > 1 || !goal_free) {
     search(costmap, start_cell, 0, false);  // full Dijkstra, then the nearest reached candidate
@@ -237,7 +355,7 @@ PlanResult GlobalPlanner::makePlan(const Costmap2D& costmap, const Pose2D& start
     return result;
   }
   result.status = PlanStatus::kFound;
-  result.cells = extract(reached);
+  result.cells = last_astar_ ? descend(costmap, start_cell, reached) : extract(reached);
   result.grid_cost = gValue(reached);
   const std::vector<uint32_t> cells =
       params_.smooth_path ? smooth(costmap, result.cells) : result.cells;
@@ -257,15 +375,23 @@ PlanResult GlobalPlanner::makePlan(const Costmap2D& costmap, const Pose2D& start
     points.push_back({wx, wy});
   }
   if (points.size() == 1) points.push_back(points.front());
-  for (std::size_t k = 0; k < points.size(); ++k) {
-    Pose2D p{points[k].x, points[k].y, goal.yaw};
-    if (k + 1 < points.size()) {
-      const double dx = points[k + 1].x - p.x, dy = points[k + 1].y - p.y;
-      p.yaw = (std::hypot(dx, dy) > 1e-9) ? std::atan2(dy, dx) : goal.yaw;
-      result.length_m += std::hypot(dx, dy);
+  result.waypoints = points;
+  // One pose per cell step along each straight segment (as navfn's path), each facing along
+  // its segment; the goal keeps its orientation.
+  const double step = costmap.resolution();
+  for (std::size_t k = 0; k + 1 < points.size(); ++k) {
+    const double dx = points[k + 1].x - points[k].x, dy = points[k + 1].y - points[k].y;
+    const double length = std::hypot(dx, dy);
+    result.length_m += length;
+    const double yaw =
+        length > 1e-9 ? std::atan2(dy, dx) : (result.poses.empty() ? goal.yaw : result.poses.back().yaw);
+    const int pieces = std::max(1, static_cast<int>(std::ceil(length / step - 1e-9)));
+    for (int s = 0; s < pieces; ++s) {
+      const double t = double(s) / pieces;
+      result.poses.push_back({points[k].x + t * dx, points[k].y + t * dy, yaw});
     }
-    result.poses.push_back(p);
   }
+  result.poses.push_back({points.back().x, points.back().y, goal.yaw});
   return result;
 }
 

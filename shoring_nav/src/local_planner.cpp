@@ -44,9 +44,9 @@ double footprintCost(const Costmap2D& costmap, const Polygon& footprint, const P
 
 LocalPlanner::LocalPlanner(const LocalPlannerParams& params) : params_(params) {}
 
-void LocalPlanner::setPlan(const std::vector<Pose2D>& plan) {
+void LocalPlanner::setPlan(const std::vector<Pose2D>& plan, bool keep_state) {
   plan_ = plan;
-  last_rotation_sign_ = 0;
+  if (!keep_state) last_rotation_sign_ = 0;
 }
 
 bool LocalPlanner::isPositionReached(const Pose2D& pose) const {

@@ -88,12 +88,27 @@ bool Navigator::planNow(const Pose2D& pose, std::string& reason) {
     return false;
   }
   plan_ = result.poses;
-  controller_.setPlan(plan_);
+  sendPlanToController(plan_frame_, true);
   return true;
 }
 
-NavOutput Navigator::step(double now_s, const Pose2D& pose, const Twist2D& velocity) {
-  local_.updateOrigin(pose.x, pose.y);
+void Navigator::sendPlanToController(const Pose2D& local_from_global, bool new_plan) {
+  plan_frame_ = local_from_global;
+  std::vector<Pose2D> local;
+  local.reserve(plan_.size());
+  for (const Pose2D& p : plan_) local.push_back(compose(local_from_global, p));
+  controller_.setPlan(local, !new_plan);
+}
+
+NavOutput Navigator::step(double now_s, const Pose2D& pose, const Twist2D& velocity,
+                          const Pose2D& local_from_global) {
+  const Pose2D local_pose = compose(local_from_global, pose);
+  if (!plan_.empty() && (distance(local_from_global, plan_frame_) > 1e-3 ||
+                         std::abs(normalizeAngle(local_from_global.yaw - plan_frame_.yaw)) > 1e-4)) {
+    sendPlanToController(local_from_global, false);  // localization moved the frames
+  }
+  plan_frame_ = local_from_global;
+  local_.updateOrigin(local_pose.x, local_pose.y);
   local_.update();
   global_.update();
   NavOutput out;
@@ -141,7 +156,7 @@ NavOutput Navigator::step(double now_s, const Pose2D& pose, const Twist2D& veloc
           log(LogLevel::kWarn, "navigator: replanning failed, keeping the old plan: " + reason);
         }
       }
-      if (controller_.isGoalReached(pose)) {
+      if (controller_.isGoalReached(local_pose)) {
         fire(NavEvent::kGoalReached);
         out.status = NavStatus::kSucceeded;
         out.message = "goal reached";
@@ -158,7 +173,7 @@ NavOutput Navigator::step(double now_s, const Pose2D& pose, const Twist2D& veloc
         return out;
       }
       const LocalPlanResult r =
-          controller_.computeVelocity(local_.costmap(), local_.params().footprint, pose, velocity);
+          controller_.computeVelocity(local_.costmap(), local_.params().footprint, local_pose, velocity);
       if (r.valid) {
         last_valid_control_s_ = now_s;
         out.cmd = r.cmd;
@@ -177,12 +192,12 @@ NavOutput Navigator::step(double now_s, const Pose2D& pose, const Twist2D& veloc
       return out;
     }
     case NavState::kClearing:
-      return runRecovery(now_s, pose);
+      return runRecovery(now_s, pose, local_pose);
   }
   return out;
 }
 
-NavOutput Navigator::runRecovery(double now_s, const Pose2D& pose) {
+NavOutput Navigator::runRecovery(double now_s, const Pose2D& pose, const Pose2D& local_pose) {
   NavOutput out;
   out.status = NavStatus::kActive;
   constexpr std::size_t kCount = sizeof(kRecoverySequence) / sizeof(kRecoverySequence[0]);
@@ -213,7 +228,7 @@ NavOutput Navigator::runRecovery(double now_s, const Pose2D& pose) {
                             ? params_.conservative_reset_dist
                             : params_.aggressive_reset_dist;
     global_.clearObstaclesOutside(pose.x, pose.y, dist);
-    local_.clearObstaclesOutside(pose.x, pose.y, dist);
+    local_.clearObstaclesOutside(local_pose.x, local_pose.y, dist);
     finish();
     return out;
   }
@@ -224,7 +239,7 @@ NavOutput Navigator::runRecovery(double now_s, const Pose2D& pose) {
   }
   rotated_rad_ += std::abs(normalizeAngle(pose.yaw - last_yaw_));
   last_yaw_ = pose.yaw;
-  Pose2D next = pose;
+  Pose2D next = local_pose;
   next.yaw += params_.rotate_speed * params_.controller_period * 4;
   if (rotated_rad_ >= 2.0 * M_PI - 0.05 ||
       footprintCost(local_.costmap(), local_.params().footprint, next) < 0.0) {

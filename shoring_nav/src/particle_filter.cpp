@@ -88,7 +88,7 @@ void ParticleFilter::motionUpdate(const Pose2D& from, const Pose2D& to) {
   }
 }
 
-void ParticleFilter::sensorUpdate(const RangeScan& scan) {
+void ParticleFilter::sensorUpdate(const LaserScan& scan) {
   const std::size_t n = scan.ranges_m.size();
   if (n == 0) return;
   const std::size_t step = std::max<std::size_t>(1, n / std::max(1, params_.laser_max_beams));
@@ -98,9 +98,9 @@ void ParticleFilter::sensorUpdate(const RangeScan& scan) {
   double total = 0.0;
   for (Particle& p : particles_) {
     const double c = std::cos(p.pose.yaw), s = std::sin(p.pose.yaw);
-    const double sx = p.pose.x + c * scan.sensor_in_base.x - s * scan.sensor_in_base.y;
-    const double sy = p.pose.y + s * scan.sensor_in_base.x + c * scan.sensor_in_base.y;
-    const double syaw = p.pose.yaw + scan.sensor_in_base.yaw;
+    const double sx = p.pose.x + c * scan.sensor_pose.x - s * scan.sensor_pose.y;
+    const double sy = p.pose.y + s * scan.sensor_pose.x + c * scan.sensor_pose.y;
+    const double syaw = p.pose.yaw + scan.sensor_pose.yaw;
     double likelihood = 1.0;
     for (std::size_t i = 0; i < n; i += step) {
       const double r = scan.ranges_m[i];
@@ -155,7 +155,7 @@ void ParticleFilter::resample() {
   particles_.swap(next);
 }
 
-bool ParticleFilter::update(const Pose2D& odom_pose, const RangeScan& scan) {
+bool ParticleFilter::update(const Pose2D& odom_pose, const LaserScan& scan) {
   if (particles_.empty()) return false;
   if (!have_odom_) {
     last_odom_ = odom_pose;

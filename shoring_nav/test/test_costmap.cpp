@@ -110,9 +110,9 @@ TEST(Inflation, UnknownStaysUnknownUnlessInscribed) {
 }
 
 namespace {
-LaserScanData scanFrom(double x, double y, std::vector<float> ranges, double angle_min = 0.0,
+LaserScan scanFrom(double x, double y, std::vector<float> ranges, double angle_min = 0.0,
                        double increment = 0.0) {
-  LaserScanData scan;
+  LaserScan scan;
   scan.sensor_pose = {x, y, 0.0};
   scan.angle_min_rad = angle_min;
   scan.angle_increment_rad = increment;

@@ -43,8 +43,8 @@ CostmapParams localParams() {
   return p;
 }
 
-LaserScanData toScan(const DiffDriveSim& sim) {
-  LaserScanData scan;
+LaserScan toScan(const DiffDriveSim& sim) {
+  LaserScan scan;
   scan.sensor_pose = sim.pose();
   scan.angle_min_rad = sim.laser().angle_min_rad;
   scan.angle_increment_rad =
@@ -147,7 +147,7 @@ struct World {
   NavStatus run(Navigator& nav, double seconds, int* collisions) {
     double t = 0.0;
     for (; t < seconds; t += kDt) {
-      const LaserScanData scan = toScan(sim);
+      const LaserScan scan = toScan(sim);
       global.addScan(scan);
       local.addScan(scan);
       const NavOutput out = nav.step(t, sim.pose(), sim.velocity());

@@ -26,8 +26,8 @@ OccupancyMap furnishedRoom() {
   return map;
 }
 
-RangeScan scanOf(const DiffDriveSim& sim) {
-  RangeScan scan;
+LaserScan scanOf(const DiffDriveSim& sim) {
+  LaserScan scan;
   scan.angle_min_rad = sim.laser().angle_min_rad;
   scan.angle_increment_rad =
       (sim.laser().angle_max_rad - sim.laser().angle_min_rad) / (sim.laser().beams - 1);
@@ -106,7 +106,7 @@ TEST(ParticleFilter, StaysLostWithoutTheLaser) {
   ParticleFilter pf(map, {}, 11);
   pf.initialize({3.6, 2.5, 0.7}, 0.6, 0.6, 0.4);
   Pose2D odom = sim.pose();
-  RangeScan empty;
+  LaserScan empty;
   empty.range_max_m = 20.0;
   double t = 0.0;
   for (int k = 0; k < 200; ++k, t += 0.05) {

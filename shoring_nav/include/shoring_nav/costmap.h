@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "shoring_nav/geometry.h"
+#include "shoring_nav/laser_scan.h"
 #include "shoring_nav/map.h"
 
 namespace shoring_nav {
@@ -83,13 +84,13 @@ void traceLine(int x0, int y0, int x1, int y1, Visit&& visit) {
 uint8_t inflatedCost(double distance_m, double inscribed_radius_m, double inflation_radius_m,
                      double cost_scaling_factor);
 
-struct LaserScanData {
-  Pose2D sensor_pose;  // in the costmap's frame
-  double angle_min_rad = 0.0;
-  double angle_increment_rad = 0.0;
-  double range_min_m = 0.0;
-  double range_max_m = 0.0;
-  std::vector<float> ranges_m;
+// How one observation source feeds the obstacle layer (costmap_2d's per-source parameters).
+struct ScanUse {
+  bool marking = true;
+  bool clearing = true;
+  double obstacle_range_m = 2.5;  // endpoints farther than this do not mark
+  double raytrace_range_m = 3.0;  // rays clear up to this far
+  bool inf_is_valid = true;       // +inf readings clear up to raytrace_range; false: dropped
 };
 
 struct KnownObject {
@@ -134,8 +135,10 @@ class LayeredCostmap {
   void setStaticMap(const OccupancyMap& map);
   // Rolling window: centres the window on the robot (no-op for a global costmap).
   void updateOrigin(double robot_x_m, double robot_y_m);
-  // Obstacle layer: clears along every ray, then marks the endpoints of valid readings.
-  void addScan(const LaserScanData& scan);
+  // Obstacle layer: clears along every ray, then marks the endpoints of valid readings, with
+  // the layer's obstacle_range and raytrace_range; the second form with a source's own use.
+  void addScan(const LaserScan& scan);
+  void addScan(const LaserScan& scan, const ScanUse& use);
   // Known-objects layer: the full set of boxes (replaces the previous set).
   void setKnownObjects(const std::vector<KnownObject>& objects);
   // Recovery: clears obstacle-layer cells farther than reset_distance_m / 2 from the robot

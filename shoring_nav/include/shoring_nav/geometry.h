@@ -27,6 +27,12 @@ using Polygon = std::vector<Point2>;
 
 inline double normalizeAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 
+// a then b: the pose b, given in the frame whose pose is a, expressed in a's parent frame.
+inline Pose2D compose(const Pose2D& a, const Pose2D& b) {
+  const double c = std::cos(a.yaw), s = std::sin(a.yaw);
+  return {a.x + c * b.x - s * b.y, a.y + s * b.x + c * b.y, normalizeAngle(a.yaw + b.yaw)};
+}
+
 inline double distance(const Pose2D& a, const Pose2D& b) {
   return std::hypot(a.x - b.x, a.y - b.y);
 }

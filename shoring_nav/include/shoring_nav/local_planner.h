@@ -60,8 +60,9 @@ class LocalPlanner {
   explicit LocalPlanner(const LocalPlannerParams& params = {});
   const LocalPlannerParams& params() const { return params_; }
 
-  // The global plan, in the local costmap's frame.
-  void setPlan(const std::vector<Pose2D>& plan);
+  // The global plan, in the local costmap's frame. keep_state: the same plan moved into a
+  // new frame (keeps the oscillation suppression going).
+  void setPlan(const std::vector<Pose2D>& plan, bool keep_state = false);
   const std::vector<Pose2D>& plan() const { return plan_; }
   bool isGoalReached(const Pose2D& pose) const;
   bool isPositionReached(const Pose2D& pose) const;

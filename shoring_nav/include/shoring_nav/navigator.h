@@ -96,8 +96,12 @@ class Navigator {
 
   void setGoal(const Pose2D& goal, double now_s);
   void cancel();
-  // One control cycle at time now_s for the robot at pose (map frame) with velocity.
-  NavOutput step(double now_s, const Pose2D& pose, const Twist2D& velocity);
+  // One control cycle at time now_s for the robot at pose (the global costmap's frame) with
+  // velocity. local_from_global: the global frame's pose in the local costmap's frame (odom in
+  // move_base's usual setup; identity when both costmaps share a frame): the local costmap, the
+  // controller and its copy of the plan work in that frame.
+  NavOutput step(double now_s, const Pose2D& pose, const Twist2D& velocity,
+                 const Pose2D& local_from_global = {});
 
   NavState state() const { return state_; }
   const std::vector<Pose2D>& plan() const { return plan_; }
@@ -109,7 +113,8 @@ class Navigator {
  private:
   void fire(NavEvent event);
   bool planNow(const Pose2D& pose, std::string& reason);
-  NavOutput runRecovery(double now_s, const Pose2D& pose);
+  NavOutput runRecovery(double now_s, const Pose2D& pose, const Pose2D& local_pose);
+  void sendPlanToController(const Pose2D& local_from_global, bool new_plan);
 
   NavigatorParams params_;
   LayeredCostmap& global_;
@@ -119,6 +124,7 @@ class Navigator {
   NavState state_ = NavState::kIdle;
   Pose2D goal_;
   std::vector<Pose2D> plan_;
+  Pose2D plan_frame_;  // local_from_global of the controller's copy of the plan
   std::vector<int> history_;
   std::vector<RecoveryBehavior> recoveries_run_;
   double last_valid_plan_s_ = 0.0;

@@ -9,6 +9,7 @@
 
 #include "shoring_nav/costmap.h"
 #include "shoring_nav/geometry.h"
+#include "shoring_nav/laser_scan.h"
 #include "shoring_nav/map.h"
 
 namespace shoring_nav {
@@ -40,15 +41,6 @@ struct Particle {
   double weight = 0.0;
 };
 
-// The laser scan of one update, with the sensor's pose in the robot (base) frame.
-struct RangeScan {
-  Pose2D sensor_in_base;
-  double angle_min_rad = 0.0;
-  double angle_increment_rad = 0.0;
-  double range_min_m = 0.0;
-  double range_max_m = 0.0;
-  std::vector<float> ranges_m;
-};
 
 class ParticleFilter {
  public:
@@ -57,10 +49,11 @@ class ParticleFilter {
 
   // Spreads max(min_particles, ...) particles around a pose (initialpose).
   void initialize(const Pose2D& mean, double std_x_m, double std_y_m, double std_yaw_rad);
-  // Odometry pose (odom frame) and a scan at the same time. Returns true when the filter
+  // Odometry pose (odom frame) and a scan at the same time, its sensor_pose the laser's mount
+  // in the base frame. Returns true when the filter
   // moved, weighted (and maybe resampled) the particles; false while the robot has moved less
   // than update_min_d / update_min_a since the last update (the first call only anchors).
-  bool update(const Pose2D& odom_pose, const RangeScan& scan);
+  bool update(const Pose2D& odom_pose, const LaserScan& scan);
   void forceUpdate() { force_update_ = true; }
 
   Pose2D estimate() const;
@@ -72,7 +65,7 @@ class ParticleFilter {
  private:
   void buildLikelihoodField();
   void motionUpdate(const Pose2D& from, const Pose2D& to);
-  void sensorUpdate(const RangeScan& scan);
+  void sensorUpdate(const LaserScan& scan);
   void resample();
   int kldLimit(int bins) const;
 

@@ -15,7 +15,7 @@ namespace shoring_nav {
 DiffDriveSimNode::DiffDriveSimNode(const OccupancyMap& world, const ros::NodeHandle& pnh)
     : pnh_(pnh) {
   LaserParams laser;
-  pnh_.param("laser_x", laser.mount.x, 0.2);
+  pnh_.param("laser_x", laser.mount.x, 0.43);  // the URDF's laser_joint
   pnh_.param("laser_beams", laser.beams, 541);
   pnh_.param("laser_range_max", laser.range_max_m, 20.0);
   pnh_.param("laser_noise", laser.noise_stddev_m, 0.0);
@@ -42,7 +42,9 @@ DiffDriveSimNode::DiffDriveSimNode(const OccupancyMap& world, const ros::NodeHan
   }
   pnh_.param<std::string>("odom_frame", odom_frame_, "odom");
   pnh_.param<std::string>("base_frame", base_frame_, "base_link");
-  pnh_.param<std::string>("laser_frame", laser_frame_, "base_laser");
+  pnh_.param<std::string>("laser_frame", laser_frame_, "laser_link");  // the URDF's
+  bool publish_laser_tf = true;  // off when robot_state_publisher sends the URDF's mount
+  pnh_.param("publish_laser_tf", publish_laser_tf, true);
   double rate = 50.0, scan_rate = 10.0;
   pnh_.param("rate", rate, 50.0);
   pnh_.param("scan_rate", scan_rate, 10.0);
@@ -56,8 +58,9 @@ DiffDriveSimNode::DiffDriveSimNode(const OccupancyMap& world, const ros::NodeHan
   mount.header.frame_id = base_frame_;
   mount.child_frame_id = laser_frame_;
   mount.transform.translation.x = laser.mount.x;
+  mount.transform.translation.z = 0.20;  // the URDF's laser_joint height
   mount.transform.rotation.w = 1.0;
-  static_broadcaster_.sendTransform(mount);
+  if (publish_laser_tf) static_broadcaster_.sendTransform(mount);
   last_step_ = ros::Time::now();
   step_timer_ =
       nh_.createTimer(ros::Duration(1.0 / rate), [this](const ros::TimerEvent&) { step(); });

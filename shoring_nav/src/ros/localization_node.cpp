@@ -90,8 +90,8 @@ void LocalizationNode::onScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
     ROS_WARN_THROTTLE(2.0, "localization: scan dropped: %s", e.what());
     return;
   }
-  RangeScan scan;
-  scan.sensor_in_base = laser_in_base;
+  LaserScan scan;
+  scan.sensor_pose = laser_in_base;
   scan.angle_min_rad = msg->angle_min;
   scan.angle_increment_rad = msg->angle_increment;
   scan.range_min_m = msg->range_min;

@@ -4,31 +4,38 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "shoring_nav/ros/ros_glue.h"
 
 namespace shoring_nav {
 
 namespace {
-CostmapParams readCostmapParams(const ros::NodeHandle& nh, const Polygon& footprint, bool rolling) {
-  CostmapParams p;
-  p.footprint = footprint;
-  nh.param("rolling_window", p.rolling_window, rolling);
-  nh.param("width", p.width_m, 3.0);
-  nh.param("height", p.height_m, 3.0);
-  nh.param("resolution", p.resolution_m, 0.05);
-  nh.param("static_layer/enabled", p.use_static_layer, true);
-  nh.param("track_unknown_space", p.track_unknown_space, false);
-  nh.param("static_layer/lethal_cost_threshold", p.lethal_threshold, 100);
-  nh.param("static_layer/trinary_costmap", p.trinary_costmap, true);
-  nh.param("obstacle_layer/enabled", p.use_obstacle_layer, true);
-  nh.param("obstacle_layer/obstacle_range", p.obstacle_range_m, 2.5);
-  nh.param("obstacle_layer/raytrace_range", p.raytrace_range_m, 3.0);
-  nh.param("inflation_layer/enabled", p.use_inflation_layer, true);
-  nh.param("inflation_layer/inflation_radius", p.inflation_radius_m, 0.55);
-  nh.param("inflation_layer/cost_scaling_factor", p.cost_scaling_factor, 10.0);
-  nh.param("inflation_layer/inflate_unknown", p.inflate_unknown, false);
-  return p;
+MoveBaseConfig readConfig(const ros::NodeHandle& pnh) {
+  XmlRpc::XmlRpcValue tree;
+  if (!ros::param::get(pnh.getNamespace(), tree)) tree = XmlRpc::XmlRpcValue();
+  std::vector<std::string> warnings;
+  const YAML::Node params =
+      tree.getType() == XmlRpc::XmlRpcValue::TypeStruct ? toYaml(tree) : YAML::Node(YAML::NodeType::Map);
+  MoveBaseConfig config = readMoveBaseConfig(params, pnh.getNamespace() + "/", warnings);
+  for (const std::string& w : warnings) ROS_WARN("move_base: %s", w.c_str());
+  return config;
+}
+
+std::string describe(const CostmapConfig& c) {
+  std::string layers;
+  if (c.params.use_static_layer) layers += " static";
+  if (c.params.use_obstacle_layer) layers += " obstacle";
+  layers += " known_objects";
+  if (c.params.use_inflation_layer) layers += " inflation";
+  std::string sources;
+  for (const ObservationSource& s : c.sources) sources += " " + s.name + "(" + s.topic + ")";
+  char buf[256];
+  std::snprintf(buf, sizeof(buf), "frame %s, %s, inflation %.2f m x %.1f, layers:",
+                c.global_frame.c_str(),
+                c.params.rolling_window ? "rolling window" : "the map's size",
+                c.params.inflation_radius_m, c.params.cost_scaling_factor);
+  return buf + layers + ", sources:" + (sources.empty() ? " none" : sources);
 }
 }  // namespace
 
@@ -36,40 +43,43 @@ MoveBaseNode::MoveBaseNode()
     : pnh_("~"),
       tf_listener_(tf_buffer_),
       server_(nh_, "move_base", false),
-      self_client_(nh_, "move_base", true) {
-  pnh_.param<std::string>("global_frame", global_frame_, "map");
-  pnh_.param<std::string>("robot_base_frame", base_frame_, "base_link");
-  pnh_.param("controller_frequency", controller_frequency_, 20.0);
-  pnh_.param("publish_frequency", publish_frequency_, 2.0);
-  pnh_.param("transform_tolerance", transform_tolerance_, 0.3);
-  const Polygon footprint = readFootprint(pnh_, "footprint", 0.3);
-  global_ = std::make_unique<LayeredCostmap>(
-      readCostmapParams(ros::NodeHandle(pnh_, "global_costmap"), footprint, false));
-  local_ = std::make_unique<LayeredCostmap>(
-      readCostmapParams(ros::NodeHandle(pnh_, "local_costmap"), footprint, true));
-  readPlannerParams();
-  NavigatorParams n;
-  pnh_.param("planner_frequency", n.planner_frequency, 0.0);
-  pnh_.param("planner_patience", n.planner_patience, 5.0);
-  pnh_.param("max_planning_retries", n.max_planning_retries, -1);
-  pnh_.param("controller_patience", n.controller_patience, 15.0);
-  pnh_.param("oscillation_timeout", n.oscillation_timeout, 0.0);
-  pnh_.param("oscillation_distance", n.oscillation_distance, 0.5);
-  pnh_.param("recovery_behavior_enabled", n.recovery_behavior_enabled, true);
-  pnh_.param("clearing_rotation_allowed", n.clearing_rotation_allowed, true);
-  pnh_.param("conservative_reset_dist", n.conservative_reset_dist, 3.0);
-  pnh_.param("aggressive_reset_dist", n.aggressive_reset_dist, -1.0);
-  n.controller_period = 1.0 / controller_frequency_;
-  navigator_ = std::make_unique<Navigator>(n, *global_, *local_, planner_, *controller_);
-  ROS_INFO("move_base: footprint with inscribed radius %.3f m, circumscribed %.3f m",
+      self_client_(nh_, "move_base", true),
+      config_(readConfig(pnh_)) {
+  global_frame_ = config_.global_costmap.global_frame;
+  local_frame_ = config_.local_costmap.global_frame;
+  base_frame_ = config_.global_costmap.robot_base_frame;
+  controller_frequency_ = config_.controller_frequency_hz;
+  transform_tolerance_ = config_.global_costmap.transform_tolerance_s;
+  global_ = std::make_unique<LayeredCostmap>(config_.global_costmap.params);
+  local_ = std::make_unique<LayeredCostmap>(config_.local_costmap.params);
+  planner_.setParams(config_.planner);
+  controller_ = std::make_unique<LocalPlanner>(config_.controller);
+  navigator_ =
+      std::make_unique<Navigator>(config_.navigator, *global_, *local_, planner_, *controller_);
+  ROS_INFO("move_base: %s, %s; footprint inscribed radius %.3f m, circumscribed %.3f m",
+           config_.base_global_planner.c_str(), config_.base_local_planner.c_str(),
            global_->inscribedRadius(), global_->circumscribedRadius());
+  ROS_INFO("move_base: global costmap: %s", describe(config_.global_costmap).c_str());
+  ROS_INFO("move_base: local costmap: %s", describe(config_.local_costmap).c_str());
 
   cmd_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 1);
-  plan_pub_ = pnh_.advertise<nav_msgs::Path>("global_plan", 1, true);
+  // Where navfn and global_planner publish their plan: ~<planner name>/plan.
+  plan_pub_ = pnh_.advertise<nav_msgs::Path>(config_.global_planner_name + "/plan", 1, true);
+  goal_pub_ = pnh_.advertise<geometry_msgs::PoseStamped>("current_goal", 1, true);
   global_costmap_pub_ = pnh_.advertise<nav_msgs::OccupancyGrid>("global_costmap/costmap", 1, true);
   local_costmap_pub_ = pnh_.advertise<nav_msgs::OccupancyGrid>("local_costmap/costmap", 1);
-  map_sub_ = nh_.subscribe("map", 1, &MoveBaseNode::onMap, this);
-  scan_sub_ = nh_.subscribe("scan", 5, &MoveBaseNode::onScan, this);
+  map_sub_ = nh_.subscribe(config_.global_costmap.map_topic, 1, &MoveBaseNode::onMap, this);
+  std::vector<std::string> topics;
+  for (const CostmapConfig* c : {&config_.global_costmap, &config_.local_costmap}) {
+    for (const ObservationSource& s : c->sources) {
+      if (std::find(topics.begin(), topics.end(), s.topic) != topics.end()) continue;
+      topics.push_back(s.topic);
+      scan_subs_.push_back(nh_.subscribe<sensor_msgs::LaserScan>(
+          s.topic, 5, [this, topic = s.topic](const sensor_msgs::LaserScan::ConstPtr& msg) {
+            onScan(msg, topic);
+          }));
+    }
+  }
   odom_sub_ = nh_.subscribe("odom", 5, &MoveBaseNode::onOdom, this);
   objects_sub_ = nh_.subscribe("known_objects", 1, &MoveBaseNode::onKnownObjects, this);
   simple_goal_sub_ = nh_.subscribe("move_base_simple/goal", 1, &MoveBaseNode::onSimpleGoal, this);
@@ -80,46 +90,16 @@ MoveBaseNode::MoveBaseNode()
   server_.start();
   control_timer_ = nh_.createTimer(ros::Duration(1.0 / controller_frequency_),
                                    [this](const ros::TimerEvent&) { controlCycle(); });
-  publish_timer_ = nh_.createTimer(ros::Duration(1.0 / std::max(0.1, publish_frequency_)),
-                                   [this](const ros::TimerEvent&) { publishCostmaps(); });
-}
-
-void MoveBaseNode::readPlannerParams() {
-  GlobalPlannerParams g;
-  ros::NodeHandle gp(pnh_, "GlobalPlanner");
-  gp.param("use_dijkstra", g.use_dijkstra, true);
-  gp.param("neutral_cost", g.neutral_cost, 50.0);
-  gp.param("cost_factor", g.cost_factor, 3.0);
-  int lethal = g.lethal_cost;
-  gp.param("lethal_cost", lethal, lethal);
-  g.lethal_cost = static_cast<uint8_t>(std::clamp(lethal, 1, 255));
-  gp.param("allow_unknown", g.allow_unknown, true);
-  gp.param("default_tolerance", g.default_tolerance_m, 0.0);
-  gp.param("smooth_path", g.smooth_path, true);
-  planner_.setParams(g);
-  LocalPlannerParams l;
-  ros::NodeHandle dp(pnh_, "DWAPlannerROS");
-  dp.param("max_vel_x", l.max_vel_x, l.max_vel_x);
-  dp.param("min_vel_x", l.min_vel_x, l.min_vel_x);
-  dp.param("max_vel_theta", l.max_vel_theta, l.max_vel_theta);
-  dp.param("min_vel_trans", l.min_vel_trans, l.min_vel_trans);
-  dp.param("min_vel_theta", l.min_vel_theta, l.min_vel_theta);
-  dp.param("acc_lim_x", l.acc_lim_x, l.acc_lim_x);
-  dp.param("acc_lim_theta", l.acc_lim_theta, l.acc_lim_theta);
-  dp.param("sim_time", l.sim_time, l.sim_time);
-  dp.param("sim_granularity", l.sim_granularity, l.sim_granularity);
-  dp.param("vx_samples", l.vx_samples, l.vx_samples);
-  dp.param("vth_samples", l.vth_samples, l.vth_samples);
-  dp.param("path_distance_bias", l.path_distance_bias, l.path_distance_bias);
-  dp.param("goal_distance_bias", l.goal_distance_bias, l.goal_distance_bias);
-  dp.param("occdist_scale", l.occdist_scale, l.occdist_scale);
-  dp.param("forward_point_distance", l.forward_point_distance, l.forward_point_distance);
-  dp.param("xy_goal_tolerance", l.xy_goal_tolerance, l.xy_goal_tolerance);
-  dp.param("yaw_goal_tolerance", l.yaw_goal_tolerance, l.yaw_goal_tolerance);
-  dp.param("oscillation_reset_dist", l.oscillation_reset_dist, l.oscillation_reset_dist);
-  dp.param("oscillation_reset_angle", l.oscillation_reset_angle, l.oscillation_reset_angle);
-  l.sim_period = 1.0 / controller_frequency_;
-  controller_ = std::make_unique<LocalPlanner>(l);
+  if (config_.global_costmap.publish_frequency_hz > 0.0) {
+    global_publish_timer_ =
+        nh_.createTimer(ros::Duration(1.0 / config_.global_costmap.publish_frequency_hz),
+                        [this](const ros::TimerEvent&) { publishCostmap(true); });
+  }
+  if (config_.local_costmap.publish_frequency_hz > 0.0) {
+    local_publish_timer_ =
+        nh_.createTimer(ros::Duration(1.0 / config_.local_costmap.publish_frequency_hz),
+                        [this](const ros::TimerEvent&) { publishCostmap(false); });
+  }
 }
 
 bool MoveBaseNode::robotPose(Pose2D& pose) {
@@ -139,37 +119,87 @@ bool MoveBaseNode::robotPose(Pose2D& pose) {
   }
 }
 
+bool MoveBaseNode::localFromGlobal(Pose2D& transform) {
+  transform = {};
+  if (local_frame_ == global_frame_) return true;
+  try {
+    transform =
+        toPose2D(tf_buffer_.lookupTransform(local_frame_, global_frame_, ros::Time(0)).transform);
+    return true;
+  } catch (const tf2::TransformException& e) {
+    ROS_WARN_THROTTLE(2.0, "move_base: no %s -> %s: %s", local_frame_.c_str(),
+                      global_frame_.c_str(), e.what());
+    return false;
+  }
+}
+
+void MoveBaseNode::applyKnownObjects(const Pose2D& local_from_global) {
+  // The boxes are in the global frame; the local costmap gets them in its own.
+  if (distance(local_from_global, objects_frame_) < 0.01 &&
+      std::abs(normalizeAngle(local_from_global.yaw - objects_frame_.yaw)) < 0.005) {
+    return;
+  }
+  std::vector<KnownObject> local = objects_;
+  for (KnownObject& o : local) o.pose = compose(local_from_global, o.pose);
+  local_->setKnownObjects(local);
+  objects_frame_ = local_from_global;
+}
+
 void MoveBaseNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
   std::lock_guard<std::mutex> lock(mutex_);
   const OccupancyMap map = fromGridMsg(*msg);
   global_->setStaticMap(map);
-  local_->setStaticMap(map);
+  local_->setStaticMap(map);  // for its resolution; drawn only when both frames agree
   global_->update();
   have_map_ = true;
   ROS_INFO("move_base: map %u x %u at %.3f m", map.width, map.height, map.resolution_m);
   global_costmap_pub_.publish(toGridMsg(global_->costmap(), global_frame_));
 }
 
-void MoveBaseNode::onScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
-  LaserScanData scan;
-  try {
-    const auto t = tf_buffer_.lookupTransform(global_frame_, msg->header.frame_id,
-                                              msg->header.stamp, ros::Duration(0.1));
-    scan.sensor_pose = toPose2D(t.transform);
-  } catch (const tf2::TransformException& e) {
-    ROS_WARN_THROTTLE(2.0, "move_base: scan dropped, no transform: %s", e.what());
-    return;
-  }
+void MoveBaseNode::onScan(const sensor_msgs::LaserScan::ConstPtr& msg, const std::string& topic) {
+  LaserScan scan;
   scan.angle_min_rad = msg->angle_min;
   scan.angle_increment_rad = msg->angle_increment;
   scan.range_min_m = msg->range_min;
   scan.range_max_m = msg->range_max;
   scan.ranges_m = msg->ranges;
-  std::lock_guard<std::mutex> lock(mutex_);
-  if (!have_map_) return;
-  local_->updateOrigin(scan.sensor_pose.x, scan.sensor_pose.y);
-  global_->addScan(scan);
-  local_->addScan(scan);
+  if (!std::isfinite(scan.angle_min_rad) || !std::isfinite(scan.angle_increment_rad) ||
+      !std::isfinite(scan.range_max_m) || !(scan.range_max_m > 0.0)) {
+    ROS_WARN_THROTTLE(2.0, "move_base: scan on %s dropped: non-finite angles or range_max",
+                      topic.c_str());
+    return;
+  }
+  struct Target {
+    LayeredCostmap* costmap;
+    const CostmapConfig* config;
+  };
+  for (const Target& t : {Target{global_.get(), &config_.global_costmap},
+                          Target{local_.get(), &config_.local_costmap}}) {
+    for (const ObservationSource& s : t.config->sources) {
+      if (s.topic != topic) continue;
+      const std::string& frame = s.sensor_frame.empty() ? msg->header.frame_id : s.sensor_frame;
+      try {
+        scan.sensor_pose = toPose2D(tf_buffer_
+                                        .lookupTransform(t.config->global_frame, frame,
+                                                         msg->header.stamp, ros::Duration(0.1))
+                                        .transform);
+      } catch (const tf2::TransformException& e) {
+        ROS_WARN_THROTTLE(2.0, "move_base: scan on %s dropped, no transform: %s", topic.c_str(),
+                          e.what());
+        continue;
+      }
+      ScanUse use;
+      use.marking = s.marking;
+      use.clearing = s.clearing;
+      use.obstacle_range_m = s.obstacle_range_m;
+      use.raytrace_range_m = s.raytrace_range_m;
+      use.inf_is_valid = s.inf_is_valid;
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!have_map_) return;
+      if (t.costmap == local_.get()) local_->updateOrigin(scan.sensor_pose.x, scan.sensor_pose.y);
+      t.costmap->addScan(scan, use);
+    }
+  }
 }
 
 void MoveBaseNode::onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
@@ -192,8 +222,11 @@ void MoveBaseNode::onKnownObjects(const visualization_msgs::MarkerArray::ConstPt
     objects.push_back({m.ns + "/" + std::to_string(m.id), toPose2D(m.pose), m.scale.x, m.scale.y});
   }
   std::lock_guard<std::mutex> lock(mutex_);
+  objects_ = objects;
   global_->setKnownObjects(objects);
-  local_->setKnownObjects(objects);
+  Pose2D local_from_global;
+  objects_frame_ = {1e9, 1e9, 0.0};
+  if (localFromGlobal(local_from_global)) applyKnownObjects(local_from_global);
   ROS_INFO("move_base: %zu known objects", objects.size());
 }
 
@@ -237,6 +270,11 @@ void MoveBaseNode::onGoal() {
     server_.setAborted(move_base_msgs::MoveBaseResult(), error);
     return;
   }
+  geometry_msgs::PoseStamped current;  // as move_base: the goal in the global frame
+  current.header.frame_id = global_frame_;
+  current.header.stamp = ros::Time::now();
+  current.pose = toPoseMsg(target);
+  goal_pub_.publish(current);
   std::lock_guard<std::mutex> lock(mutex_);
   ROS_INFO("move_base: new goal (%.2f, %.2f, %.2f)", target.x, target.y, target.yaw);
   navigator_->setGoal(target, ros::Time::now().toSec());
@@ -252,13 +290,14 @@ void MoveBaseNode::onPreempt() {
 void MoveBaseNode::controlCycle() {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!server_.isActive()) return;
-  Pose2D pose;
-  if (!have_map_ || !robotPose(pose)) {
+  Pose2D pose, local_from_global;
+  if (!have_map_ || !robotPose(pose) || !localFromGlobal(local_from_global)) {
     cmd_pub_.publish(geometry_msgs::Twist());
     return;
   }
-  const NavOutput out =
-      navigator_->step(ros::Time::now().toSec(), pose, have_odom_ ? velocity_ : last_cmd_);
+  applyKnownObjects(local_from_global);
+  const NavOutput out = navigator_->step(ros::Time::now().toSec(), pose,
+                                         have_odom_ ? velocity_ : last_cmd_, local_from_global);
   geometry_msgs::Twist cmd;
   cmd.linear.x = out.cmd.v;
   cmd.angular.z = out.cmd.w;
@@ -318,6 +357,7 @@ bool MoveBaseNode::onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPlan
     return true;
   }
   res.plan = toPath(result.poses);
+  plan_pub_.publish(res.plan);  // as navfn and global_planner do for every plan
   ROS_INFO("move_base: make_plan: %zu poses, %.2f m", result.poses.size(), result.length_m);
   return true;
 }
@@ -330,15 +370,17 @@ bool MoveBaseNode::onClearCostmaps(std_srvs::Empty::Request&, std_srvs::Empty::R
   return true;
 }
 
-void MoveBaseNode::publishCostmaps() {
+void MoveBaseNode::publishCostmap(bool global) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!have_map_) return;
-  global_->update();
-  local_->update();
-  if (global_costmap_pub_.getNumSubscribers() > 0) {
+  if (global) {
+    if (global_costmap_pub_.getNumSubscribers() == 0) return;
+    global_->update();
     global_costmap_pub_.publish(toGridMsg(global_->costmap(), global_frame_));
+  } else {
+    local_->update();
+    local_costmap_pub_.publish(toGridMsg(local_->costmap(), local_frame_));
   }
-  local_costmap_pub_.publish(toGridMsg(local_->costmap(), global_frame_));
 }
 
 }  // namespace shoring_nav

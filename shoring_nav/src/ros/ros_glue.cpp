@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdio>
 #include <stdexcept>
 
 #include "shoring_nav/log.h"
@@ -86,6 +87,35 @@ nav_msgs::OccupancyGrid toGridMsg(const Costmap2D& costmap, const std::string& f
     msg.data[i] = costToOccupancy(costmap.data()[i]);
   }
   return msg;
+}
+
+YAML::Node toYaml(const XmlRpc::XmlRpcValue& value) {
+  XmlRpc::XmlRpcValue& v = const_cast<XmlRpc::XmlRpcValue&>(value);  // XmlRpc's accessors
+  switch (v.getType()) {
+    case XmlRpc::XmlRpcValue::TypeStruct: {
+      YAML::Node map(YAML::NodeType::Map);
+      for (auto& kv : v) map[kv.first] = toYaml(kv.second);
+      return map;
+    }
+    case XmlRpc::XmlRpcValue::TypeArray: {
+      YAML::Node list(YAML::NodeType::Sequence);
+      for (int i = 0; i < v.size(); ++i) list.push_back(toYaml(v[i]));
+      return list;
+    }
+    case XmlRpc::XmlRpcValue::TypeBoolean:
+      return YAML::Node(static_cast<bool>(v) ? "true" : "false");
+    case XmlRpc::XmlRpcValue::TypeInt:
+      return YAML::Node(std::to_string(static_cast<int>(v)));
+    case XmlRpc::XmlRpcValue::TypeDouble: {
+      char buf[40];
+      std::snprintf(buf, sizeof(buf), "%.17g", static_cast<double>(v));
+      return YAML::Node(std::string(buf));
+    }
+    case XmlRpc::XmlRpcValue::TypeString:
+      return YAML::Node(static_cast<std::string>(v));
+    default:
+      return YAML::Node(YAML::NodeType::Null);
+  }
 }
 
 Polygon readFootprint(const ros::NodeHandle& nh, const std::string& name, double default_radius) {

@@ -1,7 +1,9 @@
 // nav_bench: measurements for bench/global_planner (not a test; prints JSON lines).
 //   nav_bench planner MAP.yaml [--resolution R] [--pairs N] [--seed S] [--costs FILE]
+//       [--pairs-file FILE]
 //     random start/goal pairs in free space; per pair Dijkstra and A* time, grid cost, lengths.
 //     --costs writes the inflated cost grid: "W H\n" then W*H bytes, row 0 = lowest y.
+//     --pairs-file writes the pairs, one "SX SY GX GY" (cells) per line, for another planner.
 //   nav_bench costmap MAP.yaml [--resolution R] [--updates N] [--seed S]
 //     costmap update time from one 541-beam scan: rolling 3 m and 6 m windows, global map.
 #include <algorithm>
@@ -59,7 +61,8 @@ double gridLength(const Costmap2D& c, const std::vector<uint32_t>& cells) {
   return length;
 }
 
-int planner(const OccupancyMap& map, int pairs, unsigned seed, const std::string& costs_file) {
+int planner(const OccupancyMap& map, int pairs, unsigned seed, const std::string& costs_file,
+            const std::string& pairs_file) {
   const auto t0 = std::chrono::steady_clock::now();
   LayeredCostmap costmap(benchCostmapParams(map.resolution_m));
   costmap.setStaticMap(map);
@@ -76,8 +79,10 @@ int planner(const OccupancyMap& map, int pairs, unsigned seed, const std::string
   }
   std::mt19937 rng(seed);
   const std::vector<Pose2D> starts = freePoses(c, pairs, rng), goals = freePoses(c, pairs, rng);
-  GlobalPlannerParams dp, ap;
-  ap.use_dijkstra = false;
+  GlobalPlannerParams dp, ap;  // ap: the default (A*)
+  dp.use_dijkstra = true;
+  std::ofstream pairs_out;
+  if (!pairs_file.empty()) pairs_out.open(pairs_file);
   GlobalPlanner dijkstra(dp), astar(ap);
   for (int k = 0; k < pairs; ++k) {
     auto t = std::chrono::steady_clock::now();
@@ -89,13 +94,14 @@ int planner(const OccupancyMap& map, int pairs, unsigned seed, const std::string
     unsigned sx, sy, gx, gy;
     c.worldToMap(starts[k].x, starts[k].y, sx, sy);
     c.worldToMap(goals[k].x, goals[k].y, gx, gy);
+    if (pairs_out) pairs_out << sx << " " << sy << " " << gx << " " << gy << "\n";
     std::printf(
         "{\"kind\": \"pair\", \"start\": [%u, %u], \"goal\": [%u, %u], \"found\": %s, "
         "\"dijkstra_s\": %.6f, \"astar_s\": %.6f, \"dijkstra_cost\": %.4f, "
         "\"astar_cost\": %.4f, \"grid_length_m\": %.4f, \"smoothed_length_m\": %.4f, "
-        "\"dijkstra_expanded\": %zu, \"astar_expanded\": %zu}\n",
+        "\"dijkstra_expanded\": %zu, \"astar_expanded\": %zu, \"poses\": %zu}\n",
         sx, sy, gx, gy, a.found() ? "true" : "false", td, ta, d.grid_cost, a.grid_cost,
-        gridLength(c, a.cells), a.length_m, d.expanded_cells, a.expanded_cells);
+        gridLength(c, a.cells), a.length_m, d.expanded_cells, a.expanded_cells, a.poses.size());
   }
   return 0;
 }
@@ -108,10 +114,10 @@ int costmapBench(const OccupancyMap& map, int updates, unsigned seed) {
   std::mt19937 rng(seed);
   const std::vector<Pose2D> poses = freePoses(global.costmap(), updates, rng);
   DiffDriveSim sim(map);
-  std::vector<LaserScanData> scans;
+  std::vector<LaserScan> scans;
   for (const Pose2D& p : poses) {
     sim.setPose(p);
-    LaserScanData s;
+    LaserScan s;
     s.sensor_pose = p;
     s.angle_min_rad = sim.laser().angle_min_rad;
     s.angle_increment_rad = (sim.laser().angle_max_rad - sim.laser().angle_min_rad) / 540.0;
@@ -126,7 +132,7 @@ int costmapBench(const OccupancyMap& map, int updates, unsigned seed) {
     p.width_m = p.height_m = window;
     LayeredCostmap local(p);
     local.setStaticMap(map);
-    for (const LaserScanData& s : scans) {
+    for (const LaserScan& s : scans) {
       const auto t = std::chrono::steady_clock::now();
       local.updateOrigin(s.sensor_pose.x, s.sensor_pose.y);
       local.addScan(s);
@@ -135,7 +141,7 @@ int costmapBench(const OccupancyMap& map, int updates, unsigned seed) {
                   window, window, seconds(t));
     }
   }
-  for (const LaserScanData& s : scans) {
+  for (const LaserScan& s : scans) {
     const auto t = std::chrono::steady_clock::now();
     global.addScan(s);
     global.update();
@@ -156,7 +162,7 @@ int main(int argc, char** argv) {
   double resolution = 0.0;
   int pairs = 200, updates = 100;
   unsigned seed = 1;
-  std::string costs_file;
+  std::string costs_file, pairs_file;
   for (int i = 3; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
     if (a == "--resolution")
@@ -169,6 +175,8 @@ int main(int argc, char** argv) {
       seed = static_cast<unsigned>(std::stoul(v));
     else if (a == "--costs")
       costs_file = v;
+    else if (a == "--pairs-file")
+      pairs_file = v;
     else {
       std::cerr << "nav_bench: unknown option " << a << "\n";
       return 2;
@@ -177,7 +185,7 @@ int main(int argc, char** argv) {
   try {
     OccupancyMap map = loadMap(argv[2]);
     if (resolution > 0.0) map = resampleMap(map, resolution);
-    if (mode == "planner") return planner(map, pairs, seed, costs_file);
+    if (mode == "planner") return planner(map, pairs, seed, costs_file, pairs_file);
     if (mode == "costmap") return costmapBench(map, updates, seed);
     std::cerr << "nav_bench: unknown mode " << mode << "\n";
   } catch (const std::exception& e) {

@@ -6,6 +6,8 @@
 #include <geometry_msgs/Transform.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <ros/node_handle.h>
+#include <xmlrpcpp/XmlRpcValue.h>
+#include <yaml-cpp/yaml.h>
 
 #include <string>
 
@@ -27,6 +29,10 @@ nav_msgs::OccupancyGrid toGridMsg(const OccupancyMap& map, const std::string& fr
 OccupancyMap fromGridMsg(const nav_msgs::OccupancyGrid& msg);
 // The costmap with costmap_2d's cost-to-occupancy translation, stamped now.
 nav_msgs::OccupancyGrid toGridMsg(const Costmap2D& costmap, const std::string& frame);
+
+// A parameter tree (ros::param::get of a namespace) as YAML: structs become maps, arrays
+// sequences, and every scalar its text (so the library's reader checks types itself).
+YAML::Node toYaml(const XmlRpc::XmlRpcValue& value);
 
 // A footprint parameter: a string "[[x, y], ...]" or an XmlRpc list of pairs; else a circle
 // of ~robot_radius. Throws std::invalid_argument naming the parameter.
