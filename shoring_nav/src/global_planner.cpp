@@ -376,8 +376,8 @@ PlanResult GlobalPlanner::makePlan(const Costmap2D& costmap, const Pose2D& start
   }
   if (points.size() == 1) points.push_back(points.front());
   result.waypoints = points;
-  // One pose per cell step along each straight segment (as navfn's path), each facing along
-  // its segment; the goal keeps its orientation.
+  // One pose per cell along each straight segment (navfn's path has one per half cell), each
+  // facing along its segment; the goal keeps its orientation.
   const double step = costmap.resolution();
   for (std::size_t k = 0; k + 1 < points.size(); ++k) {
     const double dx = points[k + 1].x - points[k].x, dy = points[k + 1].y - points[k].y;
@@ -385,7 +385,9 @@ PlanResult GlobalPlanner::makePlan(const Costmap2D& costmap, const Pose2D& start
     result.length_m += length;
     const double yaw =
         length > 1e-9 ? std::atan2(dy, dx) : (result.poses.empty() ? goal.yaw : result.poses.back().yaw);
-    const int pieces = std::max(1, static_cast<int>(std::ceil(length / step - 1e-9)));
+    // One pose per cell the segment crosses (its Chebyshev length in cells).
+    const double cells = std::max(std::abs(dx), std::abs(dy)) / step;
+    const int pieces = std::max(1, static_cast<int>(std::ceil(cells - 1e-6)));
     for (int s = 0; s < pieces; ++s) {
       const double t = double(s) / pieces;
       result.poses.push_back({points[k].x + t * dx, points[k].y + t * dy, yaw});

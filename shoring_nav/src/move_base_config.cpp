@@ -385,10 +385,6 @@ CostmapConfig readCostmap(ParamReader& r, const std::string& ns, bool local) {
     const std::string sources_ns =
         !plugins && r.has(join(ns, "observation_sources")) ? ns : obstacle_ns;
     readSources(r, sources_ns, p.obstacle_range_m, p.raytrace_range_m, c.sources);
-    if (p.use_obstacle_layer && c.sources.empty()) {
-      r.warn(join(sources_ns, "observation_sources"),
-             "no LaserScan source: the obstacle layer will see nothing");
-    }
   }
   p.use_inflation_layer = !inflation_ns.empty() && r.flag(join(inflation_ns, "enabled"), true);
   if (!inflation_ns.empty()) {

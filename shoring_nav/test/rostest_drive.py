@@ -9,6 +9,7 @@ import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
 from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
+from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry, Path
 from std_msgs.msg import Bool
 
@@ -22,9 +23,12 @@ class DriveAroundCrate(unittest.TestCase):
         self.poses = []
         self.collisions = 0
         self.plans = []
+        self.current_goals = []
         rospy.Subscriber("/diff_drive_sim/ground_truth", Odometry, self.on_pose)
         rospy.Subscriber("/diff_drive_sim/in_collision", Bool, self.on_collision)
-        rospy.Subscriber("/move_base/global_plan", Path, self.plans.append)
+        # Where global_planner publishes its plan, and move_base its goal.
+        rospy.Subscriber("/move_base/GlobalPlanner/plan", Path, self.plans.append)
+        rospy.Subscriber("/move_base/current_goal", PoseStamped, self.current_goals.append)
         self.client = actionlib.SimpleActionClient("move_base", MoveBaseAction)
         self.assertTrue(self.client.wait_for_server(rospy.Duration(30)), "no move_base action")
 
@@ -55,8 +59,24 @@ class DriveAroundCrate(unittest.TestCase):
         passing = [py for px, py in self.poses if abs(px - CRATE[0]) < 0.1]
         self.assertTrue(passing, "never passed the crate")
         self.assertTrue(all(abs(py - CRATE[1]) > CRATE[3] + 0.25 for py in passing), passing)
+        # move_base/current_goal carried the goal in the map frame.
+        self.assertTrue(self.current_goals, "nothing on /move_base/current_goal")
+        current = self.current_goals[-1]
+        self.assertEqual(current.header.frame_id, "map")
+        self.assertAlmostEqual(current.pose.position.x, GOAL[0], places=6)
+        self.assertAlmostEqual(current.pose.position.y, GOAL[1], places=6)
         # The last global plan avoids the crate (the global costmap marked it from the laser).
         self.assertTrue(self.plans)
+        # ... and has one pose per cell of the global costmap (the room map's 0.05 m).
+        plan = self.plans[-1].poses
+        self.assertEqual(self.plans[-1].header.frame_id, "map")
+        self.assertGreater(len(plan), 40)
+        for a, b in zip(plan, plan[1:]):
+            step = max(
+                abs(b.pose.position.x - a.pose.position.x),
+                abs(b.pose.position.y - a.pose.position.y),
+            )
+            self.assertLessEqual(step, 0.05 + 1e-6)
         for p in self.plans[-1].poses:
             px, py = p.pose.position.x, p.pose.position.y
             self.assertFalse(

@@ -83,6 +83,26 @@ class MakePlanWillow(unittest.TestCase):
                 )
         self.assertGreater(length, math.hypot(30, 35))
         self.assertLess(length, 1.5 * math.hypot(30, 35))
+        # As navfn: one pose per cell of the costmap (the map's 0.1 m), not one per corner.
+        for a, b in zip(path.poses, path.poses[1:]):
+            pa, pb = a.pose.position, b.pose.position
+            self.assertLessEqual(max(abs(pb.x - pa.x), abs(pb.y - pa.y)), 0.1 + 1e-6)
+        self.assertGreater(len(path.poses), 0.7 * length / 0.1)
+
+    def test_plan_is_published_where_rviz_users_look(self):
+        plans = []
+        rospy.Subscriber("/move_base/GlobalPlanner/plan", Path, plans.append)
+        rospy.sleep(1.0)
+        made = self.plan(10, 10, 0, 20, 30, 0)
+        deadline = rospy.Time.now() + rospy.Duration(10)
+        while rospy.Time.now() < deadline and not any(
+            len(p.poses) == len(made.poses) and p.poses[-1].pose == made.poses[-1].pose
+            for p in list(plans)
+        ):
+            rospy.sleep(0.1)
+        self.assertTrue(plans, "nothing on /move_base/GlobalPlanner/plan")
+        self.assertEqual(plans[-1].header.frame_id, "map")
+        self.assertEqual(len(plans[-1].poses), len(made.poses))
 
     def test_no_plan_into_a_wall(self):
         info = self.map.info

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -195,8 +196,9 @@ TEST(GlobalPlanner, SmoothingShortensWithoutLeavingFreeSpace) {
   const PlanResult a = raw.makePlan(wide.costmap(), {0.4, 0.3, 0.0}, {3.6, 1.7, 0.0});
   const PlanResult b = smooth.makePlan(wide.costmap(), {0.4, 0.3, 0.0}, {3.6, 1.7, 0.0});
   ASSERT_TRUE(a.found() && b.found());
-  EXPECT_LT(b.poses.size(), a.poses.size());
+  EXPECT_LT(b.waypoints.size(), a.waypoints.size());
   EXPECT_LE(b.length_m, a.length_m + 1e-9);
+  EXPECT_EQ(a.poses.size(), a.cells.size()) << "unsmoothed: one pose per grid cell";
   EXPECT_NEAR(b.poses.front().x, 0.4, 1e-12);
   EXPECT_NEAR(b.poses.back().y, 1.7, 1e-12);
   // Every segment of the smoothed path stays out of lethal and inscribed cells.
@@ -209,4 +211,68 @@ TEST(GlobalPlanner, SmoothingShortensWithoutLeavingFreeSpace) {
       EXPECT_LT(wide.costmap().cost(mx, my), costs::kInscribed);
     }
   }
+}
+
+TEST(GlobalPlanner, PosesOnePerCellAlongTheSmoothedPath) {
+  // As navfn's plan: poses at the costmap's resolution, here on the smoothed polyline.
+  const LayeredCostmap wide = wallWithGap(0.9, 0.2);
+  GlobalPlanner planner;
+  const double res = wide.costmap().resolution();
+  const PlanResult r = planner.makePlan(wide.costmap(), {0.4, 0.3, 0.0}, {3.6, 1.7, 0.4});
+  ASSERT_TRUE(r.found()) << r.reason;
+  ASSERT_GE(r.waypoints.size(), 3u) << "the path bends through the gap";
+  std::size_t expected = 1;
+  for (std::size_t k = 1; k < r.waypoints.size(); ++k) {
+    const double dx = r.waypoints[k].x - r.waypoints[k - 1].x;
+    const double dy = r.waypoints[k].y - r.waypoints[k - 1].y;
+    expected += std::max<std::size_t>(1, std::ceil(std::max(std::abs(dx), std::abs(dy)) / res - 1e-6));
+  }
+  EXPECT_EQ(r.poses.size(), expected);
+  EXPECT_GT(r.poses.size(), r.length_m / res * 0.7) << "about one pose per cell";
+  for (std::size_t k = 1; k < r.poses.size(); ++k) {
+    const double dx = r.poses[k].x - r.poses[k - 1].x, dy = r.poses[k].y - r.poses[k - 1].y;
+    EXPECT_LE(std::max(std::abs(dx), std::abs(dy)), res + 1e-9) << "pose " << k;
+    EXPECT_GT(std::hypot(dx, dy), 0.0) << "pose " << k;
+    // Each pose lies on the smoothed polyline.
+    double nearest = 1e9;
+    for (std::size_t s = 1; s < r.waypoints.size(); ++s) {
+      const Point2 a = r.waypoints[s - 1], b = r.waypoints[s];
+      const double len2 = (b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y);
+      double t = len2 > 0 ? ((r.poses[k].x - a.x) * (b.x - a.x) + (r.poses[k].y - a.y) * (b.y - a.y)) / len2 : 0;
+      t = std::clamp(t, 0.0, 1.0);
+      nearest = std::min(nearest, std::hypot(a.x + t * (b.x - a.x) - r.poses[k].x,
+                                             a.y + t * (b.y - a.y) - r.poses[k].y));
+    }
+    EXPECT_LT(nearest, 1e-9) << "pose " << k << " is off the smoothed path";
+  }
+  EXPECT_DOUBLE_EQ(r.poses.back().yaw, 0.4);
+  EXPECT_NEAR(r.poses.back().x, 3.6, 1e-12);
+}
+
+TEST(GlobalPlanner, AStarMatchesDijkstraOnAnInflatedRoom) {
+  // The default search (A*, radix heap, reopening) against the Dijkstra reference, on costs
+  // with inflation bands; the A* searches far fewer cells.
+  const LayeredCostmap wide = wallWithGap(0.9, 0.2);
+  GlobalPlannerParams dp;
+  dp.use_dijkstra = true;
+  GlobalPlanner dijkstra(dp), astar;
+  ASSERT_FALSE(astar.params().use_dijkstra) << "A* is the default";
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> x(0.1, 3.9), y(0.1, 1.9);
+  int compared = 0;
+  std::size_t expanded_a = 0, expanded_d = 0;
+  for (int k = 0; k < 60; ++k) {
+    const Pose2D s{x(rng), y(rng), 0.0}, g{x(rng), y(rng), 0.0};
+    const PlanResult d = dijkstra.makePlan(wide.costmap(), s, g);
+    const PlanResult a = astar.makePlan(wide.costmap(), s, g);
+    ASSERT_EQ(a.status, d.status) << k;
+    if (!d.found()) continue;
+    ++compared;
+    EXPECT_NEAR(a.grid_cost, d.grid_cost, 1e-4 * d.grid_cost + 0.5) << k;
+    EXPECT_GE(a.grid_cost, d.grid_cost - 1e-3 * d.grid_cost) << k;
+    expanded_a += a.expanded_cells;
+    expanded_d += d.expanded_cells;
+  }
+  EXPECT_GT(compared, 20);
+  EXPECT_LT(expanded_a, expanded_d);
 }

@@ -18,7 +18,7 @@ const char* kUsage =
     "usage: plan_path MAP.yaml SX SY SYAW GX GY GYAW [--footprint-radius R] [--footprint "
     "'[[x,y],...]']\n"
     "                 [--inflation-radius R] [--cost-scaling-factor F] [--resolution R]\n"
-    "                 [--astar] [--tolerance T] [--no-smooth] [--json] [--print-path]\n"
+    "                 [--dijkstra | --astar (default)] [--tolerance T] [--no-smooth] [--json] [--print-path]\n"
     "Plans on the inflated map (costmap_2d costs, navfn-style cell costs). Exit status: 0 path "
     "found, 1 no path, 2 bad input.\n";
 
@@ -81,6 +81,8 @@ int main(int argc, char** argv) {
         print_path = true;
       } else if (a == "--astar") {
         planner_params.use_dijkstra = false;
+      } else if (a == "--dijkstra") {
+        planner_params.use_dijkstra = true;
       } else if (a == "--no-smooth") {
         planner_params.smooth_path = false;
       } else if (a == "--footprint-radius") {

@@ -1,0 +1,22 @@
+DWAPlannerROS:
+  max_vel_x: 0.45
+  min_vel_x: 0.0
+  max_vel_y: 0.0
+  min_vel_y: 0.0
+  max_vel_trans: 0.45
+  min_vel_trans: 0.1
+  max_vel_theta: 1.2
+  min_vel_theta: 0.3
+  acc_lim_x: 2.0
+  acc_lim_y: 0.0
+  acc_lim_theta: 3.0
+  xy_goal_tolerance: 0.15
+  yaw_goal_tolerance: 0.2
+  sim_time: 1.5
+  vx_samples: 8
+  vy_samples: 1
+  vth_samples: 20
+  path_distance_bias: 32.0
+  goal_distance_bias: 20.0
+  occdist_scale: 0.02
+  forward_point_distance: 0.325
