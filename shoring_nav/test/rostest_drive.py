@@ -8,8 +8,8 @@ import actionlib
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
-from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 from geometry_msgs.msg import PoseStamped
+from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 from nav_msgs.msg import Odometry, Path
 from std_msgs.msg import Bool
 
@@ -67,9 +67,10 @@ class DriveAroundCrate(unittest.TestCase):
         self.assertAlmostEqual(current.pose.position.y, GOAL[1], places=6)
         # The last global plan avoids the crate (the global costmap marked it from the laser).
         self.assertTrue(self.plans)
-        # ... and has one pose per cell of the global costmap (the room map's 0.05 m).
-        plan = self.plans[-1].poses
-        self.assertEqual(self.plans[-1].header.frame_id, "map")
+        # The plans have one pose per cell of the global costmap (the room map's 0.05 m): the
+        # first one, over the whole 6 m, about 120.
+        plan = self.plans[0].poses
+        self.assertEqual(self.plans[0].header.frame_id, "map")
         self.assertGreater(len(plan), 40)
         for a, b in zip(plan, plan[1:]):
             step = max(
