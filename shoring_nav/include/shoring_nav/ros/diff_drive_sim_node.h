@@ -1,6 +1,6 @@
 // The diff_drive_sim node: a kinematic differential-drive robot with a ray-cast laser in a
 // map_server world plus boxes, for node tests (the Bullet world replaces it later). Subscribes
-// cmd_vel; publishes odom (nav_msgs/Odometry), tf odom -> base_link and base_link -> base_laser,
+// cmd_vel; publishes odom (nav_msgs/Odometry), tf odom -> base_link and base_link -> laser_link,
 // scan (sensor_msgs/LaserScan), ~ground_truth (Odometry in the world frame) and ~in_collision.
 // The odom frame coincides with the world frame.
 #pragma once
