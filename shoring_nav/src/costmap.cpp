@@ -213,14 +213,15 @@ void LayeredCostmap::addScan(const LaserScan& scan, const ScanUse& use) {
     int hx, hy;
     grid.worldToMapNoBounds(scan.sensor_pose.x + c * r, scan.sensor_pose.y + s * r, hx, hy);
     // Clear every cell on the ray but the endpoint of a reading that hits something.
-    if (use.clearing) traceLine(sx, sy, ex, ey, [&](int x, int y) {
-      if (!inside(x, y)) return !inside(sx, sy);  // left the grid: the rest stays outside
-      if (!max_reading && x == hx && y == hy) return false;
-      obstacles_.setCost(x, y, costs::kFree);
-      bx0 = std::min(bx0, x), by0 = std::min(by0, y);
-      bx1 = std::max(bx1, x + 1), by1 = std::max(by1, y + 1);
-      return true;
-    });
+    if (use.clearing)
+      traceLine(sx, sy, ex, ey, [&](int x, int y) {
+        if (!inside(x, y)) return !inside(sx, sy);  // left the grid: the rest stays outside
+        if (!max_reading && x == hx && y == hy) return false;
+        obstacles_.setCost(x, y, costs::kFree);
+        bx0 = std::min(bx0, x), by0 = std::min(by0, y);
+        bx1 = std::max(bx1, x + 1), by1 = std::max(by1, y + 1);
+        return true;
+      });
     if (marks_end && inside(hx, hy)) marks.emplace_back(hx, hy);
   }
   for (const auto& m : marks) {

@@ -383,8 +383,8 @@ PlanResult GlobalPlanner::makePlan(const Costmap2D& costmap, const Pose2D& start
     const double dx = points[k + 1].x - points[k].x, dy = points[k + 1].y - points[k].y;
     const double length = std::hypot(dx, dy);
     result.length_m += length;
-    const double yaw =
-        length > 1e-9 ? std::atan2(dy, dx) : (result.poses.empty() ? goal.yaw : result.poses.back().yaw);
+    const double yaw = length > 1e-9 ? std::atan2(dy, dx)
+                                     : (result.poses.empty() ? goal.yaw : result.poses.back().yaw);
     // One pose per cell the segment crosses (its Chebyshev length in cells).
     const double cells = std::max(std::abs(dx), std::abs(dy)) / step;
     const int pieces = std::max(1, static_cast<int>(std::ceil(cells - 1e-6)));

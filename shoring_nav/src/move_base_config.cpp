@@ -201,7 +201,8 @@ const Unsupported kUnsupported[] = {
 };
 
 const char* unsupportedReason(const std::string& path) {
-  const std::string key = path.substr(path.rfind('/') == std::string::npos ? 0 : path.rfind('/') + 1);
+  const std::string key =
+      path.substr(path.rfind('/') == std::string::npos ? 0 : path.rfind('/') + 1);
   for (const auto& u : kUnsupported)
     if (key == u.key) return u.why;
   return nullptr;
@@ -278,9 +279,9 @@ void readSources(ParamReader& r, const std::string& layer_ns, double obstacle_ra
   while (names >> source) {
     const std::string ns = join(layer_ns, source);
     if (!r.has(ns)) {
-      r.warn(join(layer_ns, "observation_sources"),
-             "source '" + source + "' has no parameters at " + r.name(ns) + "; its topic is '" +
-                 source + "'");
+      r.warn(join(layer_ns, "observation_sources"), "source '" + source +
+                                                        "' has no parameters at " + r.name(ns) +
+                                                        "; its topic is '" + source + "'");
     }
     const std::string type = r.text(join(ns, "data_type"), "PointCloud");
     if (type != "LaserScan") {
@@ -315,7 +316,8 @@ CostmapConfig readCostmap(ParamReader& r, const std::string& ns, bool local) {
   p.resolution_m = r.number(join(ns, "resolution"), 0.05, 1e-3, 10.0);
   r.flag(join(ns, "always_send_full_costmap"), true);  // it always is
   const std::string map_type = r.text(join(ns, "map_type"), "costmap");
-  if (map_type != "costmap") r.warn(join(ns, "map_type"), "'" + map_type + "' is read as 'costmap' (2-D)");
+  if (map_type != "costmap")
+    r.warn(join(ns, "map_type"), "'" + map_type + "' is read as 'costmap' (2-D)");
   p.footprint = readCostmapFootprint(r, ns);
   (void)local;
 
@@ -336,7 +338,8 @@ CostmapConfig readCostmap(ParamReader& r, const std::string& ns, bool local) {
       if (type == kStaticLayer) {
         static_ns = join(ns, name);
       } else if (type == kObstacleLayer || type == kVoxelLayer) {
-        if (type == kVoxelLayer) r.warn(where, "costmap_2d::VoxelLayer is read as a 2-D ObstacleLayer");
+        if (type == kVoxelLayer)
+          r.warn(where, "costmap_2d::VoxelLayer is read as a 2-D ObstacleLayer");
         obstacle_ns = join(ns, name);
       } else if (type == kInflationLayer) {
         inflation_ns = join(ns, name);
@@ -378,8 +381,9 @@ CostmapConfig readCostmap(ParamReader& r, const std::string& ns, bool local) {
     if (r.has(layerKey(obstacle_ns, "track_unknown_space"))) {
       r.flag(layerKey(obstacle_ns, "track_unknown_space"), false);
       if (plugins || static_ns.empty()) {
-        r.warn(layerKey(obstacle_ns, "track_unknown_space"),
-               "the obstacle layer marks free and lethal only; unknown space is the static layer's");
+        r.warn(
+            layerKey(obstacle_ns, "track_unknown_space"),
+            "the obstacle layer marks free and lethal only; unknown space is the static layer's");
       }
     }
     const std::string sources_ns =
@@ -389,8 +393,7 @@ CostmapConfig readCostmap(ParamReader& r, const std::string& ns, bool local) {
   p.use_inflation_layer = !inflation_ns.empty() && r.flag(join(inflation_ns, "enabled"), true);
   if (!inflation_ns.empty()) {
     p.inflation_radius_m = r.number(layerKey(inflation_ns, "inflation_radius"), 0.55, 0.0, 100.0);
-    p.cost_scaling_factor =
-        r.number(layerKey(inflation_ns, "cost_scaling_factor"), 10.0, 0.0, 1e4);
+    p.cost_scaling_factor = r.number(layerKey(inflation_ns, "cost_scaling_factor"), 10.0, 0.0, 1e4);
     p.inflate_unknown = r.flag(join(inflation_ns, "inflate_unknown"), false);
   }
   return c;
@@ -447,8 +450,8 @@ void readGlobalPlanner(ParamReader& r, MoveBaseConfig& c) {
 void readLocalPlanner(ParamReader& r, MoveBaseConfig& c) {
   c.base_local_planner = r.text("base_local_planner", "dwa_local_planner/DWAPlannerROS");
   if (c.base_local_planner != "dwa_local_planner/DWAPlannerROS") {
-    r.fail("base_local_planner", "'" + c.base_local_planner +
-                                     "' is not built here; use dwa_local_planner/DWAPlannerROS");
+    r.fail("base_local_planner",
+           "'" + c.base_local_planner + "' is not built here; use dwa_local_planner/DWAPlannerROS");
   }
   c.local_planner_name = "DWAPlannerROS";
   LocalPlannerParams& l = c.controller;
@@ -490,7 +493,8 @@ void readLocalPlanner(ParamReader& r, MoveBaseConfig& c) {
     if (!neutral) r.warn(path, "the base is a differential drive: no sideways motion; ignored");
   }
   if (r.has("TrajectoryPlannerROS")) {
-    r.warn("TrajectoryPlannerROS", "ignored: base_local_planner is dwa_local_planner/DWAPlannerROS");
+    r.warn("TrajectoryPlannerROS",
+           "ignored: base_local_planner is dwa_local_planner/DWAPlannerROS");
     r.markRead("TrajectoryPlannerROS");
   }
   l.sim_period = 1.0 / c.controller_frequency_hz;
@@ -512,8 +516,8 @@ MoveBaseConfig readMoveBaseConfig(const YAML::Node& params, const std::string& p
   c.local_costmap = readCostmap(r, "local_costmap", true);
   if (!top_global.empty()) {
     if (r.has("global_costmap/global_frame") && c.global_costmap.global_frame != top_global) {
-      r.warn("global_costmap/global_frame", "overridden by " + r.name("global_frame") + " (" +
-                                                top_global + ")");
+      r.warn("global_costmap/global_frame",
+             "overridden by " + r.name("global_frame") + " (" + top_global + ")");
     }
     c.global_costmap.global_frame = top_global;
     if (!r.has("local_costmap/global_frame")) c.local_costmap.global_frame = top_global;
@@ -523,7 +527,8 @@ MoveBaseConfig readMoveBaseConfig(const YAML::Node& params, const std::string& p
     c.local_costmap.robot_base_frame = top_base;
   }
   if (c.global_costmap.params.rolling_window) {
-    r.warn("global_costmap/rolling_window", "a rolling global costmap is not supported; it covers the map");
+    r.warn("global_costmap/rolling_window",
+           "a rolling global costmap is not supported; it covers the map");
     c.global_costmap.params.rolling_window = false;
   }
   if (c.local_costmap.global_frame != c.global_costmap.global_frame &&
@@ -536,8 +541,9 @@ MoveBaseConfig readMoveBaseConfig(const YAML::Node& params, const std::string& p
   // The costmap's own copy of the planner's lethal threshold: nothing else to check.
   for (const std::string& key : r.unread()) {
     const char* why = unsupportedReason(key);
-    r.warn(key, why ? std::string("not supported (") + why + "); ignored"
-                    : std::string("not a parameter of move_base, its costmaps or planners; ignored"));
+    r.warn(key,
+           why ? std::string("not supported (") + why + "); ignored"
+               : std::string("not a parameter of move_base, its costmaps or planners; ignored"));
   }
   warnings = r.warnings;
   return c;

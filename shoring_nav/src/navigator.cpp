@@ -103,8 +103,9 @@ void Navigator::sendPlanToController(const Pose2D& local_from_global, bool new_p
 NavOutput Navigator::step(double now_s, const Pose2D& pose, const Twist2D& velocity,
                           const Pose2D& local_from_global) {
   const Pose2D local_pose = compose(local_from_global, pose);
-  if (!plan_.empty() && (distance(local_from_global, plan_frame_) > 1e-3 ||
-                         std::abs(normalizeAngle(local_from_global.yaw - plan_frame_.yaw)) > 1e-4)) {
+  if (!plan_.empty() &&
+      (distance(local_from_global, plan_frame_) > 1e-3 ||
+       std::abs(normalizeAngle(local_from_global.yaw - plan_frame_.yaw)) > 1e-4)) {
     sendPlanToController(local_from_global, false);  // localization moved the frames
   }
   plan_frame_ = local_from_global;
@@ -172,8 +173,8 @@ NavOutput Navigator::step(double now_s, const Pose2D& pose, const Twist2D& veloc
         fire(NavEvent::kOscillation);
         return out;
       }
-      const LocalPlanResult r =
-          controller_.computeVelocity(local_.costmap(), local_.params().footprint, local_pose, velocity);
+      const LocalPlanResult r = controller_.computeVelocity(
+          local_.costmap(), local_.params().footprint, local_pose, velocity);
       if (r.valid) {
         last_valid_control_s_ = now_s;
         out.cmd = r.cmd;

@@ -111,7 +111,7 @@ TEST(Inflation, UnknownStaysUnknownUnlessInscribed) {
 
 namespace {
 LaserScan scanFrom(double x, double y, std::vector<float> ranges, double angle_min = 0.0,
-                       double increment = 0.0) {
+                   double increment = 0.0) {
   LaserScan scan;
   scan.sensor_pose = {x, y, 0.0};
   scan.angle_min_rad = angle_min;

@@ -227,7 +227,8 @@ TEST(GlobalPlanner, PosesOnePerCellAlongTheSmoothedPath) {
   for (std::size_t k = 1; k < r.waypoints.size(); ++k) {
     const double dx = r.waypoints[k].x - r.waypoints[k - 1].x;
     const double dy = r.waypoints[k].y - r.waypoints[k - 1].y;
-    expected += std::max<std::size_t>(1, std::ceil(std::max(std::abs(dx), std::abs(dy)) / res - 1e-6));
+    expected +=
+        std::max<std::size_t>(1, std::ceil(std::max(std::abs(dx), std::abs(dy)) / res - 1e-6));
   }
   EXPECT_EQ(r.poses.size(), expected);
   EXPECT_GT(r.poses.size(), r.length_m / res * 0.7) << "about one pose per cell";
@@ -240,7 +241,10 @@ TEST(GlobalPlanner, PosesOnePerCellAlongTheSmoothedPath) {
     for (std::size_t s = 1; s < r.waypoints.size(); ++s) {
       const Point2 a = r.waypoints[s - 1], b = r.waypoints[s];
       const double len2 = (b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y);
-      double t = len2 > 0 ? ((r.poses[k].x - a.x) * (b.x - a.x) + (r.poses[k].y - a.y) * (b.y - a.y)) / len2 : 0;
+      double t =
+          len2 > 0
+              ? ((r.poses[k].x - a.x) * (b.x - a.x) + (r.poses[k].y - a.y) * (b.y - a.y)) / len2
+              : 0;
       t = std::clamp(t, 0.0, 1.0);
       nearest = std::min(nearest, std::hypot(a.x + t * (b.x - a.x) - r.poses[k].x,
                                              a.y + t * (b.y - a.y) - r.poses[k].y));

@@ -139,7 +139,8 @@ TEST(MoveBaseConfig, ReadsTheTutorialLayout) {
       "/move_base/local_costmap/update_frequency",
       "/move_base/shutdown_costmaps",
   };
-  for (const std::string& key : expected) EXPECT_TRUE(warned(warnings, key)) << key << joined(warnings);
+  for (const std::string& key : expected)
+    EXPECT_TRUE(warned(warnings, key)) << key << joined(warnings);
   EXPECT_EQ(warnings.size(), expected.size()) << joined(warnings);
   // y velocities of 0 fit a differential drive: no warning.
   EXPECT_FALSE(warned(warnings, "/move_base/DWAPlannerROS/max_vel_y"));
@@ -224,21 +225,24 @@ TEST(MoveBaseConfig, BadValuesNameTheirKey) {
             std::string::npos);
   EXPECT_NE(error("local_costmap: {width: -3}").find("/move_base/local_costmap/width"),
             std::string::npos);
-  EXPECT_NE(error("controller_frequency: fast").find("/move_base/controller_frequency: expected a "
-                                                     "number, got 'fast'"),
+  EXPECT_NE(error("controller_frequency: fast")
+                .find("/move_base/controller_frequency: expected a "
+                      "number, got 'fast'"),
             std::string::npos);
   EXPECT_NE(error("DWAPlannerROS: {vx_samples: 2.5}").find("/move_base/DWAPlannerROS/vx_samples"),
             std::string::npos);
   EXPECT_NE(error("recovery_behavior_enabled: maybe").find("expected true or false"),
             std::string::npos);
-  EXPECT_NE(error("base_global_planner: carrot_planner/CarrotPlanner")
-                .find("/move_base/base_global_planner: 'carrot_planner/CarrotPlanner' is not built"),
-            std::string::npos);
+  EXPECT_NE(
+      error("base_global_planner: carrot_planner/CarrotPlanner")
+          .find("/move_base/base_global_planner: 'carrot_planner/CarrotPlanner' is not built"),
+      std::string::npos);
   EXPECT_NE(error("base_local_planner: teb_local_planner/TebLocalPlannerROS")
                 .find("/move_base/base_local_planner"),
             std::string::npos);
-  EXPECT_NE(error("footprint: [[0.3, 0.2], [0.3, -0.2], [0.3]]").find("/move_base/footprint: point 2"),
-            std::string::npos)
+  EXPECT_NE(
+      error("footprint: [[0.3, 0.2], [0.3, -0.2], [0.3]]").find("/move_base/footprint: point 2"),
+      std::string::npos)
       << "the footprint is searched from the costmap's namespace up";
   EXPECT_NE(error("footprint: [[1, 1], [1, -1]]").find("at least 3"), std::string::npos);
 }

@@ -51,8 +51,8 @@ struct PlanResult {
   // The smoothed path's corners (start ... goal); poses samples the segments between them at
   // the costmap's resolution, one pose per cell step.
   std::vector<Point2> waypoints;
-  double grid_cost = 0.0;       // cost of the grid path (edge costs as above)
-  double length_m = 0.0;        // length of the returned (smoothed) path
+  double grid_cost = 0.0;  // cost of the grid path (edge costs as above)
+  double length_m = 0.0;   // length of the returned (smoothed) path
   std::size_t expanded_cells = 0;
   bool found() const { return status == PlanStatus::kFound; }
 };

@@ -68,7 +68,7 @@ class ParamReader {
 // One entry of an obstacle layer's observation_sources.
 struct ObservationSource {
   std::string name;
-  std::string topic;  // default: the source's name, as costmap_2d
+  std::string topic;         // default: the source's name, as costmap_2d
   std::string sensor_frame;  // empty: the message's frame
   bool marking = true;
   bool clearing = false;  // costmap_2d's default

@@ -41,7 +41,6 @@ struct Particle {
   double weight = 0.0;
 };
 
-
 class ParticleFilter {
  public:
   ParticleFilter(const OccupancyMap& map, const ParticleFilterParams& params = {},

@@ -18,7 +18,8 @@ const char* kUsage =
     "usage: plan_path MAP.yaml SX SY SYAW GX GY GYAW [--footprint-radius R] [--footprint "
     "'[[x,y],...]']\n"
     "                 [--inflation-radius R] [--cost-scaling-factor F] [--resolution R]\n"
-    "                 [--dijkstra | --astar (default)] [--tolerance T] [--no-smooth] [--json] [--print-path]\n"
+    "                 [--dijkstra | --astar (default)] [--tolerance T] [--no-smooth] [--json] "
+    "[--print-path]\n"
     "Plans on the inflated map (costmap_2d costs, navfn-style cell costs). Exit status: 0 path "
     "found, 1 no path, 2 bad input.\n";
 

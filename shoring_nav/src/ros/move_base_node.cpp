@@ -15,8 +15,9 @@ MoveBaseConfig readConfig(const ros::NodeHandle& pnh) {
   XmlRpc::XmlRpcValue tree;
   if (!ros::param::get(pnh.getNamespace(), tree)) tree = XmlRpc::XmlRpcValue();
   std::vector<std::string> warnings;
-  const YAML::Node params =
-      tree.getType() == XmlRpc::XmlRpcValue::TypeStruct ? toYaml(tree) : YAML::Node(YAML::NodeType::Map);
+  const YAML::Node params = tree.getType() == XmlRpc::XmlRpcValue::TypeStruct
+                                ? toYaml(tree)
+                                : YAML::Node(YAML::NodeType::Map);
   MoveBaseConfig config = readMoveBaseConfig(params, pnh.getNamespace() + "/", warnings);
   for (const std::string& w : warnings) ROS_WARN("move_base: %s", w.c_str());
   return config;
@@ -31,8 +32,8 @@ std::string describe(const CostmapConfig& c) {
   std::string sources;
   for (const ObservationSource& s : c.sources) sources += " " + s.name + "(" + s.topic + ")";
   char buf[256];
-  std::snprintf(buf, sizeof(buf), "frame %s, %s, inflation %.2f m x %.1f, layers:",
-                c.global_frame.c_str(),
+  std::snprintf(buf, sizeof(buf),
+                "frame %s, %s, inflation %.2f m x %.1f, layers:", c.global_frame.c_str(),
                 c.params.rolling_window ? "rolling window" : "the map's size",
                 c.params.inflation_radius_m, c.params.cost_scaling_factor);
   return buf + layers + ", sources:" + (sources.empty() ? " none" : sources);

@@ -64,7 +64,7 @@ class MoveBaseNode {
   MoveBaseConfig config_;
   std::string global_frame_, local_frame_, base_frame_;
   double controller_frequency_ = 20.0, transform_tolerance_ = 0.3;
-  std::vector<KnownObject> objects_;  // in the global frame
+  std::vector<KnownObject> objects_;     // in the global frame
   Pose2D objects_frame_{1e9, 1e9, 0.0};  // local_from_global the local copy was made with
   std::unique_ptr<LayeredCostmap> global_, local_;
   GlobalPlanner planner_;
