@@ -206,3 +206,45 @@ TEST(Navigator, RunsRecoveriesInMoveBaseOrderThenAborts) {
   EXPECT_EQ(nav.history().back(), 9);
   EXPECT_EQ(collisions, 0);
 }
+
+TEST(Navigator, LocalCostmapInItsOwnFrame) {
+  // move_base's usual setup: the local costmap in odom, which localization has moved away from
+  // map. The scans reach it in odom, the controller gets the plan moved into odom.
+  World w;
+  CostmapParams odom_params = localParams();
+  odom_params.use_static_layer = false;  // the map is drawn only into the map-frame costmap
+  LayeredCostmap odom_costmap(odom_params);
+  odom_costmap.setStaticMap(w.map);
+  w.sim.addBox({"crate", {4.0, 2.0, 0.0}, 0.6, 1.2});
+  w.sim.setPose({1.0, 2.0, 0.0});
+  const Pose2D odom_from_map{-1.5, 0.7, 0.4};
+  NavigatorParams params;
+  params.planner_frequency = 1.0;
+  Navigator nav(params, w.global, odom_costmap, w.planner, w.controller);
+  nav.setGoal({7.0, 2.0, 0.0}, 0.0);
+  int collisions = 0;
+  bool checked_plan = false;
+  NavStatus status = NavStatus::kActive;
+  for (double t = 0.0; t < 90.0 && status == NavStatus::kActive; t += kDt) {
+    LaserScan scan = toScan(w.sim);
+    w.global.addScan(scan);
+    scan.sensor_pose = compose(odom_from_map, scan.sensor_pose);
+    odom_costmap.addScan(scan);
+    const NavOutput out = nav.step(t, w.sim.pose(), w.sim.velocity(), odom_from_map);
+    status = out.status;
+    if (!checked_plan && !nav.plan().empty()) {
+      const Pose2D expected = compose(odom_from_map, nav.plan().front());
+      ASSERT_FALSE(w.controller.plan().empty());
+      EXPECT_LT(distance(w.controller.plan().front(), expected), 1e-9);
+      EXPECT_NEAR(w.controller.plan().front().yaw, expected.yaw, 1e-9);
+      checked_plan = true;
+    }
+    w.sim.setCommand(out.cmd, t);
+    w.sim.step(t, kDt);
+    if (w.sim.inCollision()) ++collisions;
+  }
+  EXPECT_TRUE(checked_plan);
+  EXPECT_EQ(status, NavStatus::kSucceeded);
+  EXPECT_EQ(collisions, 0);
+  EXPECT_LT(distance(w.sim.pose(), {7.0, 2.0, 0.0}), 0.15);
+}
