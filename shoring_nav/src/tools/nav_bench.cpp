@@ -155,7 +155,7 @@ int costmapBench(const OccupancyMap& map, int updates, unsigned seed) {
 int main(int argc, char** argv) {
   if (argc < 3) {
     std::cerr << "usage: nav_bench planner|costmap MAP.yaml [--resolution R] [--pairs N] "
-                 "[--updates N] [--seed S] [--costs FILE]\n";
+                 "[--updates N] [--seed S] [--costs FILE] [--pairs-file FILE]\n";
     return 2;
   }
   const std::string mode = argv[1];
