@@ -15,6 +15,7 @@ find_package(catkin REQUIRED COMPONENTS
   sensor_msgs
   shoring_msgs
   std_msgs
+  std_srvs
   tf2_geometry_msgs
   tf2_ros
   trajectory_msgs
@@ -101,5 +102,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(rostest_arm_planner test/arm_planner.test test/rostest_arm_planner.cpp)
   add_dependencies(rostest_arm_planner ${catkin_EXPORTED_TARGETS} arm_planner)
   target_link_libraries(rostest_arm_planner ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
+  # End to end on shoring_can_driver's arm_driver and gripper_driver (simulated devices).
+  add_rostest(test/arm_execution.test DEPENDENCIES arm_planner)
   # --- end of rostest lines -------------------------------------------------------------
 endif()

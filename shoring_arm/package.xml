@@ -32,9 +32,13 @@
   <depend>trajectory_msgs</depend>
   <depend>urdf</depend>
   <depend>std_msgs</depend>
+  <depend>std_srvs</depend>
   <depend>visualization_msgs</depend>
 
   <test_depend>roslaunch</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>
+  <test_depend>shoring_can_driver</test_depend>
+  <test_depend>rospy</test_depend>
+  <test_depend>diagnostic_msgs</test_depend>
 </package>

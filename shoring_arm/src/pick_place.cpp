@@ -34,6 +34,18 @@ Eigen::Isometry3d raised(const Eigen::Isometry3d& pose, double dz_m) {
 
 }  // namespace
 
+const char* gripperCommandName(GripperCommand command) {
+  switch (command) {
+    case GripperCommand::kNone:
+      return "none";
+    case GripperCommand::kOpen:
+      return "open";
+    case GripperCommand::kGrasp:
+      return "grasp";
+  }
+  return "unknown";
+}
+
 size_t PickPlaceResult::waypointCount() const {
   size_t count = 0;
   for (const auto& segment : segments) count += segment.path.size();
@@ -244,14 +256,16 @@ PickPlaceResult PickPlacePlanner::run(const CollisionWorld& world, const JointVa
     }
   }
   const double open = options_.open_width_m, closed = options_.closed_width_m;
+  using G = GripperCommand;
   if (pick) {
-    result.segments.push_back({"transfer", transfer.path, {}, open, false});
-    result.segments.push_back({"approach", chosen->approach, {}, closed, false});
-    result.segments.push_back({"lift", chosen->retreat, {}, closed, true});
+    result.segments.push_back({"transfer", transfer.path, {}, open, false, G::kOpen, G::kNone});
+    result.segments.push_back(
+        {"approach", chosen->approach, {}, closed, false, G::kNone, G::kGrasp});
+    result.segments.push_back({"lift", chosen->retreat, {}, closed, true, G::kNone, G::kNone});
   } else {
-    result.segments.push_back({"transfer", transfer.path, {}, closed, true});
-    result.segments.push_back({"descend", chosen->approach, {}, open, true});
-    result.segments.push_back({"retreat", chosen->retreat, {}, open, false});
+    result.segments.push_back({"transfer", transfer.path, {}, closed, true, G::kNone, G::kNone});
+    result.segments.push_back({"descend", chosen->approach, {}, open, true, G::kNone, G::kOpen});
+    result.segments.push_back({"retreat", chosen->retreat, {}, open, false, G::kNone, G::kNone});
   }
   finish(result);
   result.success = true;

@@ -22,6 +22,20 @@ const char* failureName(Failure failure) {
       return "retreat_blocked";
     case Failure::kPlanningTimedOut:
       return "planning_timed_out";
+    case Failure::kTfLookupFailed:
+      return "tf_lookup_failed";
+    case Failure::kNoJointStates:
+      return "no_joint_states";
+    case Failure::kControllerUnavailable:
+      return "controller_unavailable";
+    case Failure::kGripperUnavailable:
+      return "gripper_unavailable";
+    case Failure::kGraspFailed:
+      return "grasp_failed";
+    case Failure::kExecutionFailed:
+      return "execution_failed";
+    case Failure::kPreempted:
+      return "preempted";
   }
   return "unknown";
 }

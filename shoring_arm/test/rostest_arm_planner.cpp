@@ -9,6 +9,7 @@
 #include <shoring_msgs/FollowJointTrajectoryAction.h>
 #include <shoring_msgs/MoveArmToAction.h>
 #include <shoring_msgs/PlanPickPlaceAction.h>
+#include <std_srvs/Trigger.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 
 #include <cmath>
@@ -44,18 +45,29 @@ shoring_msgs::CollisionBox boxAt(const std::string& id, double x, double y, doub
   return box;
 }
 
+// What the node asked of the controller and the gripper, in order: "motion", "open", "grasp".
+struct Log {
+  std::mutex mutex;
+  std::vector<std::string> events;
+  std::vector<trajectory_msgs::JointTrajectory> received;
+  void add(const std::string& event) {
+    std::lock_guard<std::mutex> lock(mutex);
+    events.push_back(event);
+  }
+};
+
 // The controller: records every trajectory and reports success.
 struct FakeController {
-  std::mutex mutex;
-  std::vector<trajectory_msgs::JointTrajectory> received;
+  Log& log;
   std::unique_ptr<ControllerServer> server;
-  explicit FakeController(ros::NodeHandle& nh) {
+  FakeController(ros::NodeHandle& nh, Log& log_) : log(log_) {
     server = std::make_unique<ControllerServer>(
         nh, "test_controller/follow_joint_trajectory",
         [this](const shoring_msgs::FollowJointTrajectoryGoalConstPtr& goal) {
           {
-            std::lock_guard<std::mutex> lock(mutex);
-            received.push_back(goal->trajectory);
+            std::lock_guard<std::mutex> lock(log.mutex);
+            log.received.push_back(goal->trajectory);
+            log.events.push_back("motion");
           }
           shoring_msgs::FollowJointTrajectoryResult result;
           result.error_code = shoring_msgs::FollowJointTrajectoryResult::SUCCESSFUL;
@@ -63,6 +75,32 @@ struct FakeController {
         },
         false);
     server->start();
+  }
+};
+
+// The gripper's open and grasp services (std_srvs/Trigger, as gripper_driver offers them); the
+// grasp finds a part unless told otherwise.
+struct FakeGripper {
+  Log& log;
+  bool part = true;
+  ros::ServiceServer open, grasp;
+  FakeGripper(ros::NodeHandle& nh, Log& log_) : log(log_) {
+    using Request = std_srvs::Trigger::Request;
+    using Response = std_srvs::Trigger::Response;
+    open = nh.advertiseService<Request, Response>("test_gripper/open",
+                                                  [this](Request&, Response& response) {
+                                                    log.add("open");
+                                                    response.success = true;
+                                                    response.message = "open at 110 mm";
+                                                    return true;
+                                                  });
+    grasp = nh.advertiseService<Request, Response>(
+        "test_gripper/grasp", [this](Request&, Response& response) {
+          log.add("grasp");
+          response.success = part;
+          response.message = part ? "holding a part" : "grasp failed: no part between the fingers";
+          return true;
+        });
   }
 };
 
@@ -174,13 +212,16 @@ TEST_F(ArmPlannerNode, PicksABlockGivenAsATfFrameFromTheJointStates) {
   frame.transform.translation.z = 0.05;
   frame.transform.rotation.w = 1.0;
   broadcaster.sendTransform(frame);
-  ros::Publisher joints = nh.advertise<sensor_msgs::JointState>("joint_states", 1, true);
-  sensor_msgs::JointState state;
-  state.header.stamp = ros::Time::now();
-  state.name = {"arm_1_joint", "arm_2_joint", "arm_3_joint",
-                "arm_4_joint", "arm_5_joint", "arm_6_joint"};
-  state.position = {0, 0, 0, 0, 0, 0};
-  joints.publish(state);
+  // A driver publishes joint_states all the time; the planner takes the latest.
+  ros::Publisher joints = nh.advertise<sensor_msgs::JointState>("joint_states", 1);
+  const ros::WallTimer publisher = nh.createWallTimer(ros::WallDuration(0.05), [&](const auto&) {
+    sensor_msgs::JointState state;
+    state.header.stamp = ros::Time::now();
+    state.name = {"arm_1_joint", "arm_2_joint", "arm_3_joint",
+                  "arm_4_joint", "arm_5_joint", "arm_6_joint"};
+    state.position = {0, 0, 0, 0, 0, 0};
+    joints.publish(state);
+  });
   ros::Duration(1.0).sleep();
 
   shoring_msgs::PlanPickPlaceGoal goal;
@@ -214,9 +255,11 @@ TEST_F(ArmPlannerNode, UnreachableBlockIsNoIkSolution) {
   EXPECT_EQ(send(goal).reason, "invalid_input");
 }
 
-TEST_F(ArmPlannerNode, ExecutesEverySegmentOnTheController) {
+TEST_F(ArmPlannerNode, ExecutesEverySegmentOnTheControllerAndDrivesTheGripper) {
   ros::NodeHandle nh;
-  FakeController controller(nh);
+  Log log;
+  FakeController controller(nh, log);
+  FakeGripper gripper(nh, log);
   shoring_msgs::PlanPickPlaceGoal goal;
   goal.operation = shoring_msgs::PlanPickPlaceGoal::PICK;
   goal.block_pose = poseAt(0.8, 0.0, 0.05, 0.0);
@@ -224,18 +267,21 @@ TEST_F(ArmPlannerNode, ExecutesEverySegmentOnTheController) {
   goal.execute = true;
   const auto result = send(goal);
   ASSERT_TRUE(result.success) << result.reason << ": " << result.message;
-  std::unique_lock<std::mutex> lock(controller.mutex);
-  ASSERT_EQ(controller.received.size(), 3u);
-  for (const auto& trajectory : controller.received) {
+  std::unique_lock<std::mutex> lock(log.mutex);
+  // Pick: open, transfer, approach, grasp, lift.
+  EXPECT_EQ(log.events, (std::vector<std::string>{"open", "motion", "motion", "grasp", "motion"}));
+  ASSERT_EQ(log.received.size(), 3u);
+  for (const auto& trajectory : log.received) {
     ASSERT_EQ(trajectory.joint_names.size(), 6u);
     EXPECT_EQ(trajectory.joint_names[5], "arm_6_joint");
     ASSERT_FALSE(trajectory.points.empty());
   }
   // The last segment ends where the whole plan ends.
-  const auto& last = controller.received.back().points.back().positions;
+  const auto& last = log.received.back().points.back().positions;
   const auto& planned = result.trajectory.points.back().positions;
   const std::vector<double> planned_end = planned;
   for (size_t i = 0; i < 6; ++i) EXPECT_NEAR(last[i], planned[i], 1e-9);
+  log.events.clear();
   lock.unlock();  // the controller records the next goals under this lock
 
   // The executed pick left the block in the gripper: a named move now carries it, and a box
@@ -250,14 +296,55 @@ TEST_F(ArmPlannerNode, ExecutesEverySegmentOnTheController) {
   EXPECT_NE(move.getResult()->message.find("held block"), std::string::npos)
       << move.getResult()->message;
 
-  // Placing it (executed) empties the gripper; then the same move is free.
   goal.operation = shoring_msgs::PlanPickPlaceGoal::PLACE;
+  // Placing it (executed): transfer, descend, open, retreat; it empties the gripper, and then
+  // the same move is free.
   const auto placed = send(goal);
   ASSERT_TRUE(placed.success) << placed.reason << ": " << placed.message;
+  lock.lock();
+  EXPECT_EQ(log.events, (std::vector<std::string>{"motion", "motion", "open", "motion"}));
+  lock.unlock();
   move_goal.start_positions = placed.trajectory.points.back().positions;
   move.sendGoal(move_goal);
   ASSERT_TRUE(move.waitForResult(ros::Duration(30.0)));
   EXPECT_TRUE(move.getResult()->success) << move.getResult()->message;
+}
+
+TEST_F(ArmPlannerNode, AFailedGraspStopsThePickAtTheBlock) {
+  ros::NodeHandle nh;
+  Log log;
+  FakeController controller(nh, log);
+  FakeGripper gripper(nh, log);
+  gripper.part = false;
+  shoring_msgs::PlanPickPlaceGoal goal;
+  goal.operation = shoring_msgs::PlanPickPlaceGoal::PICK;
+  goal.block_pose = poseAt(0.8, 0.0, 0.05, 0.0);
+  goal.start_positions = std::vector<double>(6, 0.0);
+  goal.execute = true;
+  const auto result = send(goal);
+  EXPECT_FALSE(result.success);
+  EXPECT_EQ(result.reason, "grasp_failed") << result.message;
+  EXPECT_NE(result.message.find("no part"), std::string::npos) << result.message;
+  EXPECT_NE(result.message.find("test_gripper/grasp"), std::string::npos) << result.message;
+  std::lock_guard<std::mutex> lock(log.mutex);
+  // No lift: the arm stays at the block.
+  EXPECT_EQ(log.events, (std::vector<std::string>{"open", "motion", "motion", "grasp"}));
+}
+
+TEST_F(ArmPlannerNode, AMissingGripperServiceIsNamedBeforeTheArmMoves) {
+  ros::NodeHandle nh;
+  Log log;
+  FakeController controller(nh, log);
+  shoring_msgs::PlanPickPlaceGoal goal;
+  goal.operation = shoring_msgs::PlanPickPlaceGoal::PICK;
+  goal.block_pose = poseAt(0.8, 0.0, 0.05, 0.0);
+  goal.start_positions = std::vector<double>(6, 0.0);
+  goal.execute = true;
+  const auto result = send(goal);
+  EXPECT_EQ(result.reason, "gripper_unavailable") << result.message;
+  EXPECT_NE(result.message.find("/test_gripper/open"), std::string::npos) << result.message;
+  std::lock_guard<std::mutex> lock(log.mutex);
+  EXPECT_TRUE(log.events.empty());
 }
 
 TEST_F(ArmPlannerNode, MovesToANamedConfiguration) {

@@ -1,4 +1,6 @@
 // Pick and place: successful plans and every named failure for a case that causes it.
+#include <set>
+
 #include "test_support.h"
 
 namespace shoring_arm::test {
@@ -26,6 +28,14 @@ TEST_F(PickPlace, PicksABlockFromTheHeap) {
   EXPECT_FALSE(result.segments[1].holding_block);
   EXPECT_TRUE(result.segments[2].holding_block);
   EXPECT_DOUBLE_EQ(result.segments[1].gripper_width_m, 0.050);
+  // Executed: open before the transfer, grasp at the bottom of the approach, nothing else.
+  EXPECT_EQ(result.segments[0].before, GripperCommand::kOpen);
+  EXPECT_EQ(result.segments[1].after, GripperCommand::kGrasp);
+  int commands = 0;
+  for (const auto& segment : result.segments) {
+    commands += (segment.before != GripperCommand::kNone) + (segment.after != GripperCommand::kNone);
+  }
+  EXPECT_EQ(commands, 2);
   // Approach: straight down from 0.10 m above the block centre onto it, gripper down.
   const auto& approach = result.segments[1].path;
   EXPECT_NEAR((tcp(approach.front()) - Eigen::Vector3d(0.80, 0, 0.15)).norm(), 0.0, 1e-6);
@@ -59,6 +69,14 @@ TEST_F(PickPlace, PlacesOntoATwoLevelTowerWithTheBlockHeld) {
   EXPECT_TRUE(result.segments[1].holding_block);
   EXPECT_FALSE(result.segments[2].holding_block);
   EXPECT_DOUBLE_EQ(result.segments[2].gripper_width_m, 0.110);
+  // Executed: the gripper opens at the bottom of the descent, and only there.
+  EXPECT_EQ(result.segments[1].after, GripperCommand::kOpen);
+  int commands = 0;
+  for (const auto& segment : result.segments) {
+    commands += (segment.before != GripperCommand::kNone) + (segment.after != GripperCommand::kNone);
+  }
+  EXPECT_EQ(commands, 1);
+  EXPECT_STREQ(gripperCommandName(result.segments[1].after), "open");
   EXPECT_NEAR((tcp(result.segments[1].path.back()) - Eigen::Vector3d(0.65, 0, 0.15)).norm(), 0.0,
               1e-6);
 }
@@ -144,6 +162,19 @@ TEST(FailureNames, AreStable) {
   EXPECT_STREQ(failureName(Failure::kApproachBlocked), "approach_blocked");
   EXPECT_STREQ(failureName(Failure::kGoalInCollision), "goal_in_collision");
   EXPECT_STREQ(failureName(Failure::kPlanningTimedOut), "planning_timed_out");
+  EXPECT_STREQ(failureName(Failure::kGraspFailed), "grasp_failed");
+  EXPECT_STREQ(failureName(Failure::kGripperUnavailable), "gripper_unavailable");
+}
+
+TEST(FailureNames, AreDistinctSnakeCase) {
+  std::set<std::string> names;
+  for (int i = static_cast<int>(Failure::kNone); i <= static_cast<int>(Failure::kPreempted); ++i) {
+    const std::string name = failureName(static_cast<Failure>(i));
+    EXPECT_NE(name, "unknown") << i;
+    EXPECT_EQ(name.find_first_not_of("abcdefghijklmnopqrstuvwxyz_"), std::string::npos) << name;
+    EXPECT_TRUE(names.insert(name).second) << name << " twice";
+  }
+  EXPECT_EQ(names.size(), 16u);
 }
 
 }  // namespace

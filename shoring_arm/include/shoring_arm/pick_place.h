@@ -28,12 +28,21 @@ struct PickPlaceOptions {
   double sample_period_s = 0.05;       // trajectory sampling
 };
 
+// What the gripper does next to a segment when a plan is executed: a pick opens before its
+// transfer and grasps after its approach; a place opens after its descent.
+enum class GripperCommand { kNone, kOpen, kGrasp };
+
+// "none", "open", "grasp".
+const char* gripperCommandName(GripperCommand command);
+
 struct PlannedSegment {
   std::string name;               // "transfer", "approach", "lift", "descend", "retreat", ...
   std::vector<JointValues> path;  // waypoints
   std::vector<TrajectoryPoint> trajectory;
-  double gripper_width_m = 0.0;  // gripper width to command after this segment
+  double gripper_width_m = 0.0;  // gripper width after this segment
   bool holding_block = false;    // the block is in the gripper during this segment
+  GripperCommand before = GripperCommand::kNone;  // gripper command before the motion
+  GripperCommand after = GripperCommand::kNone;   // gripper command after the motion
 };
 
 struct PickPlaceResult {

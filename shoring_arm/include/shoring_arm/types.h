@@ -27,7 +27,9 @@ struct Box {
   Eigen::Vector3d size_m = Eigen::Vector3d::Zero();
 };
 
-// Why a plan failed. Each pick/place failure the issue asks for has a name of its own.
+// Why a request failed: planning failures (the library's own), then the failures of a request
+// as a whole (locating the block, the start configuration, executing the plan), which the node
+// reports with the same type. Every value has a stable name (failureName()).
 enum class Failure {
   kNone,
   kInvalidInput,      // malformed request (size, limits, planner name, ...)
@@ -37,6 +39,22 @@ enum class Failure {
   kApproachBlocked,   // the straight-line approach (or descent) collides or is not continuous
   kRetreatBlocked,    // the straight-line lift / retreat collides or is not continuous
   kPlanningTimedOut,  // OMPL found no path within the time limit
+  // -- a request as a whole (the arm_planner node) -------------------------------------
+  kTfLookupFailed,         // the block, a box or a cloud has no transform to the planning frame
+  kNoJointStates,          // no start given and no joint_states with the six arm joints in time
+  kControllerUnavailable,  // the FollowJointTrajectory action server does not answer
+  kGripperUnavailable,     // a gripper service does not exist (the message names it)
+  kGraspFailed,            // the gripper's grasp reported no part (the arm stays where it is)
+  kExecutionFailed,        // the controller or the gripper reported an error while executing
+  kPreempted,              // the caller cancelled the goal
+};
+
+// A failure and what caused it, as it travels from the library to an action result.
+struct Status {
+  Failure failure = Failure::kNone;
+  std::string message;
+  bool ok() const { return failure == Failure::kNone; }
+  static Status success() { return {}; }
 };
 
 // Stable snake_case name used in action results and the CLI's JSON ("no_ik_solution", ...).

@@ -2,11 +2,11 @@
 
 #include <ros/package.h>
 #include <sensor_msgs/point_cloud2_iterator.h>
-#include <std_msgs/Float64.h>
 #include <trajectory_msgs/JointTrajectory.h>
 #include <visualization_msgs/Marker.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -92,6 +92,13 @@ ArmPlannerNode::ArmPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   octree_resolution_m_ = private_nh_.param("octree_resolution_m", 0.02);
   tf_timeout_s_ = private_nh_.param("tf_timeout_s", 0.5);
   controller_wait_s_ = private_nh_.param("controller_wait_s", 2.0);
+  gripper_wait_s_ = private_nh_.param("gripper_wait_s", 2.0);
+  joint_states_timeout_s_ = private_nh_.param("joint_states_timeout_s", 2.0);
+  joint_states_max_age_s_ = private_nh_.param("joint_states_max_age_s", 0.5);
+  gripper_service_names_[GripperCommand::kOpen] =
+      private_nh_.param<std::string>("gripper_open_service", "gripper_driver/open");
+  gripper_service_names_[GripperCommand::kGrasp] =
+      private_nh_.param<std::string>("gripper_grasp_service", "gripper_driver/grasp");
   cloud_timeout_s_ = private_nh_.param("cloud_timeout_s", 5.0);
   cloud_self_filter_m_ = private_nh_.param("cloud_self_filter_m", 0.03);
 
@@ -120,11 +127,9 @@ ArmPlannerNode::ArmPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
       private_nh_.advertise<trajectory_msgs::JointTrajectory>("planned_trajectory", 1, true);
   tcp_path_pub_ = private_nh_.advertise<visualization_msgs::Marker>("planned_tcp_path", 1, true);
   scene_pub_ = private_nh_.advertise<visualization_msgs::MarkerArray>("collision_boxes", 1, true);
-  gripper_pub_ = nh_.advertise<std_msgs::Float64>("gripper/width_command_m", 1, true);
-  controller_ = std::make_unique<ControllerClient>(
-      nh_,
-      private_nh_.param<std::string>("controller_action", "arm_controller/follow_joint_trajectory"),
-      true);
+  controller_name_ =
+      private_nh_.param<std::string>("controller_action", "arm_driver/follow_joint_trajectory");
+  controller_ = std::make_unique<ControllerClient>(nh_, controller_name_, true);
   pick_place_server_ = std::make_unique<PickPlaceServer>(
       private_nh_, "pick_place", [this](const auto& goal) { onPickPlace(goal); }, false);
   move_server_ = std::make_unique<MoveServer>(
@@ -150,8 +155,15 @@ void ArmPlannerNode::onJointStates(const sensor_msgs::JointState::ConstPtr& msg)
     }
   }
   if (found != kArmDof) return;  // e.g. the gripper's own joint_states
-  std::lock_guard<std::mutex> lock(state_mutex_);
-  latest_joints_ = q;
+  for (double value : q) {
+    if (!std::isfinite(value)) return;
+  }
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    latest_joints_ = q;
+    latest_joints_received_ = ros::Time::now();
+  }
+  joints_changed_.notify_all();
 }
 
 void ArmPlannerNode::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
@@ -222,7 +234,8 @@ void ArmPlannerNode::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
 }
 
 bool ArmPlannerNode::toBase(const std::string& frame, const geometry_msgs::Pose& pose,
-                            Eigen::Isometry3d& out, std::string& error) const {
+                            const ros::Time& at, Eigen::Isometry3d& out,
+                            std::string& error) const {
   const std::string source = frame.empty() ? base_frame_ : frame;
   if (source == base_frame_) {
     out = toEigen(pose);
@@ -230,7 +243,7 @@ bool ArmPlannerNode::toBase(const std::string& frame, const geometry_msgs::Pose&
   }
   try {
     const auto transform =
-        tf_buffer_.lookupTransform(base_frame_, source, ros::Time(0), ros::Duration(tf_timeout_s_));
+        tf_buffer_.lookupTransform(base_frame_, source, at, ros::Duration(tf_timeout_s_));
     out = toEigen(transform.transform) * toEigen(pose);
     return true;
   } catch (const tf2::TransformException& ex) {
@@ -241,13 +254,14 @@ bool ArmPlannerNode::toBase(const std::string& frame, const geometry_msgs::Pose&
 
 bool ArmPlannerNode::buildScene(const std::vector<shoring_msgs::CollisionBox>& blocks,
                                 const std::vector<shoring_msgs::CollisionBox>& obstacles,
-                                CollisionWorld& world, std::string& error) const {
+                                const ros::Time& at, CollisionWorld& world,
+                                std::string& error) const {
   SceneDescription scene;
   scene.octree_resolution_m = octree_resolution_m_;
   for (const auto* list : {&blocks, &obstacles}) {
     for (const auto& msg : *list) {
       Eigen::Isometry3d pose;
-      if (!toBase(msg.pose.header.frame_id, msg.pose.pose, pose, error)) return false;
+      if (!toBase(msg.pose.header.frame_id, msg.pose.pose, at, pose, error)) return false;
       (list == &blocks ? scene.blocks : scene.obstacles).push_back(toBox(msg, pose));
     }
   }
@@ -267,23 +281,43 @@ bool ArmPlannerNode::buildScene(const std::vector<shoring_msgs::CollisionBox>& b
   return true;
 }
 
-bool ArmPlannerNode::startConfiguration(const std::vector<double>& given, JointValues& start,
-                                        std::string& error) const {
+Status ArmPlannerNode::startConfiguration(const std::vector<double>& given,
+                                          JointValues& start) const {
   if (!given.empty()) {
     if (given.size() != kArmDof) {
-      error = "start_positions needs six values, got " + std::to_string(given.size());
-      return false;
+      return {Failure::kInvalidInput,
+              "start_positions needs six values, got " + std::to_string(given.size())};
+    }
+    for (double value : given) {
+      if (!std::isfinite(value)) return {Failure::kInvalidInput, "start_positions is not finite"};
     }
     std::copy(given.begin(), given.end(), start.begin());
-    return true;
+    return Status::success();
   }
-  std::lock_guard<std::mutex> lock(state_mutex_);
-  if (!latest_joints_) {
-    error = "no joint_states with the six arm joints received yet";
-    return false;
+  // Where the arm is now: a joint_states message no older than the maximum age (received after
+  // the request when the last one is older), within the timeout (wall clock: it also ends when
+  // a simulated clock stands still).
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(joint_states_timeout_s_);
+  std::unique_lock<std::mutex> lock(state_mutex_);
+  const ros::Time asked = ros::Time::now();
+  const auto fresh = [&] {
+    if (!latest_joints_) return false;
+    return joint_states_max_age_s_ <= 0.0 ||
+           (asked - latest_joints_received_).toSec() <= joint_states_max_age_s_ ||
+           latest_joints_received_ >= asked;
+  };
+  while (!fresh()) {
+    if (ros::WallTime::now() > deadline || !ros::ok()) {
+      return {Failure::kNoJointStates,
+              latest_joints_ ? "no joint_states with the six arm joints for " +
+                                   std::to_string(joint_states_timeout_s_) + " s"
+                             : "no joint_states with the six arm joints received within " +
+                                   std::to_string(joint_states_timeout_s_) + " s"};
+    }
+    joints_changed_.wait_for(lock, std::chrono::milliseconds(50));
   }
   start = *latest_joints_;
-  return true;
+  return Status::success();
 }
 
 void ArmPlannerNode::publishScene(const std::vector<Box>& blocks,
@@ -341,55 +375,82 @@ void ArmPlannerNode::publish(const PickPlaceResult& result) {
   tcp_path_pub_.publish(marker);
 }
 
-ArmPlannerNode::Outcome ArmPlannerNode::execute(const PickPlaceResult& result,
-                                                const std::function<bool()>& preempted) {
-  Outcome outcome;
+Status ArmPlannerNode::execute(const PickPlaceResult& result,
+                               const std::function<bool()>& preempted) {
+  // Everything the plan needs must answer before the arm moves.
   if (!controller_->waitForServer(ros::Duration(controller_wait_s_))) {
-    outcome.reason = "controller_unavailable";
-    outcome.message = "no FollowJointTrajectory server answers on the controller action";
-    return outcome;
+    return {Failure::kControllerUnavailable,
+            "no FollowJointTrajectory server answers on '" + controller_name_ + "'"};
   }
   for (const auto& segment : result.segments) {
-    shoring_msgs::FollowJointTrajectoryGoal goal;
-    goal.trajectory =
-        ros_conversions::toTrajectoryMsg(segment.trajectory, arm_.model->jointNames());
-    goal.trajectory.header.stamp = ros::Time::now();
-    goal.goal_time_tolerance = ros::Duration(0.5);
-    const double duration = segment.trajectory.empty() ? 0.0 : segment.trajectory.back().time_s;
-    const ros::Time deadline = ros::Time::now() + ros::Duration(duration + 10.0);
-    controller_->sendGoal(goal);
-    while (!controller_->waitForResult(ros::Duration(0.05))) {
-      if (preempted()) {
-        controller_->cancelGoal();
-        outcome.reason = "preempted";
-        outcome.message = "cancelled during segment '" + segment.name + "'";
-        return outcome;
-      }
-      if (ros::Time::now() > deadline || !ros::ok()) {
-        controller_->cancelGoal();
-        outcome.reason = "execution_failed";
-        outcome.message =
-            "segment '" + segment.name + "' did not finish within its duration + 10 s";
-        return outcome;
+    for (GripperCommand command : {segment.before, segment.after}) {
+      if (command == GripperCommand::kNone) continue;
+      const std::string& name = gripper_service_names_.at(command);
+      if (!ros::service::waitForService(nh_.resolveName(name),
+                                        ros::Duration(gripper_wait_s_))) {
+        return {Failure::kGripperUnavailable,
+                "the gripper service '" + nh_.resolveName(name) + "' does not exist"};
       }
     }
-    const auto state = controller_->getState();
-    const auto controller_result = controller_->getResult();
-    if (state != actionlib::SimpleClientGoalState::SUCCEEDED || !controller_result ||
-        controller_result->error_code != shoring_msgs::FollowJointTrajectoryResult::SUCCESSFUL) {
-      outcome.reason = "execution_failed";
-      outcome.message = "segment '" + segment.name + "': controller ended in " + state.toString() +
-                        (controller_result ? " (" + std::to_string(controller_result->error_code) +
-                                                 " " + controller_result->error_string + ")"
-                                           : "");
-      return outcome;
-    }
-    std_msgs::Float64 width;
-    width.data = segment.gripper_width_m;
-    gripper_pub_.publish(width);
   }
-  outcome.success = true;
-  return outcome;
+  for (const auto& segment : result.segments) {
+    if (preempted()) return {Failure::kPreempted, "cancelled before '" + segment.name + "'"};
+    if (Status status = commandGripper(segment.before); !status.ok()) return status;
+    if (Status status = runSegment(segment, preempted); !status.ok()) return status;
+    if (preempted()) return {Failure::kPreempted, "cancelled after '" + segment.name + "'"};
+    if (Status status = commandGripper(segment.after); !status.ok()) return status;
+  }
+  return Status::success();
+}
+
+Status ArmPlannerNode::commandGripper(GripperCommand command) {
+  if (command == GripperCommand::kNone) return Status::success();
+  const std::string name = nh_.resolveName(gripper_service_names_.at(command));
+  std_srvs::Trigger call;
+  if (!ros::service::call(name, call)) {
+    return {Failure::kGripperUnavailable, "the gripper service '" + name + "' did not answer"};
+  }
+  if (!call.response.success) {
+    return {command == GripperCommand::kGrasp ? Failure::kGraspFailed : Failure::kExecutionFailed,
+            name + ": " + call.response.message};
+  }
+  ROS_INFO_STREAM("arm_planner: " << name << ": " << call.response.message);
+  return Status::success();
+}
+
+Status ArmPlannerNode::runSegment(const PlannedSegment& segment,
+                                  const std::function<bool()>& preempted) {
+  shoring_msgs::FollowJointTrajectoryGoal goal;
+  goal.trajectory = ros_conversions::toTrajectoryMsg(segment.trajectory, arm_.model->jointNames());
+  goal.trajectory.header.stamp = ros::Time::now();
+  goal.goal_time_tolerance = ros::Duration(0.5);
+  const double duration = segment.trajectory.empty() ? 0.0 : segment.trajectory.back().time_s;
+  const ros::WallTime deadline =
+      ros::WallTime::now() + ros::WallDuration(duration + controller_wait_s_ + 10.0);
+  controller_->sendGoal(goal);
+  while (!controller_->waitForResult(ros::Duration(0.05))) {
+    if (preempted()) {
+      controller_->cancelGoal();
+      return {Failure::kPreempted, "cancelled during segment '" + segment.name + "'"};
+    }
+    if (ros::WallTime::now() > deadline || !ros::ok()) {
+      controller_->cancelGoal();
+      return {Failure::kExecutionFailed, "segment '" + segment.name +
+                                             "' did not finish within its duration + " +
+                                             std::to_string(controller_wait_s_ + 10.0) + " s"};
+    }
+  }
+  const auto state = controller_->getState();
+  const auto result = controller_->getResult();
+  if (state != actionlib::SimpleClientGoalState::SUCCEEDED || !result ||
+      result->error_code != shoring_msgs::FollowJointTrajectoryResult::SUCCESSFUL) {
+    return {Failure::kExecutionFailed,
+            "segment '" + segment.name + "': controller ended in " + state.toString() +
+                (result ? " (" + std::to_string(result->error_code) + " " + result->error_string +
+                              ")"
+                        : "")};
+  }
+  return Status::success();
 }
 
 void ArmPlannerNode::onPickPlace(const shoring_msgs::PlanPickPlaceGoalConstPtr& goal) {
@@ -406,6 +467,7 @@ void ArmPlannerNode::onPickPlace(const shoring_msgs::PlanPickPlaceGoalConstPtr& 
   if (!pick && goal->operation != shoring_msgs::PlanPickPlaceGoal::PLACE) {
     return finish("invalid_input", "operation must be PICK (0) or PLACE (1)");
   }
+  const ros::Time now = ros::Time::now();  // tf at the time of the request
   shoring_msgs::PlanPickPlaceFeedback feedback;
   feedback.stage = "building the collision world";
   pick_place_server_->publishFeedback(feedback);
@@ -421,14 +483,14 @@ void ArmPlannerNode::onPickPlace(const shoring_msgs::PlanPickPlaceGoalConstPtr& 
   identity.orientation.w = 1.0;
   const bool located =
       goal->block_frame.empty()
-          ? toBase(goal->block_pose.header.frame_id, goal->block_pose.pose, block.pose, error)
-          : toBase(goal->block_frame, identity, block.pose, error);
+          ? toBase(goal->block_pose.header.frame_id, goal->block_pose.pose, now, block.pose, error)
+          : toBase(goal->block_frame, identity, now, block.pose, error);
   if (!located) return finish("tf_lookup_failed", error);
   // The abstract state may list the block to pick among the world's blocks: it is the target.
   std::vector<shoring_msgs::CollisionBox> others;
   for (const auto& msg : goal->world_blocks) {
     Eigen::Isometry3d pose;
-    if (pick && toBase(msg.pose.header.frame_id, msg.pose.pose, pose, error) &&
+    if (pick && toBase(msg.pose.header.frame_id, msg.pose.pose, now, pose, error) &&
         (pose.translation() - block.pose.translation()).norm() < kSameBlockM) {
       continue;
     }
@@ -436,17 +498,25 @@ void ArmPlannerNode::onPickPlace(const shoring_msgs::PlanPickPlaceGoalConstPtr& 
   }
   error.clear();
   CollisionWorld world = *arm_.robot_world;
-  if (!buildScene(others, goal->obstacles, world, error)) {
+  if (!buildScene(others, goal->obstacles, now, world, error)) {
     return finish(
         error.find("transform") != std::string::npos ? "tf_lookup_failed" : "invalid_input", error);
   }
   JointValues start;
-  if (!startConfiguration(goal->start_positions, start, error)) {
-    return finish(goal->start_positions.empty() ? "no_joint_states" : "invalid_input", error);
+  if (const Status status = startConfiguration(goal->start_positions, start); !status.ok()) {
+    return finish(failureName(status.failure), status.message);
   }
   if (pick) {
     Box cleared = planner_->clearedBox(block);
     world.addBox(cleared);
+  } else {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    if (held_block_) {  // an executed pick: the block in the gripper is the one placed
+      Box held = planner_->clearedBox(block);
+      held.pose = planner_->nominalGraspInTool();
+      world.attachBox(held);
+      world.setGripperOpening(std::min(block.size_m.x(), arm_.model->maxGripperOpeningM()));
+    }
   }
   feedback.stage = pick ? "planning the pick" : "planning the place";
   pick_place_server_->publishFeedback(feedback);
@@ -473,9 +543,9 @@ void ArmPlannerNode::onPickPlace(const shoring_msgs::PlanPickPlaceGoalConstPtr& 
   if (goal->execute) {
     feedback.stage = "executing";
     pick_place_server_->publishFeedback(feedback);
-    const Outcome outcome =
+    const Status status =
         execute(plan, [this] { return pick_place_server_->isPreemptRequested(); });
-    if (!outcome.success) return finish(outcome.reason, outcome.message);
+    if (!status.ok()) return finish(failureName(status.failure), status.message);
     std::lock_guard<std::mutex> lock(state_mutex_);
     if (pick) {
       held_block_ = block;
@@ -505,12 +575,12 @@ void ArmPlannerNode::onMoveTo(const shoring_msgs::MoveArmToGoalConstPtr& goal) {
   }
   std::string error;
   CollisionWorld world = *arm_.robot_world;
-  if (!buildScene(goal->world_blocks, goal->obstacles, world, error)) {
+  if (!buildScene(goal->world_blocks, goal->obstacles, ros::Time::now(), world, error)) {
     return finish("invalid_input", error);
   }
   JointValues start;
-  if (!startConfiguration(goal->start_positions, start, error)) {
-    return finish(goal->start_positions.empty() ? "no_joint_states" : "invalid_input", error);
+  if (const Status status = startConfiguration(goal->start_positions, start); !status.ok()) {
+    return finish(failureName(status.failure), status.message);
   }
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
@@ -531,8 +601,8 @@ void ArmPlannerNode::onMoveTo(const shoring_msgs::MoveArmToGoalConstPtr& goal) {
   result.trajectory = ros_conversions::concatenate(plan.segments, arm_.model->jointNames());
   publish(plan);
   if (goal->execute) {
-    const Outcome outcome = execute(plan, [this] { return move_server_->isPreemptRequested(); });
-    if (!outcome.success) return finish(outcome.reason, outcome.message);
+    const Status status = execute(plan, [this] { return move_server_->isPreemptRequested(); });
+    if (!status.ok()) return finish(failureName(status.failure), status.message);
   }
   finish("", "");
 }
