@@ -18,7 +18,6 @@
   <depend>eigen</depend>
   <depend>fcl</depend>
   <depend>geometry_msgs</depend>
-  <depend>kdl_parser</depend>
   <depend>octomap</depend>
   <depend>ompl</depend>
   <depend>orocos_kdl</depend>
@@ -30,7 +29,8 @@
   <depend>tf2_geometry_msgs</depend>
   <depend>tf2_ros</depend>
   <depend>trajectory_msgs</depend>
-  <depend>urdf</depend>
+  <depend>urdfdom</depend>
+  <depend>yaml-cpp</depend>
   <depend>std_msgs</depend>
   <depend>std_srvs</depend>
   <depend>visualization_msgs</depend>
@@ -38,6 +38,7 @@
   <test_depend>roslaunch</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>
+  <test_depend>kdl_parser</test_depend>
   <test_depend>shoring_can_driver</test_depend>
   <test_depend>rospy</test_depend>
   <test_depend>diagnostic_msgs</test_depend>

@@ -21,6 +21,9 @@ gripper_grasp_service: gripper_driver/grasp  # std_srvs/Trigger: after a pick's 
 gripper_wait_s: 2.0             # a gripper service missing this long: gripper_unavailable
 joint_states_timeout_s: 2.0     # no start given: wait this long for joint_states
 joint_states_max_age_s: 0.5     # ... younger than this (0: any age)
+# The named arm configurations, defined here only: the node reads them (and, without this
+# parameter, this file), the dispatcher reads /arm_planner/named_configurations, plan_query and
+# the tests read this file. Six joint positions (rad) within the URDF's limits.
 named_configurations:
   home: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
   transport: [0.0, -0.3, 2.0, 0.0, 1.44, 0.0]

@@ -50,8 +50,8 @@ void ArmPlannerConfig::validate(const RobotModel& model) const {
   requirePositive(octree_resolution_m, "octree_resolution_m");
   requireNonNegative(same_block_m, "same_block_m");
   for (const auto& [name, q] : named_configurations) {
-    checkNamedConfiguration("named_configurations/" + name,
-                            std::vector<double>(q.begin(), q.end()), model);
+    checkNamedConfiguration("named_configurations/" + name, std::vector<double>(q.begin(), q.end()),
+                            model);
   }
 }
 

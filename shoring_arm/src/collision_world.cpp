@@ -80,6 +80,33 @@ bool insideShape(const fcl::CollisionGeometryd& geometry, const Eigen::Vector3d&
 }
 }  // namespace
 
+std::vector<Eigen::Vector3d> occupiedCells(const std::vector<Eigen::Vector3d>& points_m,
+                                           double resolution_m) {
+  std::vector<Eigen::Vector3d> finite;
+  finite.reserve(points_m.size());
+  for (const auto& p : points_m) {
+    if (p.allFinite()) finite.push_back(p);
+  }
+  std::vector<Eigen::Vector3d> cells;
+  if (finite.empty()) return cells;
+  const auto tree = makeOctree({}, finite, resolution_m);
+  for (auto leaf = tree->begin_leafs(); leaf != tree->end_leafs(); ++leaf) {
+    if (!tree->isNodeOccupied(*leaf)) continue;
+    const int per_side = std::max(1, static_cast<int>(std::lround(leaf.getSize() / resolution_m)));
+    const double corner = -0.5 * leaf.getSize() + 0.5 * resolution_m;
+    for (int i = 0; i < per_side; ++i) {
+      for (int j = 0; j < per_side; ++j) {
+        for (int k = 0; k < per_side; ++k) {
+          cells.emplace_back(leaf.getX() + corner + i * resolution_m,
+                             leaf.getY() + corner + j * resolution_m,
+                             leaf.getZ() + corner + k * resolution_m);
+        }
+      }
+    }
+  }
+  return cells;
+}
+
 std::vector<Eigen::Vector3d> removeRobotPoints(const RobotModel& model, const JointValues& q,
                                                double gripper_opening_m,
                                                const std::vector<Eigen::Vector3d>& points_m,

@@ -94,18 +94,34 @@ class WorldMotionValidator : public ob::MotionValidator {
   double resolution_rad_;
 };
 
-ob::PlannerPtr makePlanner(const std::string& name, const ob::SpaceInformationPtr& si) {
-  if (name == "RRTConnect") return std::make_shared<og::RRTConnect>(si);
-  if (name == "RRT") return std::make_shared<og::RRT>(si);
-  if (name == "BiTRRT") return std::make_shared<og::BiTRRT>(si);
-  if (name == "PRM") return std::make_shared<og::PRM>(si);
-  if (name == "LazyPRM") return std::make_shared<og::LazyPRM>(si);
-  if (name == "KPIECE1") return std::make_shared<og::KPIECE1>(si);
-  if (name == "BKPIECE1") return std::make_shared<og::BKPIECE1>(si);
-  if (name == "LBKPIECE1") return std::make_shared<og::LBKPIECE1>(si);
-  if (name == "EST") return std::make_shared<og::EST>(si);
-  if (name == "BiEST") return std::make_shared<og::BiEST>(si);
-  if (name == "SBL") return std::make_shared<og::SBL>(si);
+// The one table of OMPL planners: name -> factory.
+using PlannerFactory = ob::PlannerPtr (*)(const ob::SpaceInformationPtr&);
+template <typename Planner>
+ob::PlannerPtr make(const ob::SpaceInformationPtr& si) {
+  return std::make_shared<Planner>(si);
+}
+struct PlannerEntry {
+  const char* name;
+  PlannerFactory factory;
+};
+constexpr PlannerEntry kPlanners[] = {
+    {"RRTConnect", make<og::RRTConnect>},
+    {"RRT", make<og::RRT>},
+    {"BiTRRT", make<og::BiTRRT>},
+    {"PRM", make<og::PRM>},
+    {"LazyPRM", make<og::LazyPRM>},
+    {"KPIECE1", make<og::KPIECE1>},
+    {"BKPIECE1", make<og::BKPIECE1>},
+    {"LBKPIECE1", make<og::LBKPIECE1>},
+    {"EST", make<og::EST>},
+    {"BiEST", make<og::BiEST>},
+    {"SBL", make<og::SBL>},
+};
+
+const PlannerEntry* findPlanner(const std::string& name) {
+  for (const auto& entry : kPlanners) {
+    if (name == entry.name) return &entry;
+  }
   return nullptr;
 }
 
@@ -117,10 +133,20 @@ void quietOmpl() {
 }  // namespace
 
 const std::vector<std::string>& plannerNames() {
-  static const std::vector<std::string> names = {"RRTConnect", "RRT",     "BiTRRT",   "PRM",
-                                                 "LazyPRM",    "KPIECE1", "BKPIECE1", "LBKPIECE1",
-                                                 "EST",        "BiEST",   "SBL"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const auto& entry : kPlanners) out.emplace_back(entry.name);
+    return out;
+  }();
   return names;
+}
+
+Status checkPlannerName(const std::string& name) {
+  if (findPlanner(name)) return Status::success();
+  std::string known;
+  for (const auto& entry : kPlanners)
+    known += (known.empty() ? "" : ", ") + std::string(entry.name);
+  return {Failure::kInvalidInput, "unknown OMPL planner '" + name + "' (one of " + known + ")"};
 }
 
 MotionPlan planMotion(const CollisionWorld& world, const JointValues& start,
@@ -138,10 +164,11 @@ MotionPlan planMotion(const CollisionWorld& world, const JointValues& start,
     plan.message = "planning timeout and motion resolution must be > 0";
     return finish(plan);
   }
-  const auto& names = plannerNames();
-  if (std::find(names.begin(), names.end(), options.planner) == names.end()) {
-    plan.failure = Failure::kInvalidInput;
-    plan.message = "unknown planner '" + options.planner + "'";
+  const PlannerEntry* planner_entry = findPlanner(options.planner);
+  if (!planner_entry) {
+    const Status status = checkPlannerName(options.planner);
+    plan.failure = status.failure;
+    plan.message = status.message;
     return finish(plan);
   }
   const RobotModel& model = world.model();
@@ -198,13 +225,7 @@ MotionPlan planMotion(const CollisionWorld& world, const JointValues& start,
     goal_states->addState(state);
   }
   setup.setGoal(goal_states);
-  ob::PlannerPtr planner = makePlanner(options.planner, si);
-  if (!planner) {
-    plan.failure = Failure::kInvalidInput;
-    plan.message = "unknown planner '" + options.planner + "'";
-    return finish(plan);
-  }
-  setup.setPlanner(planner);
+  setup.setPlanner(planner_entry->factory(si));
   setup.setup();
   const ob::PlannerStatus status = setup.solve(options.timeout_s);
   if (status != ob::PlannerStatus::EXACT_SOLUTION) {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <iomanip>
+#include <optional>
 #include <sstream>
 
 #include "shoring_arm/pick_place.h"
@@ -25,6 +26,8 @@ const char* const kUsage =
     "  --planner NAME                  OMPL planner (default RRTConnect)\n"
     "  --timeout S                     planning time limit in seconds (default 1.0)\n"
     "  --urdf PATH                     robot description (default: shoring_description's)\n"
+    "  --config PATH                   YAML with named_configurations, home the default start\n"
+    "                                  (default: shoring_arm's config/arm_planner.yaml)\n"
     "  --json                          print one JSON object\n"
     "exit status: 0 planned, 1 no plan, 2 bad input\n";
 
@@ -39,7 +42,8 @@ struct Query {
   double x = 0, y = 0, z = 0, yaw = 0;
   std::vector<Box> obstacles, blocks;
   Eigen::Vector3d block_size{0.10, 0.60, 0.10};
-  JointValues start = defaultNamedConfigurations().at("home");
+  std::optional<JointValues> start;  // default: "home" of the configuration file
+  std::string config;
   std::string planner = "RRTConnect";
   double timeout_s = 1.0;
   std::string urdf;
@@ -62,9 +66,11 @@ double number(const std::vector<std::string>& args, size_t& i, const std::string
   return value;
 }
 
-Query parse(const std::vector<std::string>& args, const std::string& default_urdf) {
+Query parse(const std::vector<std::string>& args, const std::string& default_urdf,
+            const std::string& default_config) {
   Query query;
   query.urdf = default_urdf;
+  query.config = default_config;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& arg = args[i];
     if (arg == "--pick" || arg == "--place") {
@@ -92,7 +98,9 @@ Query parse(const std::vector<std::string>& args, const std::string& default_urd
       for (int k = 0; k < 3; ++k) query.block_size[k] = number(args, i, arg);
       if (!(query.block_size.minCoeff() > 0.0)) throw ArgError("--block-size: sizes must be > 0");
     } else if (arg == "--start") {
-      for (int k = 0; k < kArmDof; ++k) query.start[k] = number(args, i, arg);
+      JointValues start;
+      for (int k = 0; k < kArmDof; ++k) start[k] = number(args, i, arg);
+      query.start = start;
     } else if (arg == "--planner") {
       if (i + 1 >= args.size()) throw ArgError("--planner needs a name");
       query.planner = args[++i];
@@ -102,6 +110,9 @@ Query parse(const std::vector<std::string>& args, const std::string& default_urd
     } else if (arg == "--urdf") {
       if (i + 1 >= args.size()) throw ArgError("--urdf needs a path");
       query.urdf = args[++i];
+    } else if (arg == "--config") {
+      if (i + 1 >= args.size()) throw ArgError("--config needs a path");
+      query.config = args[++i];
     } else if (arg == "--json") {
       query.json = true;
     } else {
@@ -167,7 +178,7 @@ void printText(std::ostream& out, const Query& query, const PickPlaceResult& res
 }  // namespace
 
 int planQueryMain(const std::vector<std::string>& args, const std::string& default_urdf_path,
-                  std::ostream& out, std::ostream& err) {
+                  const std::string& default_config_path, std::ostream& out, std::ostream& err) {
   for (const auto& arg : args) {
     if (arg == "--help" || arg == "-h") {
       out << kUsage;
@@ -176,7 +187,7 @@ int planQueryMain(const std::vector<std::string>& args, const std::string& defau
   }
   Query query;
   try {
-    query = parse(args, default_urdf_path);
+    query = parse(args, default_urdf_path, default_config_path);
   } catch (const ArgError& error) {
     err << "plan_query: " << error.what() << "\n" << kUsage;
     return 2;
@@ -188,6 +199,10 @@ int planQueryMain(const std::vector<std::string>& args, const std::string& defau
     arm.model = model;
     arm.kinematics = std::make_shared<ArmKinematics>(model);
     arm.robot_world = std::make_shared<CollisionWorld>(model);
+    if (!query.start) query.start = readNamedConfigurationsFile(query.config, *model).at("home");
+  } catch (const std::out_of_range&) {
+    err << "plan_query: " << query.config << " names no configuration 'home'\n";
+    return 2;
   } catch (const InputError& error) {
     err << "plan_query: " << error.what() << "\n";
     return 2;
@@ -208,8 +223,8 @@ int planQueryMain(const std::vector<std::string>& args, const std::string& defau
   try {
     if (query.pick) scene.blocks.push_back(block);
     const CollisionWorld world = buildWorld(arm, scene);
-    result = query.pick ? planner.planPick(world, query.start, block)
-                        : planner.planPlace(world, query.start, block);
+    result = query.pick ? planner.planPick(world, *query.start, block)
+                        : planner.planPlace(world, *query.start, block);
   } catch (const InputError& error) {
     err << "plan_query: " << error.what() << "\n";
     return 2;

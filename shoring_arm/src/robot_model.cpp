@@ -3,10 +3,9 @@
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
-#include <urdf/model.h>
+#include <urdf_parser/urdf_parser.h>
 
 #include <fstream>
-#include <kdl_parser/kdl_parser.hpp>
 #include <sstream>
 
 namespace shoring_arm {
@@ -53,6 +52,54 @@ std::shared_ptr<const fcl::CollisionGeometryd> toFcl(const urdf::Geometry& geome
   }
 }
 
+// The KDL tree of a URDF model, as kdl_parser builds it (kdl_parser links roscpp; this core
+// stays free of ROS): one segment per link below the root, its joint from the URDF joint to
+// its parent (fixed, revolute/continuous about the axis, prismatic along it). Inertias are not
+// needed here and stay zero.
+KDL::Vector toKdl(const urdf::Vector3& v) { return KDL::Vector(v.x, v.y, v.z); }
+KDL::Frame toKdl(const urdf::Pose& pose) {
+  return KDL::Frame(
+      KDL::Rotation::Quaternion(pose.rotation.x, pose.rotation.y, pose.rotation.z, pose.rotation.w),
+      toKdl(pose.position));
+}
+
+KDL::Joint toKdl(const urdf::Joint& joint) {
+  const KDL::Frame origin = toKdl(joint.parent_to_joint_origin_transform);
+  switch (joint.type) {
+    case urdf::Joint::REVOLUTE:
+    case urdf::Joint::CONTINUOUS:
+      return KDL::Joint(joint.name, origin.p, origin.M * toKdl(joint.axis), KDL::Joint::RotAxis);
+    case urdf::Joint::PRISMATIC:
+      return KDL::Joint(joint.name, origin.p, origin.M * toKdl(joint.axis), KDL::Joint::TransAxis);
+    case urdf::Joint::FIXED:
+      return KDL::Joint(joint.name, KDL::Joint::None);
+    default:
+      throw InputError("joint '" + joint.name +
+                       "' is floating or planar; only fixed, revolute, continuous and prismatic "
+                       "joints are supported");
+  }
+}
+
+void addChildren(const urdf::Link& link, KDL::Tree& tree) {
+  for (const auto& child : link.child_links) {
+    const urdf::Joint& joint = *child->parent_joint;
+    const KDL::Segment segment(child->name, toKdl(joint),
+                               toKdl(joint.parent_to_joint_origin_transform));
+    if (!tree.addSegment(segment, link.name)) {
+      throw InputError("link '" + child->name + "' cannot join the kinematic tree");
+    }
+    addChildren(*child, tree);
+  }
+}
+
+KDL::Tree treeOf(const urdf::ModelInterface& urdf) {
+  const auto root = urdf.getRoot();
+  if (!root) throw InputError("the URDF has no root link");
+  KDL::Tree tree(root->name);
+  addChildren(*root, tree);
+  return tree;
+}
+
 }  // namespace
 
 std::shared_ptr<const RobotModel> RobotModel::fromUrdfFile(const std::string& path,
@@ -71,14 +118,14 @@ std::shared_ptr<const RobotModel> RobotModel::fromUrdfString(const std::string& 
                                                              const std::string& tip_link,
                                                              double acceleration_rad_s2) {
   if (!(acceleration_rad_s2 > 0.0)) throw InputError("the joint acceleration limit must be > 0");
-  urdf::Model urdf;
-  if (urdf_xml.empty() || !urdf.initString(urdf_xml)) {
+  const urdf::ModelInterfaceSharedPtr parsed =
+      urdf_xml.empty() ? nullptr : urdf::parseURDF(urdf_xml);
+  if (!parsed) {
     throw InputError("the robot description is not a valid URDF (urdfdom could not parse it)");
   }
+  const urdf::ModelInterface& urdf = *parsed;
   std::shared_ptr<RobotModel> model(new RobotModel());
-  if (!kdl_parser::treeFromUrdfModel(urdf, model->tree_)) {
-    throw InputError("kdl_parser could not build a kinematic tree from the URDF");
-  }
+  model->tree_ = treeOf(urdf);
   const auto& segments = model->tree_.getSegments();
   if (segments.find(base_link) == segments.end()) {
     throw InputError("the URDF has no link '" + base_link + "' (the planning base)");
@@ -167,7 +214,8 @@ std::shared_ptr<const RobotModel> RobotModel::fromUrdfString(const std::string& 
     joint_model.tip = toEigen(segment.getFrameToTip());
     if (joint_model.type != KDL::Joint::None && joint_model.type != KDL::Joint::RotAxis &&
         joint_model.type != KDL::Joint::TransAxis) {
-      throw InputError("joint '" + joint.getName() + "' is of a type kdl_parser does not make");
+      throw InputError("joint '" + joint.getName() +
+                       "' is of a type the kinematic tree does not make");
     }
     model->joints_.push_back(joint_model);
     for (const auto& child : it->second.children) stack.emplace_back(child, index);

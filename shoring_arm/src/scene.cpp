@@ -1,5 +1,9 @@
 #include "shoring_arm/scene.h"
 
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+
 namespace shoring_arm {
 
 Arm loadArm(const std::string& urdf_xml, double acceleration_rad_s2) {
@@ -31,11 +35,50 @@ CollisionWorld buildWorld(const Arm& arm, const SceneDescription& scene) {
   return world;
 }
 
-std::map<std::string, JointValues> defaultNamedConfigurations() {
-  return {
-      {"home", {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}},
-      {"transport", {0.0, -0.3, 2.0, 0.0, 1.44, 0.0}},
-  };
+JointValues checkNamedConfiguration(const std::string& where, const std::vector<double>& q,
+                                    const RobotModel& model) {
+  if (q.size() != kArmDof) {
+    throw InputError(where + " needs six joint positions, got " + std::to_string(q.size()));
+  }
+  JointValues out;
+  for (int i = 0; i < kArmDof; ++i) {
+    if (!std::isfinite(q[i])) {
+      throw InputError(where + "[" + std::to_string(i) + "] is not a finite number");
+    }
+    out[i] = q[i];
+  }
+  if (!model.withinLimits(out)) throw InputError(where + " is outside the joint limits");
+  return out;
+}
+
+NamedConfigurations readNamedConfigurationsFile(const std::string& path, const RobotModel& model) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& error) {
+    throw InputError("cannot read named configurations from '" + path + "': " + error.what());
+  }
+  const YAML::Node named = root.IsMap() ? root["named_configurations"] : YAML::Node();
+  if (!named || !named.IsMap()) {
+    throw InputError(path + ": no map 'named_configurations' (name: [six joint positions])");
+  }
+  NamedConfigurations out;
+  for (const auto& entry : named) {
+    const std::string name = entry.first.as<std::string>();
+    const std::string where = path + ":" + std::to_string(entry.second.Mark().line + 1) +
+                              ": named_configurations/" + name;
+    if (!entry.second.IsSequence()) throw InputError(where + " is not a list of numbers");
+    std::vector<double> q;
+    for (const auto& value : entry.second) {
+      try {
+        q.push_back(value.as<double>());
+      } catch (const YAML::Exception&) {
+        throw InputError(where + ": '" + value.as<std::string>("?") + "' is not a number");
+      }
+    }
+    out[name] = checkNamedConfiguration(where, q, model);
+  }
+  return out;
 }
 
 }  // namespace shoring_arm

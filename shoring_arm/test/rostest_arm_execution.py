@@ -18,6 +18,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import PoseStamped, TransformStamped
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
+from visualization_msgs.msg import Marker, MarkerArray
 
 from shoring_msgs.msg import PlanPickPlaceAction, PlanPickPlaceGoal
 
@@ -142,12 +143,36 @@ class ArmExecutionTest(unittest.TestCase):
         placed = self.send(PlanPickPlaceGoal.PLACE, map_pose(0.65, 0.25, 0.05, 0.3))
         self.assertTrue(placed.success, f"{placed.reason}: {placed.message}")
         self.assertEqual(list(placed.segment_names), ["transfer", "descend", "retreat"])
-        for q, q0 in zip(placed.trajectory.points[0].positions, picked.trajectory.points[-1].positions):
+        lifted = picked.trajectory.points[-1].positions
+        for q, q0 in zip(placed.trajectory.points[0].positions, lifted):
             self.assertAlmostEqual(q, q0, delta=0.02)
         self.assert_arm_at(placed.trajectory.points[-1].positions)
         self.assertAlmostEqual(self.gripper_width_m(), OPEN_M, delta=0.004)
 
-    def test_2_a_grasp_without_a_part_fails_with_the_arm_at_the_block(self):
+    def test_2_markers_are_in_frames_connected_to_map(self):
+        path = rospy.wait_for_message("/arm_planner/planned_tcp_path", Marker, 10)
+        self.assertEqual(path.header.frame_id, "base_link")
+        self.assertTrue(path.frame_locked)
+        self.assertEqual(path.header.stamp, rospy.Time(0))  # rviz: the latest transform
+        self.assertGreater(len(path.points), 10)
+        boxes = rospy.wait_for_message("/arm_planner/collision_boxes", MarkerArray, 10)
+        target = [m for m in boxes.markers if m.ns == "target"]
+        self.assertEqual(len(target), 1)
+        # The place's target, in the frame it was given in.
+        self.assertEqual(target[0].header.frame_id, "map")
+        want = map_pose(0.65, 0.25, 0.05, 0.3).pose.position
+        self.assertAlmostEqual(target[0].pose.position.x, want.x, delta=1e-9)
+        self.assertAlmostEqual(target[0].pose.position.y, want.y, delta=1e-9)
+        buffer = tf2_ros.Buffer()
+        tf2_ros.TransformListener(buffer)
+        self.assertTrue(buffer.can_transform("map", "base_link", rospy.Time(0), rospy.Duration(5)))
+
+    def test_2b_named_configurations_are_on_the_parameter_server(self):
+        named = rospy.get_param("/arm_planner/named_configurations")
+        self.assertEqual(named["home"], [0.0] * 6)
+        self.assertEqual(len(named["transport"]), 6)
+
+    def test_3_a_grasp_without_a_part_fails_with_the_arm_at_the_block(self):
         self.sim("remove_part")
         result = self.send(PlanPickPlaceGoal.PICK, map_pose(0.7, -0.2, 0.05, 0.0))
         self.assertFalse(result.success)

@@ -33,7 +33,8 @@ TEST_F(PickPlace, PicksABlockFromTheHeap) {
   EXPECT_EQ(result.segments[1].after, GripperCommand::kGrasp);
   int commands = 0;
   for (const auto& segment : result.segments) {
-    commands += (segment.before != GripperCommand::kNone) + (segment.after != GripperCommand::kNone);
+    commands +=
+        (segment.before != GripperCommand::kNone) + (segment.after != GripperCommand::kNone);
   }
   EXPECT_EQ(commands, 2);
   // Approach: straight down from 0.10 m above the block centre onto it, gripper down.
@@ -73,7 +74,8 @@ TEST_F(PickPlace, PlacesOntoATwoLevelTowerWithTheBlockHeld) {
   EXPECT_EQ(result.segments[1].after, GripperCommand::kOpen);
   int commands = 0;
   for (const auto& segment : result.segments) {
-    commands += (segment.before != GripperCommand::kNone) + (segment.after != GripperCommand::kNone);
+    commands +=
+        (segment.before != GripperCommand::kNone) + (segment.after != GripperCommand::kNone);
   }
   EXPECT_EQ(commands, 1);
   EXPECT_STREQ(gripperCommandName(result.segments[1].after), "open");
@@ -174,7 +176,7 @@ TEST(FailureNames, AreDistinctSnakeCase) {
     EXPECT_EQ(name.find_first_not_of("abcdefghijklmnopqrstuvwxyz_"), std::string::npos) << name;
     EXPECT_TRUE(names.insert(name).second) << name << " twice";
   }
-  EXPECT_EQ(names.size(), 16u);
+  EXPECT_EQ(names.size(), 15u);  // none, 7 planning failures, 7 of a request
 }
 
 }  // namespace

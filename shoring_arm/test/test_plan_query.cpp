@@ -14,7 +14,7 @@ struct QueryRun {
 
 QueryRun run(const std::vector<std::string>& args) {
   std::ostringstream out, err;
-  const int code = planQueryMain(args, SHORING_URDF, out, err);
+  const int code = planQueryMain(args, SHORING_URDF, SHORING_ARM_CONFIG, out, err);
   return {code, out.str(), err.str()};
 }
 
@@ -65,7 +65,7 @@ TEST(PlanQuery, BadInputExitsWithTwo) {
   EXPECT_TRUE(has(r.err, "'abc' is not a number")) << r.err;
   r = run({"--pick", "0.8", "0", "0.05", "0", "--planner", "Nope"});
   EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_TRUE(has(r.out, "unknown planner 'Nope'")) << r.out;
+  EXPECT_TRUE(has(r.out, "unknown OMPL planner 'Nope' (one of RRTConnect,")) << r.out;
   r = run({"--pick", "0.8", "0", "0.05", "0", "--obstacle-box", "1", "1", "1", "0", "1", "1"});
   EXPECT_EQ(r.code, 2);
   r = run({"--pick", "0.8", "0", "0.05", "0", "--urdf", "/no/such/robot.urdf"});
@@ -73,6 +73,9 @@ TEST(PlanQuery, BadInputExitsWithTwo) {
   EXPECT_TRUE(has(r.err, "/no/such/robot.urdf")) << r.err;
   r = run({"--pick", "0.8", "0", "0.05", "0", "--start", "0", "0", "3.0", "0", "0", "0"});
   EXPECT_EQ(r.code, 2) << r.out;
+  r = run({"--pick", "0.8", "0", "0.05", "0", "--config", "/no/such/arm.yaml"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(has(r.err, "/no/such/arm.yaml")) << r.err;
   EXPECT_EQ(run({"--help"}).code, 0);
 }
 

@@ -1,4 +1,7 @@
 // Building the collision world of a scene.
+#include <cstdio>
+#include <fstream>
+
 #include "test_support.h"
 
 namespace shoring_arm::test {
@@ -38,10 +41,47 @@ TEST(Scene, MalformedBoxNamesTheBox) {
   }
 }
 
-TEST(Scene, NamedConfigurationsHoldHomeAndTransport) {
-  const auto named = defaultNamedConfigurations();
-  EXPECT_EQ(named.count("home"), 1u);
-  EXPECT_EQ(named.count("transport"), 1u);
+TEST(Scene, NamedConfigurationsComeFromTheNodesYaml) {
+  EXPECT_EQ(named().count("home"), 1u);
+  EXPECT_EQ(named().count("transport"), 1u);
+  for (double q : home()) EXPECT_EQ(q, 0.0);  // home: the arm straight up
+  EXPECT_DOUBLE_EQ(transport()[2], 2.0);
+}
+
+// A YAML file with the given text, removed at the end of the test.
+struct TempYaml {
+  std::string path;
+  explicit TempYaml(const std::string& text) : path(testing::TempDir() + "named_test.yaml") {
+    std::ofstream(path) << text;
+  }
+  ~TempYaml() { std::remove(path.c_str()); }
+};
+
+std::string readError(const std::string& text) {
+  TempYaml file(text);
+  try {
+    readNamedConfigurationsFile(file.path, *robot().model);
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+TEST(Scene, MalformedNamedConfigurationsNameTheFileAndKey) {
+  EXPECT_NE(readError("planner: RRT\n").find("named_configurations"), std::string::npos);
+  const std::string short_list = readError("named_configurations:\n  up: [0, 0, 0]\n");
+  EXPECT_NE(short_list.find("named_test.yaml:2: named_configurations/up needs six"),
+            std::string::npos)
+      << short_list;
+  const std::string not_number = readError("named_configurations:\n  up: [0, 0, zero, 0, 0, 0]\n");
+  EXPECT_NE(not_number.find("'zero' is not a number"), std::string::npos) << not_number;
+  const std::string nan = readError("named_configurations:\n  up: [0, 0, .nan, 0, 0, 0]\n");
+  EXPECT_NE(nan.find("up[2] is not a finite number"), std::string::npos) << nan;
+  const std::string limits = readError("named_configurations:\n  up: [0, 0, 3.0, 0, 0, 0]\n");
+  EXPECT_NE(limits.find("outside the joint limits"), std::string::npos) << limits;
+  EXPECT_NE(readError("named_configurations: [").find("cannot read"), std::string::npos);
+  TempYaml good("named_configurations:\n  up: [0, 0, 0, 0, 0, 0.5]\n");
+  EXPECT_DOUBLE_EQ(readNamedConfigurationsFile(good.path, *robot().model).at("up")[5], 0.5);
 }
 
 }  // namespace

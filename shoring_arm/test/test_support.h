@@ -48,7 +48,13 @@ inline Box box(const std::string& id, const Eigen::Vector3d& centre, const Eigen
   return out;
 }
 
-inline JointValues home() { return defaultNamedConfigurations().at("home"); }
-inline JointValues transport() { return defaultNamedConfigurations().at("transport"); }
+// The named configurations where they are defined: config/arm_planner.yaml.
+inline const NamedConfigurations& named() {
+  static const NamedConfigurations configurations =
+      readNamedConfigurationsFile(SHORING_ARM_CONFIG, *robot().model);
+  return configurations;
+}
+inline JointValues home() { return named().at("home"); }
+inline JointValues transport() { return named().at("transport"); }
 
 }  // namespace shoring_arm::test

@@ -37,6 +37,12 @@ std::shared_ptr<octomap::OcTree> makeOctree(const std::vector<Box>& boxes,
                                             const std::vector<Eigen::Vector3d>& points_m,
                                             double resolution_m);
 
+// One point per occupied cell of an octree of the given resolution over the points (the cell
+// centres; a pruned leaf gives one point per cell it covers), so that a later octree of the same
+// resolution holds the same cells. Non-finite points are skipped.
+std::vector<Eigen::Vector3d> occupiedCells(const std::vector<Eigen::Vector3d>& points_m,
+                                           double resolution_m);
+
 // The points that do not lie on the robot in configuration q (gripper at gripper_opening_m):
 // every point within padding_m of a link's primitive is dropped (a sensor's view of the arm).
 std::vector<Eigen::Vector3d> removeRobotPoints(const RobotModel& model, const JointValues& q,

@@ -27,8 +27,10 @@ struct MotionPlan {
   double planning_time_s = 0.0;
 };
 
-// Names accepted in PlannerOptions::planner.
+// Names accepted in PlannerOptions::planner (the one table of OMPL planners).
 const std::vector<std::string>& plannerNames();
+// kInvalidInput naming the known planners when `name` is not one of them.
+Status checkPlannerName(const std::string& name);
 
 // Plans from `start` to any of `goals` (already checked collision-free or not: the planner
 // drops invalid ones and reports kGoalInCollision if none is left). Throws nothing; bad options

@@ -39,8 +39,8 @@ struct PlannedSegment {
   std::string name;               // "transfer", "approach", "lift", "descend", "retreat", ...
   std::vector<JointValues> path;  // waypoints
   std::vector<TrajectoryPoint> trajectory;
-  double gripper_width_m = 0.0;  // gripper width after this segment
-  bool holding_block = false;    // the block is in the gripper during this segment
+  double gripper_width_m = 0.0;                   // gripper width after this segment
+  bool holding_block = false;                     // the block is in the gripper during this segment
   GripperCommand before = GripperCommand::kNone;  // gripper command before the motion
   GripperCommand after = GripperCommand::kNone;   // gripper command after the motion
 };
@@ -52,6 +52,7 @@ struct PickPlaceResult {
   std::vector<PlannedSegment> segments;
   double planning_time_s = 0.0;
   JointValues final_configuration{};
+  Box block;  // the block as planned (ArmPlanner: with its size resolved)
   size_t waypointCount() const;
   double durationS() const;
 };

@@ -33,7 +33,17 @@ struct SceneDescription {
 // The robot world plus the scene. Throws InputError on a malformed box.
 CollisionWorld buildWorld(const Arm& arm, const SceneDescription& scene);
 
-// "home" (the arm straight up) and "transport" (the block carried above the front of the base).
-std::map<std::string, JointValues> defaultNamedConfigurations();
+// Named arm configurations, e.g. "home" (the arm straight up) and "transport" (the block carried
+// above the front of the base). They are defined once, under `named_configurations` in
+// config/arm_planner.yaml.
+using NamedConfigurations = std::map<std::string, JointValues>;
+
+// Six finite joint positions within the model's limits; InputError naming `where` otherwise.
+JointValues checkNamedConfiguration(const std::string& where, const std::vector<double>& q,
+                                    const RobotModel& model);
+
+// The `named_configurations` map of a YAML file (name: [six joint positions]). InputError
+// naming the file, the line and the key when it is missing or malformed.
+NamedConfigurations readNamedConfigurationsFile(const std::string& path, const RobotModel& model);
 
 }  // namespace shoring_arm

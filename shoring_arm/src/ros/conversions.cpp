@@ -1,6 +1,16 @@
 #include "shoring_arm/ros/conversions.h"
 
+#include <cmath>
+
 namespace shoring_arm::ros_conversions {
+
+bool isFinite(const geometry_msgs::Pose& pose) {
+  for (double value : {pose.position.x, pose.position.y, pose.position.z, pose.orientation.x,
+                       pose.orientation.y, pose.orientation.z, pose.orientation.w}) {
+    if (!std::isfinite(value)) return false;
+  }
+  return true;
+}
 
 Eigen::Isometry3d toEigen(const geometry_msgs::Pose& pose) {
   Eigen::Isometry3d out = Eigen::Isometry3d::Identity();

@@ -1,5 +1,6 @@
-// The arm_planner node: pick/place and named-move actions over the library, trajectory
-// execution through a FollowJointTrajectory controller, rviz output.
+// The arm_planner node: converts ROS messages (tf2 into the planning frame, joint_states, the
+// cloud) into the library's ArmPlanner requests, executes plans on a FollowJointTrajectory
+// controller and the gripper's std_srvs/Trigger services, and publishes the plan for rviz.
 #pragma once
 
 #include <actionlib/client/simple_action_client.h>
@@ -7,7 +8,7 @@
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 #include <sensor_msgs/PointCloud2.h>
-#include <std_srvs/Trigger.h>
+#include <shoring_msgs/CollisionBox.h>
 #include <shoring_msgs/FollowJointTrajectoryAction.h>
 #include <shoring_msgs/MoveArmToAction.h>
 #include <shoring_msgs/PlanPickPlaceAction.h>
@@ -21,64 +22,68 @@
 #include <mutex>
 #include <optional>
 
-#include "shoring_arm/pick_place.h"
-#include "shoring_arm/scene.h"
+#include "shoring_arm/arm_planner.h"
 
 namespace shoring_arm {
 
 class ArmPlannerNode {
  public:
-  // Reads the parameters and the robot description; throws InputError when they are unusable.
+  // Reads the parameters and the robot description; throws InputError naming the parameter
+  // when one is unusable.
   ArmPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh);
 
  private:
   using PickPlaceServer = actionlib::SimpleActionServer<shoring_msgs::PlanPickPlaceAction>;
   using MoveServer = actionlib::SimpleActionServer<shoring_msgs::MoveArmToAction>;
   using ControllerClient = actionlib::SimpleActionClient<shoring_msgs::FollowJointTrajectoryAction>;
-
+  using Preempted = std::function<bool()>;
 
   void onJointStates(const sensor_msgs::JointState::ConstPtr& msg);
   void onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg);
   void onPickPlace(const shoring_msgs::PlanPickPlaceGoalConstPtr& goal);
   void onMoveTo(const shoring_msgs::MoveArmToGoalConstPtr& goal);
 
-  // Pose of `frame` (or of a pose in it) in the planning frame, with tf at time `at` (the time
-  // of the request); false with a message.
-  bool toBase(const std::string& frame, const geometry_msgs::Pose& pose, const ros::Time& at,
-              Eigen::Isometry3d& out, std::string& error) const;
-  bool buildScene(const std::vector<shoring_msgs::CollisionBox>& blocks,
-                  const std::vector<shoring_msgs::CollisionBox>& obstacles, const ros::Time& at,
-                  CollisionWorld& world, std::string& error) const;
-  // The given start, or the latest joint_states (waiting up to ~joint_states_timeout_s for one
-  // younger than ~joint_states_max_age_s).
+  // A pose in `frame` ("" = the planning frame) in the planning frame, with tf at time `at`
+  // (the time of the request): kTfLookupFailed or kInvalidInput (not finite).
+  Status toPlanningFrame(const std::string& frame, const geometry_msgs::Pose& pose,
+                         const ros::Time& at, Eigen::Isometry3d& out) const;
+  // The goal's boxes and the latest cloud's cells in the planning frame.
+  Status worldState(const std::vector<shoring_msgs::CollisionBox>& blocks,
+                    const std::vector<shoring_msgs::CollisionBox>& obstacles, const ros::Time& at,
+                    WorldState& out) const;
+  // The given start, or where the arm is: a joint_states message no older than
+  // ~joint_states_max_age_s, waiting up to ~joint_states_timeout_s for one.
   Status startConfiguration(const std::vector<double>& given, JointValues& start) const;
-  void publish(const PickPlaceResult& result);
-  void publishScene(const std::vector<Box>& blocks, const std::vector<Box>& obstacles) const;
-  // Runs the segments on the controller; `preempted` tells whether the caller's goal was
-  // cancelled (the controller goal is then cancelled too).
-  Status execute(const PickPlaceResult& result, const std::function<bool()>& preempted);
-  Status runSegment(const PlannedSegment& segment, const std::function<bool()>& preempted);
+
+  // Runs the plan: the gripper commands and the segments in order. Checks first that the
+  // controller and every gripper service the plan needs answer.
+  Status execute(const PickPlaceResult& plan, const Preempted& preempted);
+  Status runSegment(const PlannedSegment& segment, const Preempted& preempted);
   Status commandGripper(GripperCommand command);
 
+  void publishPlan(const PickPlaceResult& plan);
+  void publishScene(const std::vector<shoring_msgs::CollisionBox>& blocks,
+                    const std::vector<shoring_msgs::CollisionBox>& obstacles,
+                    const std::string& target_frame, const geometry_msgs::Pose& target_pose,
+                    const Eigen::Vector3d& target_size_m) const;
+
   ros::NodeHandle nh_, private_nh_;
-  Arm arm_;
-  std::unique_ptr<PickPlacePlanner> planner_;
-  std::map<std::string, JointValues> named_;
+  std::unique_ptr<ArmPlanner> planner_;
   std::string base_frame_;
   std::string controller_name_;
-  Eigen::Vector3d block_size_m_{0.10, 0.60, 0.10};
-  double octree_resolution_m_ = 0.02;
+  std::map<GripperCommand, std::string> gripper_services_;  // resolved names
   double tf_timeout_s_ = 0.5;
   double controller_wait_s_ = 2.0;
   double gripper_wait_s_ = 2.0;
   double joint_states_timeout_s_ = 2.0;
   double joint_states_max_age_s_ = 0.5;
+  double cloud_timeout_s_ = 5.0;
+  double cloud_self_filter_m_ = 0.03;
 
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
   ros::Subscriber joint_state_sub_, cloud_sub_;
   ros::Publisher trajectory_pub_, tcp_path_pub_, scene_pub_;
-  std::map<GripperCommand, std::string> gripper_service_names_;
   std::unique_ptr<ControllerClient> controller_;
   std::unique_ptr<PickPlaceServer> pick_place_server_;
   std::unique_ptr<MoveServer> move_server_;
@@ -87,12 +92,8 @@ class ArmPlannerNode {
   mutable std::condition_variable joints_changed_;
   std::optional<JointValues> latest_joints_;
   ros::Time latest_joints_received_;
-  std::vector<Eigen::Vector3d> cloud_points_m_;  // latest cloud, in the planning frame
-  ros::Time cloud_stamp_;
-  double cloud_timeout_s_ = 5.0;
-  double cloud_self_filter_m_ = 0.03;
-  std::optional<Box> held_block_;  // set by an executed pick, cleared by an executed place
-  std::mutex planning_mutex_;      // one plan at a time: the two action servers share the planner
+  std::vector<Eigen::Vector3d> cloud_cells_m_;  // latest cloud, in the planning frame
+  ros::Time cloud_received_;
 };
 
 }  // namespace shoring_arm

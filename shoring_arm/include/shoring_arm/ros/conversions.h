@@ -11,6 +11,8 @@
 
 namespace shoring_arm::ros_conversions {
 
+// True when every number of the pose is finite.
+bool isFinite(const geometry_msgs::Pose& pose);
 Eigen::Isometry3d toEigen(const geometry_msgs::Pose& pose);
 Eigen::Isometry3d toEigen(const geometry_msgs::Transform& transform);
 geometry_msgs::Pose toPoseMsg(const Eigen::Isometry3d& pose);
