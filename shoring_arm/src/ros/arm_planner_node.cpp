@@ -383,15 +383,18 @@ Status ArmPlannerNode::runSegment(const PlannedSegment& segment, const Preempted
   goal.goal_time_tolerance = ros::Duration(0.5);
   const double duration_s = segment.trajectory.empty() ? 0.0 : segment.trajectory.back().time_s;
   const double margin_s = controller_wait_s_ + 10.0;
-  // Wall clock: a segment that never ends is noticed even when a simulated clock stops.
-  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(duration_s + margin_s);
+  // The segment's time runs on the ROS clock (simulated or not); the wall clock only guards
+  // against a clock that stands still (10 times as long).
+  const ros::Time deadline = ros::Time::now() + ros::Duration(duration_s + margin_s);
+  const ros::WallTime wall_deadline =
+      ros::WallTime::now() + ros::WallDuration(10.0 * (duration_s + margin_s));
   controller_->sendGoal(goal);
   while (!controller_->waitForResult(ros::Duration(0.05))) {
     if (preempted()) {
       controller_->cancelGoal();
       return {Failure::kPreempted, "cancelled during segment '" + segment.name + "'"};
     }
-    if (ros::WallTime::now() > deadline || !ros::ok()) {
+    if (ros::Time::now() > deadline || ros::WallTime::now() > wall_deadline || !ros::ok()) {
       controller_->cancelGoal();
       std::ostringstream message;
       message << "segment '" << segment.name << "' did not finish within its duration + "
