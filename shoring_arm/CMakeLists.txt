@@ -70,7 +70,8 @@ target_include_directories(plan_queries SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(plan_queries shoring_arm_core ${catkin_LIBRARIES})
 
 # Node: arm_planner (pick/place and named-move actions, trajectory and gripper execution).
-add_library(shoring_arm_ros src/ros/arm_planner_node.cpp src/ros/conversions.cpp)
+add_library(shoring_arm_ros src/ros/arm_planner_node.cpp src/ros/conversions.cpp
+  src/ros/parameters.cpp)
 target_include_directories(shoring_arm_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 add_dependencies(shoring_arm_ros ${catkin_EXPORTED_TARGETS})
 target_link_libraries(shoring_arm_ros shoring_arm_core ${catkin_LIBRARIES})
@@ -115,7 +116,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(rostest_arm_planner test/arm_planner.test test/rostest_arm_planner.cpp)
   target_include_directories(rostest_arm_planner SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   add_dependencies(rostest_arm_planner ${catkin_EXPORTED_TARGETS} arm_planner)
-  target_link_libraries(rostest_arm_planner ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
+  target_link_libraries(rostest_arm_planner shoring_arm_ros ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
   # End to end on shoring_can_driver's arm_driver and gripper_driver (simulated devices).
   add_rostest(test/arm_execution.test DEPENDENCIES arm_planner)
   # --- end of rostest lines -------------------------------------------------------------

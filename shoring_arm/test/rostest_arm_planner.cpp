@@ -13,7 +13,12 @@
 #include <tf2_ros/static_transform_broadcaster.h>
 
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <mutex>
+
+#include "shoring_arm/ros/parameters.h"
+#include "shoring_arm/scene.h"
 
 namespace {
 
@@ -362,6 +367,63 @@ TEST_F(ArmPlannerNode, MovesToANamedConfiguration) {
   result = *move.getResult();
   EXPECT_EQ(result.reason, "invalid_input");
   EXPECT_NE(result.message.find("home"), std::string::npos) << result.message;
+}
+
+// The node's parameter readers on a real parameter server: every number finite and in range,
+// every error naming the parameter.
+std::string parameterError(const std::function<void()>& read) {
+  try {
+    read();
+  } catch (const shoring_arm::InputError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+TEST(Parameters, AreCheckedAndNamed) {
+  namespace p = shoring_arm::ros_parameters;
+  ros::NodeHandle nh("~checked");
+  EXPECT_DOUBLE_EQ(p::number(nh, "unset_s", 1.5, 0.0, 2.0), 1.5);
+  nh.setParam("timeout_s", 3.0);
+  EXPECT_DOUBLE_EQ(p::number(nh, "timeout_s", 1.0, 0.0, 5.0), 3.0);
+  EXPECT_NE(parameterError([&] {
+              p::number(nh, "timeout_s", 1.0, 0.0, 2.0);
+            }).find("~timeout_s is 3, not a finite number in [0, 2]"),
+            std::string::npos);
+  nh.setParam("nan_s", std::numeric_limits<double>::quiet_NaN());
+  EXPECT_NE(parameterError([&] { p::number(nh, "nan_s", 1.0, 0.0, 2.0); }).find("~nan_s"),
+            std::string::npos);
+  nh.setParam("word_s", std::string("soon"));
+  EXPECT_NE(parameterError([&] {
+              p::number(nh, "word_s", 1.0, 0.0, 2.0);
+            }).find("~word_s must be a number"),
+            std::string::npos);
+  nh.setParam("empty", std::string(""));
+  EXPECT_NE(parameterError([&] { p::text(nh, "empty", "x"); }).find("~empty is empty"),
+            std::string::npos);
+
+  std::string urdf;
+  ASSERT_TRUE(ros::NodeHandle().getParam("robot_description", urdf));
+  const auto model = shoring_arm::RobotModel::fromUrdfString(urdf, "base_link", "gripper_tcp");
+  nh.setParam("named_configurations/up", std::vector<double>{0, 0, 0, 0, 0, 0.5});
+  EXPECT_DOUBLE_EQ(p::namedConfigurations(nh, *model).at("up")[5], 0.5);
+  nh.setParam("named_configurations/short", std::vector<double>{0, 0, 0});
+  EXPECT_NE(parameterError([&] {
+              p::namedConfigurations(nh, *model);
+            }).find("~named_configurations/short needs six joint positions"),
+            std::string::npos);
+  nh.deleteParam("named_configurations/short");
+  nh.setParam("named_configurations/folded", std::vector<double>{0, 0, 3.0, 0, 0, 0});
+  EXPECT_NE(parameterError([&] {
+              p::namedConfigurations(nh, *model);
+            }).find("~named_configurations/folded is outside the joint limits"),
+            std::string::npos);
+  nh.deleteParam("named_configurations");
+  // Without the parameter: the package's YAML, put on the server.
+  EXPECT_EQ(p::namedConfigurations(nh, *model).count("transport"), 1u);
+  std::vector<double> transport;
+  EXPECT_TRUE(nh.getParam("named_configurations/transport", transport));
+  EXPECT_EQ(transport.size(), 6u);
 }
 
 }  // namespace

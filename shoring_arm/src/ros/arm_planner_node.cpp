@@ -1,6 +1,5 @@
 #include "shoring_arm/ros/arm_planner_node.h"
 
-#include <ros/package.h>
 #include <sensor_msgs/point_cloud2_iterator.h>
 #include <std_srvs/Trigger.h>
 #include <trajectory_msgs/JointTrajectory.h>
@@ -14,96 +13,16 @@
 
 #include "shoring_arm/log.h"
 #include "shoring_arm/ros/conversions.h"
+#include "shoring_arm/ros/parameters.h"
 
 namespace shoring_arm {
 
 using ros_conversions::isFinite;
 using ros_conversions::toEigen;
-
-namespace {
-
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string readRobotDescription(ros::NodeHandle& nh, ros::NodeHandle& private_nh) {
-  std::string urdf;
-  if (nh.getParam("robot_description", urdf) && !urdf.empty()) return urdf;
-  std::string path;
-  const std::string package = ros::package::getPath("shoring_description");
-  private_nh.param<std::string>("urdf_path", path,
-                                package.empty() ? "" : package + "/urdf/shoring_robot.urdf");
-  std::ifstream file(path);
-  if (!file) {
-    throw InputError("no robot_description parameter and cannot read the URDF '" + path + "'");
-  }
-  std::stringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
-
-// ~name, checked: finite and within [low, high].
-double number(const ros::NodeHandle& nh, const std::string& name, double fallback, double low,
-              double high) {
-  double value = fallback;
-  if (nh.hasParam(name) && !nh.getParam(name, value)) {
-    throw InputError("~" + name + " must be a number");
-  }
-  if (!std::isfinite(value) || value < low || value > high) {
-    std::ostringstream text;
-    text << "~" << name << " is " << value << ", not a finite number in [" << low << ", " << high
-         << "]";
-    throw InputError(text.str());
-  }
-  return value;
-}
-
-std::string text(const ros::NodeHandle& nh, const std::string& name, const std::string& fallback) {
-  std::string value = fallback;
-  if (nh.hasParam(name) && !nh.getParam(name, value)) {
-    throw InputError("~" + name + " must be a string");
-  }
-  if (value.empty()) throw InputError("~" + name + " is empty");
-  return value;
-}
-
-// ~named_configurations: a dict name -> six joint positions. Without it, the package's
-// config/arm_planner.yaml (where they are defined), also put on the parameter server for the
-// other nodes that read them.
-NamedConfigurations namedConfigurations(ros::NodeHandle& nh, const RobotModel& model) {
-  XmlRpc::XmlRpcValue given;
-  if (!nh.getParam("named_configurations", given)) {
-    const std::string package = ros::package::getPath("shoring_arm");
-    const NamedConfigurations named =
-        readNamedConfigurationsFile(package + "/config/arm_planner.yaml", model);
-    for (const auto& [name, q] : named) {
-      nh.setParam("named_configurations/" + name, std::vector<double>(q.begin(), q.end()));
-    }
-    return named;
-  }
-  if (given.getType() != XmlRpc::XmlRpcValue::TypeStruct) {
-    throw InputError("~named_configurations must map names to six joint positions");
-  }
-  NamedConfigurations named;
-  for (auto& [name, value] : given) {
-    const std::string where = "~named_configurations/" + name;
-    std::vector<double> q;
-    if (value.getType() == XmlRpc::XmlRpcValue::TypeArray) {
-      for (int i = 0; i < value.size(); ++i) {
-        XmlRpc::XmlRpcValue& entry = value[i];
-        if (entry.getType() == XmlRpc::XmlRpcValue::TypeDouble) {
-          q.push_back(static_cast<double>(entry));
-        } else if (entry.getType() == XmlRpc::XmlRpcValue::TypeInt) {
-          q.push_back(static_cast<int>(entry));
-        } else {
-          throw InputError(where + "[" + std::to_string(i) + "] is not a number");
-        }
-      }
-    }
-    named[name] = checkNamedConfiguration(where, q, model);
-  }
-  return named;
-}
-
-}  // namespace
+using ros_parameters::number;
+using ros_parameters::text;
 
 ArmPlannerNode::ArmPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
     : nh_(nh), private_nh_(private_nh), tf_listener_(tf_buffer_) {
@@ -124,7 +43,7 @@ ArmPlannerNode::ArmPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
     }
   });
   const ros::NodeHandle& p = private_nh_;
-  Arm arm = loadArm(readRobotDescription(nh_, private_nh_),
+  Arm arm = loadArm(ros_parameters::robotDescription(nh_, private_nh_),
                     number(p, "acceleration_limit_rad_s2", 1.5, 1e-3, 100.0));
   base_frame_ = arm.model->baseLink();
 
@@ -150,7 +69,7 @@ ArmPlannerNode::ArmPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   }
   config.default_block_size_m = Eigen::Vector3d(size[0], size[1], size[2]);
   config.octree_resolution_m = number(p, "octree_resolution_m", 0.02, 1e-3, 1.0);
-  config.named_configurations = namedConfigurations(private_nh_, *arm.model);
+  config.named_configurations = ros_parameters::namedConfigurations(private_nh_, *arm.model);
   try {
     planner_ = std::make_unique<ArmPlanner>(std::move(arm), config);
   } catch (const InputError& error) {

@@ -1,0 +1,90 @@
+#include "shoring_arm/ros/parameters.h"
+
+#include <ros/package.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace shoring_arm::ros_parameters {
+
+std::string robotDescription(ros::NodeHandle& nh, ros::NodeHandle& private_nh) {
+  std::string urdf;
+  if (nh.getParam("robot_description", urdf) && !urdf.empty()) return urdf;
+  std::string path;
+  const std::string package = ros::package::getPath("shoring_description");
+  private_nh.param<std::string>("urdf_path", path,
+                                package.empty() ? "" : package + "/urdf/shoring_robot.urdf");
+  std::ifstream file(path);
+  if (!file) {
+    throw InputError("no robot_description parameter and cannot read the URDF '" + path + "'");
+  }
+  std::stringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+// ~name, checked: finite and within [low, high].
+double number(const ros::NodeHandle& nh, const std::string& name, double fallback, double low,
+              double high) {
+  double value = fallback;
+  if (nh.hasParam(name) && !nh.getParam(name, value)) {
+    throw InputError("~" + name + " must be a number");
+  }
+  if (!std::isfinite(value) || value < low || value > high) {
+    std::ostringstream text;
+    text << "~" << name << " is " << value << ", not a finite number in [" << low << ", " << high
+         << "]";
+    throw InputError(text.str());
+  }
+  return value;
+}
+
+std::string text(const ros::NodeHandle& nh, const std::string& name, const std::string& fallback) {
+  std::string value = fallback;
+  if (nh.hasParam(name) && !nh.getParam(name, value)) {
+    throw InputError("~" + name + " must be a string");
+  }
+  if (value.empty()) throw InputError("~" + name + " is empty");
+  return value;
+}
+
+// ~named_configurations: a dict name -> six joint positions. Without it, the package's
+// config/arm_planner.yaml (where they are defined), also put on the parameter server for the
+// other nodes that read them.
+NamedConfigurations namedConfigurations(ros::NodeHandle& nh, const RobotModel& model) {
+  XmlRpc::XmlRpcValue given;
+  if (!nh.getParam("named_configurations", given)) {
+    const std::string package = ros::package::getPath("shoring_arm");
+    const NamedConfigurations named =
+        readNamedConfigurationsFile(package + "/config/arm_planner.yaml", model);
+    for (const auto& [name, q] : named) {
+      nh.setParam("named_configurations/" + name, std::vector<double>(q.begin(), q.end()));
+    }
+    return named;
+  }
+  if (given.getType() != XmlRpc::XmlRpcValue::TypeStruct) {
+    throw InputError("~named_configurations must map names to six joint positions");
+  }
+  NamedConfigurations named;
+  for (auto& [name, value] : given) {
+    const std::string where = "~named_configurations/" + name;
+    std::vector<double> q;
+    if (value.getType() == XmlRpc::XmlRpcValue::TypeArray) {
+      for (int i = 0; i < value.size(); ++i) {
+        XmlRpc::XmlRpcValue& entry = value[i];
+        if (entry.getType() == XmlRpc::XmlRpcValue::TypeDouble) {
+          q.push_back(static_cast<double>(entry));
+        } else if (entry.getType() == XmlRpc::XmlRpcValue::TypeInt) {
+          q.push_back(static_cast<int>(entry));
+        } else {
+          throw InputError(where + "[" + std::to_string(i) + "] is not a number");
+        }
+      }
+    }
+    named[name] = checkNamedConfiguration(where, q, model);
+  }
+  return named;
+}
+
+}  // namespace shoring_arm::ros_parameters
