@@ -11,6 +11,7 @@ gripper_closed_m: 0.050
 grasp_height_offset_m: 0.0
 block_size_m: [0.10, 0.60, 0.10]
 octree_resolution_m: 0.02
+same_block_m: 0.05              # a world block this close to a pick's target is the target itself
 tf_timeout_s: 0.5                # tf of the block and the boxes at the time of the request
 cloud_timeout_s: 5.0            # a cloud on `cloud` older than this is not used
 cloud_self_filter_m: 0.03       # cloud points this close to the arm (at the latest joint_states) are dropped

@@ -26,8 +26,8 @@ bool contains(const std::string& text, const std::string& part) {
 TEST_F(Requests, APickedBlockListedInTheWorldIsTheTargetOthersStay) {
   WorldState world;
   world.blocks = {block("a", 0.80, 0.0, 0.05), block("b", 0.80, 0.5, 0.05, M_PI / 2)};
-  Box target = block("target", 0.805, 0.0, 0.05);
-  target.size_m.setZero();  // the default size
+  Box target = block("target", 0.83, 0.0, 0.05);  // 3 cm from a: observed and grounded differ
+  target.size_m.setZero();                        // the default size
   const PickPlaceResult result = planner.pick(world, home(), target);
   ASSERT_TRUE(result.success) << result.message;
   EXPECT_EQ(result.block.size_m, Eigen::Vector3d(0.10, 0.60, 0.10));

@@ -27,7 +27,10 @@ struct ArmPlannerConfig {
   PickPlaceOptions pick_place;
   Eigen::Vector3d default_block_size_m{0.10, 0.60, 0.10};  // a request's block of size zero
   double octree_resolution_m = 0.02;
-  double same_block_m = 0.02;  // a world block this close to a pick's target is the target
+  // A world block whose centre is this close to a pick's target is the target itself (two
+  // blocks cannot lie closer than half the smallest edge, 0.05 m for the 0.10 m blocks; the
+  // observed and the grounded pose of one block differ by a few centimetres).
+  double same_block_m = 0.05;
   NamedConfigurations named_configurations;
 
   // Throws InputError naming the field (as the node's parameter is named) of a value that is

@@ -69,6 +69,7 @@ ArmPlannerNode::ArmPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   }
   config.default_block_size_m = Eigen::Vector3d(size[0], size[1], size[2]);
   config.octree_resolution_m = number(p, "octree_resolution_m", 0.02, 1e-3, 1.0);
+  config.same_block_m = number(p, "same_block_m", 0.05, 0.0, 1.0);
   config.named_configurations = ros_parameters::namedConfigurations(private_nh_, *arm.model);
   try {
     planner_ = std::make_unique<ArmPlanner>(std::move(arm), config);
