@@ -18,6 +18,7 @@ add_message_files(
   BlockStates.msg
   CollisionBox.msg
   JointTolerance.msg
+  MissionProgress.msg
   Plan.msg
 )
 
@@ -25,6 +26,7 @@ add_service_files(
   FILES
   CheckTower.srv
   GetAbstractState.srv
+  PlanFromState.srv
   Render.srv
   SetAbstractState.srv
   Settle.srv
