@@ -167,9 +167,7 @@ def run(grounding, problem, world, max_replans=3, blocked_before_plan=()):
             command = runner.on_replanned(result.found, result.plan, result.message)
         elif isinstance(command, ex.CheckTower):
             expected = ex.tower_blocks(grounding, command.state)
-            ok = all(
-                np.allclose(world.block_matrix(block), matrix) for block, matrix in expected
-            )
+            ok = all(np.allclose(world.block_matrix(block), matrix) for block, matrix in expected)
             command = runner.on_tower_checked(ok and len(expected) == 4, "checked")
     return runner, command, first
 
@@ -290,8 +288,9 @@ def test_differences_name_the_atoms(grounding):
     observed = ex.observe_state(grounding, spec, world.observation())
     expected = list(problem.init)
     found = ex.differences(expected, observed)
-    assert found == ["block(a,heap,0,0) expected, a is lost: at (9.00, 9.00, 0.05), no slot of "
-                     "the tower or heap"]
+    assert found == [
+        "block(a,heap,0,0) expected, a is lost: at (9.00, 9.00, 0.05), no slot of the tower or heap"
+    ]
 
 
 # -- the runner -------------------------------------------------------------------------------

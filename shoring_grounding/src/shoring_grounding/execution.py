@@ -464,7 +464,9 @@ def tower_blocks(grounding, atoms):
     """(block, world matrix) of every block on the tower in a state, by level and slot."""
     directions = {a[1]: a[2] for a in atoms if a[0] == "direction" and a[2] != 0}
     out = []
-    for atom in sorted((a for a in atoms if a[0] == "block" and a[2] == "tower"), key=lambda a: a[3:]):
+    for atom in sorted(
+        (a for a in atoms if a[0] == "block" and a[2] == "tower"), key=lambda a: a[3:]
+    ):
         _b, block, _t, level, slot = atom
         frame = grounding.tower_slot_frame(level, directions[level], slot)
         out.append((block, grounding.world_matrix(frame)))
