@@ -7,10 +7,12 @@ import unittest
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
-from dispatcher_client import DispatcherClient, heap_state
+from dispatcher_client import DispatcherClient, atom, heap_state
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.srv import GetPlan
 from visualization_msgs.msg import Marker, MarkerArray
+
+from shoring_grounding.grounding import HERE
 
 
 def map_pose(x, y):
@@ -105,10 +107,26 @@ class DispatcherChecks(unittest.TestCase):
         self.assertFalse(result.feasible)
         self.assertIn("no robot position", result.reason)
 
-    def test_execution_is_refused(self):
-        status, result = self.check(heap_state(), "moveTo", "tower", "n", 1, execute=True)
+    def test_executing_finish_level_moves_nothing(self):
+        state = heap_state(robot=("position", "tower", "n", 1), on_tower=("a", "b"))
+        status, result = self.check(state, "finishLevel", 1, execute=True)
+        self.assertEqual(status, GoalStatus.SUCCEEDED)
+        self.assertTrue(result.feasible)
+        self.assertEqual(result.reason, "no motion")
+
+    def test_executing_a_pick_without_a_robot_names_the_arm_failure(self):
+        # No joint_states and no map -> base_link here: the arm planner cannot start the pick.
+        status, result = self.check(heap_state(), "grabFromHeap", "c", execute=True)
+        self.assertEqual(status, GoalStatus.SUCCEEDED)
+        self.assertFalse(result.feasible)
+        self.assertRegex(result.reason, r"^(no_joint_states|tf_lookup_failed): ")
+
+    def test_a_moveto_from_here_without_a_measured_pose_is_refused(self):
+        state = heap_state()
+        state.atoms = [a for a in state.atoms if a.name != "position"] + [atom(*HERE)]
+        status, result = self.check(state, "moveTo", "tower", "n", 1)
         self.assertEqual(status, GoalStatus.ABORTED)
-        self.assertIn("execution is not built yet", result.reason)
+        self.assertIn("measured pose is not known", result.reason)
 
 
 if __name__ == "__main__":

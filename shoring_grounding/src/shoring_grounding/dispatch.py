@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 from shoring_task_planner.terms import format_term
 
-from .grounding import GroundingError
+from .grounding import HERE, GroundingError
 from .transforms import Pose, inverse
 
 PICK = "pick"
@@ -99,6 +99,11 @@ def _integer(action, index, what):
 
 
 def _robot(grounding, grounded, action):
+    if grounded.robot_atom == HERE:
+        raise DispatchError(
+            f"{format_term(action)}: the robot stands at no named position "
+            f"({format_term(HERE)}); only a moveTo can start there"
+        )
     if grounded.robot_atom is None:
         raise DispatchError(
             f"{format_term(action)}: the state has no robot position (no position(AREA,OBJ,N) "
@@ -109,11 +114,19 @@ def _robot(grounding, grounded, action):
 
 def _move_to(grounding, grounded, action):
     _arity(action, 3)
-    robot_frame = _robot(grounding, grounded, action)
     goal_atom = ("position", *action[1:])
     goal_frame = grounding.robot_frame_of(goal_atom)
+    if grounded.robot_atom == HERE:
+        if grounded.robot is None:
+            raise DispatchError(
+                f"{format_term(action)}: the robot stands at no named position and its "
+                "measured pose is not known"
+            )
+        start = grounded.robot
+    else:
+        start = grounding.pose(_robot(grounding, grounded, action))
     return NavigationQuery(
-        start=grounding.pose(robot_frame),
+        start=start,
         goal=grounding.pose(goal_frame),
         start_atom=grounded.robot_atom,
         goal_atom=goal_atom,
@@ -180,15 +193,27 @@ _DISPATCH = {
 }
 
 
-def geometric_query(grounding, atoms, action):
-    """The query that decides whether ``action`` is feasible in the state ``atoms``."""
+def geometric_query(grounding, atoms, action, robot_pose=None):
+    """The query that decides whether ``action`` is feasible in the state ``atoms``.
+
+    ``robot_pose`` (a Pose in the world frame) is where the robot measurably stands; it is used
+    only when the state's robot position is :data:`~shoring_grounding.grounding.HERE`.
+    """
     handler = _DISPATCH.get(action[0])
     if handler is None:
         raise DispatchError(
             f"{format_term(action)}: unknown action {action[0]!r} (known: {', '.join(_DISPATCH)})"
         )
     try:
-        grounded = grounding.ground_state(atoms)
+        here = HERE in atoms
+        grounded = grounding.ground_state([a for a in atoms if a != HERE])
+        if here:
+            if grounded.robot_atom is not None:
+                raise DispatchError(
+                    f"{format_term(action)}: two robot positions: {format_term(HERE)} "
+                    f"and {format_term(grounded.robot_atom)}"
+                )
+            grounded.robot_atom, grounded.robot = HERE, robot_pose
         return handler(grounding, grounded, action)
     except GroundingError as error:
         raise DispatchError(f"{format_term(action)}: {error}") from None

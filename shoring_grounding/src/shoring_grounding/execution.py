@@ -23,11 +23,10 @@ from shoring_task_planner.search import CompiledProblem
 from shoring_task_planner.strips import State, apply_effects
 from shoring_task_planner.terms import format_term
 
+from .grounding import HERE
 from .transforms import transform
 
-#: The robot stands at no position the grounding can name: "where the robot is now". moveTo
-#: can start from it (the dispatcher plans from the measured pose); no grab or put can.
-HERE = ("position", "here", "robot", 0)
+__all__ = ["HERE"]  # re-exported: observed states use it
 
 
 class ExecutionError(ValueError):

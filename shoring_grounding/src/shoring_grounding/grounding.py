@@ -33,6 +33,11 @@ from shoring_task_planner.terms import TermSyntaxError, format_term, parse_atom
 from .transforms import Pose, compose, inverse, normalize_angle, rotation_x, transform, yaw_of
 
 DIRECTION_NAMES = {1: "east", 2: "north"}
+
+#: The robot stands at no position the grounding can name ("where it is now"), e.g. after a
+#: move that did not arrive. The executor puts it in an observed state; the dispatcher plans a
+#: moveTo from it with the measured pose, and no grab or put matches it in the planner.
+HERE = ("position", "here", "robot", 0)
 DIRECTION_IDS = {"east": 1, "north": 2, 1: 1, 2: 2, "1": 1, "2": 2}
 
 

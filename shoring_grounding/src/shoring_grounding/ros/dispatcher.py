@@ -1,17 +1,23 @@
 """dispatcher node: the shoring_msgs/GeometricCheck server of thesis 5.3.
 
 Each goal is turned into one geometric query by :mod:`shoring_grounding.dispatch`; this module
-only talks to the planners: move_base's ``make_plan`` for moveTo (the placed blocks published
-on ``known_objects`` first) and the arm planner's ``pick_place`` action (execute false) for
-grabFromHeap, putFirst and putParallel. Parameters and interfaces: see the package README.
+only talks to the planners. Check (execute false): move_base's ``make_plan`` for moveTo (the
+placed blocks published on ``known_objects`` first) and the arm planner's ``pick_place``
+action (execute false, from the arm planner's named configurations) for grabFromHeap, putFirst
+and putParallel. Execute (execute true): a ``move_base`` action goal to the grounded pose, and
+``pick_place`` with execute true from the current joint_states with the block pose in the
+world frame. Parameters and interfaces: see the package README.
 """
 
+import math
 import threading
 
 import actionlib
 import rospy
+import tf2_ros
 from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import PoseStamped, Vector3
+from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 from nav_msgs.srv import GetPlan
 from visualization_msgs.msg import Marker, MarkerArray
 
@@ -36,12 +42,16 @@ from ..dispatch import (
     geometric_query,
     path_length_m,
 )
-from ..grounding import Grounding
+from ..grounding import HERE, Grounding
+from ..transforms import Pose, matrix_of
 from .messages import marker, pose_msg
 from .world_model import load_world_from_parameters
 
-HOME = [0.0] * 6
-TRANSPORT = [0.0, -0.3, 2.0, 0.0, 1.44, 0.0]  # shoring_arm's named `transport`: block carried
+_STATUS_NAMES = {
+    value: name.lower()
+    for name, value in vars(GoalStatus).items()
+    if name.isupper() and isinstance(value, int)
+}
 
 
 class DispatcherConfigError(ValueError):
@@ -91,14 +101,17 @@ class DispatcherNode:
         self.arm_timeout_s = float(params.get("arm_timeout_s", 30.0))
         self.plan_tolerance_m = float(params.get("plan_tolerance_m", 0.0))
         self.settle_s = float(params.get("known_objects_settle_s", 0.2))
-        self.start_pick = [float(v) for v in params.get("arm_start_pick", HOME)]
-        self.start_place = [float(v) for v in params.get("arm_start_place", TRANSPORT)]
-        for name, start in (
-            ("arm_start_pick", self.start_pick),
-            ("arm_start_place", self.start_place),
-        ):
-            if len(start) != 6:
-                raise DispatcherConfigError(f"~{name}: six joint positions, got {len(start)}")
+        self.named_configurations_param = str(
+            params.get("named_configurations_param", "/arm_planner/named_configurations")
+        )
+        self.start_pick_name = str(params.get("arm_start_pick", "home"))
+        self.start_place_name = str(params.get("arm_start_place", "transport"))
+        self.move_base_name = str(params.get("move_base_action", "move_base"))
+        self.move_timeout_s = _positive(params, "move_timeout_s", 300.0)
+        self.arm_execute_timeout_s = _positive(params, "arm_execute_timeout_s", 300.0)
+        self.tf_timeout_s = _positive(params, "tf_timeout_s", 1.0)
+        for name in ("server_wait_s", "arm_timeout_s"):
+            _positive(params, name, 1.0)
         self._published_objects = None
         self._lock = threading.Lock()
         self.known_objects_pub = rospy.Publisher(
@@ -110,6 +123,9 @@ class DispatcherNode:
         self.arm_target_pub = rospy.Publisher("~arm_target", PoseStamped, queue_size=1, latch=True)
         self.make_plan = rospy.ServiceProxy(self.make_plan_name, GetPlan)
         self.arm = actionlib.SimpleActionClient(self.pick_place_name, PlanPickPlaceAction)
+        self.move_base = actionlib.SimpleActionClient(self.move_base_name, MoveBaseAction)
+        self.tf_buffer = tf2_ros.Buffer()
+        self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
         self.server = actionlib.SimpleActionServer(
             str(params.get("action_name", "geometric_check")),
             GeometricCheckAction,
@@ -135,29 +151,55 @@ class DispatcherNode:
     def _on_goal(self, goal):
         action = msg_to_action(goal.action)
         label = format_term(action)
-        if goal.execute:
-            reason = f"{label}: execution is not built yet (the dispatcher only checks)"
-            rospy.logerr("dispatcher: %s", reason)
-            self.server.set_aborted(GeometricCheckResult(False, reason, 0.0), reason)
-            return
         self.server.publish_feedback(GeometricCheckFeedback(stage="grounding"))
         try:
-            query = geometric_query(self.grounding, msg_to_atoms(goal.state), action)
-            self.server.publish_feedback(GeometricCheckFeedback(stage="planning"))
-            result = self._check(query)
+            atoms = msg_to_atoms(goal.state)
+            robot_pose = self._robot_pose() if HERE in atoms else None
+            query = geometric_query(self.grounding, atoms, action, robot_pose)
+            if goal.execute:
+                self.server.publish_feedback(GeometricCheckFeedback(stage="executing"))
+                result = self._execute(query)
+            else:
+                self.server.publish_feedback(GeometricCheckFeedback(stage="planning"))
+                result = self._check(query)
         except DispatchError as error:
             self._abort(f"cannot ground: {error}")
             return
         except PlannerUnavailable as error:
             self._abort(f"{label}: {error}")
             return
-        rospy.loginfo(
-            "dispatcher: %s %s%s",
-            label,
-            f"feasible (cost {result.cost:.3f})" if result.feasible else "infeasible: ",
-            "" if result.feasible else result.reason,
-        )
+        if goal.execute:
+            rospy.loginfo(
+                "dispatcher: executed %s: %s%s",
+                label,
+                "" if result.feasible else "failed: ",
+                result.reason,
+            )
+        else:
+            rospy.loginfo(
+                "dispatcher: %s %s%s",
+                label,
+                f"feasible (cost {result.cost:.3f})" if result.feasible else "infeasible: ",
+                "" if result.feasible else result.reason,
+            )
         self.server.set_succeeded(result)
+
+    def _robot_pose(self):
+        """base_link in the global frame from tf, as a Pose; None when tf does not have it."""
+        try:
+            stamped = self.tf_buffer.lookup_transform(
+                self.global_frame, self.base_frame, rospy.Time(0), rospy.Duration(self.tf_timeout_s)
+            )
+        except (
+            tf2_ros.LookupException,
+            tf2_ros.ExtrapolationException,
+            tf2_ros.ConnectivityException,
+            tf2_ros.TimeoutException,
+        ) as error:
+            rospy.logwarn("dispatcher: no %s -> %s: %s", self.global_frame, self.base_frame, error)
+            return None
+        t, q = stamped.transform.translation, stamped.transform.rotation
+        return Pose(matrix_of((t.x, t.y, t.z), (q.x, q.y, q.z, q.w)))
 
     def _abort(self, reason):
         rospy.logerr("dispatcher: %s", reason)
@@ -217,35 +259,68 @@ class DispatcherNode:
 
     # -- arm -----------------------------------------------------------------------------
 
-    def _arm_goal(self, query):
+    def named_configuration(self, name):
+        """Six joint positions of one of the arm planner's named configurations."""
+        try:
+            table = rospy.get_param(self.named_configurations_param)
+        except KeyError:
+            raise PlannerUnavailable(
+                f"parameter {self.named_configurations_param} is not set (the arm planner's "
+                "named configurations; ~named_configurations_param names it)"
+            ) from None
+        values = table.get(name) if isinstance(table, dict) else None
+        if not isinstance(values, list) or len(values) != 6:
+            raise PlannerUnavailable(
+                f"parameter {self.named_configurations_param}/{name}: six joint positions "
+                f"expected, got {values!r}"
+            )
+        try:
+            values = [float(v) for v in values]
+        except (TypeError, ValueError):
+            values = [math.nan]
+        if not all(math.isfinite(v) for v in values) or len(values) != 6:
+            raise PlannerUnavailable(
+                f"parameter {self.named_configurations_param}/{name}: six finite joint "
+                f"positions expected, got {table.get(name)!r}"
+            )
+        return values
+
+    def _arm_goal(self, query, execute):
         goal = PlanPickPlaceGoal()
         goal.operation = PlanPickPlaceGoal.PICK if query.operation == PICK else goal.PLACE
-        goal.block_pose = pose_stamped(self.base_frame, query.block_pose)
         goal.block_size_m = Vector3(*query.block_size_m)
+        if execute:
+            # In the world frame: the arm planner looks up where the robot really stands.
+            robot = self.grounding.world_matrix(query.robot_frame)
+            frame, to_frame = self.global_frame, lambda pose: Pose(robot @ pose.matrix)
+            goal.start_positions = []  # the latest joint_states
+        else:
+            frame, to_frame = self.base_frame, lambda pose: pose
+            name = self.start_pick_name if query.operation == PICK else self.start_place_name
+            goal.start_positions = self.named_configuration(name)
+        goal.block_pose = pose_stamped(frame, to_frame(query.block_pose))
         goal.world_blocks = [
-            CollisionBox(box.id, pose_stamped(self.base_frame, box.pose), Vector3(*box.size_m))
+            CollisionBox(box.id, pose_stamped(frame, to_frame(box.pose)), Vector3(*box.size_m))
             for box in query.world_blocks
         ]
-        goal.start_positions = self.start_pick if query.operation == PICK else self.start_place
-        goal.execute = False
+        goal.execute = execute
         return goal
 
-    def _check_arm(self, query):
+    def _run_arm(self, query, execute):
         target = self.grounding.world_matrix(query.robot_frame) @ query.block_pose.matrix
-        self.arm_target_pub.publish(
-            pose_stamped(self.global_frame, type(query.block_pose)(target), rospy.Time.now())
-        )
+        self.arm_target_pub.publish(pose_stamped(self.global_frame, Pose(target), rospy.Time.now()))
         if not wait_until_connected(self.arm, self.server_wait_s):
             raise PlannerUnavailable(
                 f"arm planner action {self.pick_place_name} is not available "
                 f"(waited {self.server_wait_s:g} s)"
             )
-        self.arm.send_goal(self._arm_goal(query))
-        if not self.arm.wait_for_result(rospy.Duration(self.arm_timeout_s)):
+        goal = self._arm_goal(query, execute)
+        timeout_s = self.arm_execute_timeout_s if execute else self.arm_timeout_s
+        self.arm.send_goal(goal)
+        if not self.arm.wait_for_result(rospy.Duration(timeout_s)):
             self.arm.cancel_goal()
             raise PlannerUnavailable(
-                f"arm planner action {self.pick_place_name} gave no answer within "
-                f"{self.arm_timeout_s:g} s"
+                f"arm planner action {self.pick_place_name} gave no answer within {timeout_s:g} s"
             )
         status, result = self.arm.get_state(), self.arm.get_result()
         if result is None or status not in (GoalStatus.SUCCEEDED, GoalStatus.ABORTED):
@@ -253,6 +328,10 @@ class DispatcherNode:
                 f"arm planner action {self.pick_place_name} ended the goal without a plan "
                 f"(status {status}: {self.arm.get_goal_status_text()!r})"
             )
+        return result
+
+    def _check_arm(self, query):
+        result = self._run_arm(query, execute=False)
         if result.success:
             points = result.trajectory.points
             duration_s = points[-1].time_from_start.to_sec() if points else 0.0
@@ -261,6 +340,76 @@ class DispatcherNode:
         if result.message:
             reason = f"{reason}: {result.message}"
         return GeometricCheckResult(False, reason, 0.0)
+
+    # -- execution -----------------------------------------------------------------------
+
+    def _execute(self, query):
+        if isinstance(query, NoMotion):
+            return GeometricCheckResult(True, "no motion", 0.0)
+        if isinstance(query, NavigationQuery):
+            return self._execute_navigation(query)
+        if isinstance(query, ArmQuery):
+            return self._execute_arm(query)
+        raise TypeError(f"unknown query {query!r}")
+
+    def _execute_navigation(self, query):
+        self._publish_known_objects(query.obstacles)
+        goal = MoveBaseGoal(
+            target_pose=pose_stamped(self.global_frame, query.goal, rospy.Time.now())
+        )
+        self.nav_goal_pub.publish(goal.target_pose)
+        if not wait_until_connected(self.move_base, self.server_wait_s):
+            raise PlannerUnavailable(
+                f"navigation action {self.move_base_name} is not available "
+                f"(waited {self.server_wait_s:g} s)"
+            )
+        start = rospy.Time.now()
+        self.move_base.send_goal(goal)
+        if not self.move_base.wait_for_result(rospy.Duration(self.move_timeout_s)):
+            self.move_base.cancel_goal()
+            return GeometricCheckResult(
+                False,
+                f"move_base did not arrive at {format_term(query.goal_atom)} within "
+                f"{self.move_timeout_s:g} s",
+                0.0,
+            )
+        status = self.move_base.get_state()
+        seconds = (rospy.Time.now() - start).to_sec()
+        if status == GoalStatus.SUCCEEDED:
+            return GeometricCheckResult(True, "reached", seconds)
+        text = self.move_base.get_goal_status_text() or "no reason given"
+        return GeometricCheckResult(
+            False,
+            f"move_base {_STATUS_NAMES.get(status, status)}: {text} "
+            f"(goal {format_term(query.goal_atom)})",
+            0.0,
+        )
+
+    def _execute_arm(self, query):
+        start = rospy.Time.now()
+        result = self._run_arm(query, execute=True)
+        seconds = (rospy.Time.now() - start).to_sec()
+        if result.success:
+            return GeometricCheckResult(
+                True, "held" if query.operation == PICK else "released", seconds
+            )
+        reason = result.reason or "execution_failed"
+        if result.message:
+            reason = f"{reason}: {result.message}"
+        return GeometricCheckResult(False, reason, 0.0)
+
+
+def _positive(params, name, default):
+    value = params.get(name, default)
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        value = math.nan
+    if not (math.isfinite(value) and value > 0):
+        raise DispatcherConfigError(
+            f"~{name}: a finite number of seconds > 0, got {params.get(name)!r}"
+        )
+    return value
 
 
 def main():

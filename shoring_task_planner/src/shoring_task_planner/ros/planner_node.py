@@ -13,22 +13,27 @@ Parameters (private):
   ~answer_timeout_s (float, 30.0)  how long to wait for one check
   ~cache_checks (bool, true)     ask the server once per distinct (state, action)
   ~plan_on_start (bool, true)
-Topics: ~plan (shoring_msgs/Plan, latched). Services: ~replan (std_srvs/Trigger).
+Topics: ~plan (shoring_msgs/Plan, latched). Services: ~replan (std_srvs/Trigger),
+~plan_from_state (shoring_msgs/PlanFromState): plan from a given state to the problem's goal,
+with the same search, optimizations and geometric check (a fresh check cache), and publish it.
 """
 
+import dataclasses
 import threading
 
 import rospy
 from std_srvs.srv import Trigger, TriggerResponse
 
 from shoring_msgs.msg import Plan
+from shoring_msgs.srv import PlanFromState, PlanFromStateResponse
 
 from ..problem_io import ProblemFileError, load_problem, load_problem_text
 from ..search import SEARCHES, SearchLimits, SearchOptions
+from ..strips import DomainError
 from ..terms import format_term
 from ..verifiers import CachingVerifier, make_verifier
 from ..yamldoc import load_from_parameters
-from .conversions import result_to_plan_msg
+from .conversions import msg_to_atoms, result_to_plan_msg
 from .geometric_check import GeometricCheckUnavailable, GeometricCheckVerifier
 
 
@@ -58,13 +63,16 @@ class PlannerNode:
         self.problem = load_problem_from_parameters(params)
         self.plan_pub = rospy.Publisher("~plan", Plan, queue_size=1, latch=True)
         self.replan_srv = rospy.Service("~replan", Trigger, self._on_replan)
+        self.plan_from_state_srv = rospy.Service(
+            "~plan_from_state", PlanFromState, self._on_plan_from_state
+        )
         self._lock = threading.Lock()
 
     @classmethod
     def from_parameters(cls):
         return cls(rospy.get_param("~"))
 
-    def _verifier(self):
+    def _verifier(self, problem):
         """The verifier and its name: the ROS server if configured, else the offline rule."""
         action = self.params.get("geometric_check_action", "")
         if action:
@@ -83,29 +91,42 @@ class PlannerNode:
             "planning offline with the %r verifier",
             name,
         )
-        return make_verifier(name, self.problem), f"{name} (offline)"
+        return make_verifier(name, problem), f"{name} (offline)"
 
-    def plan(self):
+    def plan(self, problem=None):
         with self._lock:
-            return self._plan()
+            return self._plan(self.problem if problem is None else problem)
 
-    def _plan(self):
+    def problem_from_state(self, atoms, length_bound=-1):
+        """The node's problem with ``atoms`` as its initial state; ValueError naming the atom."""
+        if length_bound < -1:
+            raise ValueError(f"length_bound must be -1 (the problem's) or >= 0, got {length_bound}")
+        try:
+            return dataclasses.replace(
+                self.problem,
+                init=tuple(atoms),
+                length_bound=self.problem.length_bound if length_bound == -1 else length_bound,
+            )
+        except DomainError as error:
+            raise ValueError(f"the state cannot be planned from: {error}") from None
+
+    def _plan(self, problem):
         rospy.loginfo(
             "planner: problem %s, search %s, optimizations %s, length bound %s",
-            self.problem.name,
+            problem.name,
             self.search,
             ",".join(self.options.names()) or "none",
-            self.problem.length_bound,
+            problem.length_bound,
         )
         try:
-            verifier, verifier_name = self._verifier()
+            verifier, verifier_name = self._verifier(problem)
         except (GeometricCheckUnavailable, ValueError) as error:
             return self._publish_failure(str(error))
-        max_length = int(self.params.get("max_length", -1))
+        max_length = int(self.params.get("max_length", -1)) if problem is self.problem else -1
         max_seconds = float(self.params.get("max_seconds", 0.0)) or None
         try:
             result = SEARCHES[self.search](
-                self.problem,
+                problem,
                 self.options,
                 verifier,
                 length_bound=None if max_length < 0 else max_length,
@@ -145,6 +166,16 @@ class PlannerNode:
         msg.optimizations = list(self.options.names())
         self.plan_pub.publish(msg)
         return msg
+
+    def _on_plan_from_state(self, request):
+        try:
+            problem = self.problem_from_state(msg_to_atoms(request.state), request.length_bound)
+        except ValueError as error:
+            rospy.logerr("planner: plan_from_state: %s", error)
+            msg = Plan(found=False, message=str(error), search=self.search, length_bound=-1)
+            msg.header.stamp = rospy.Time.now()
+            return PlanFromStateResponse(plan=msg)
+        return PlanFromStateResponse(plan=self.plan(problem))
 
     def _on_replan(self, _request):
         msg = self.plan()
