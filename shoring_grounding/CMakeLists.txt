@@ -14,6 +14,7 @@ catkin_install_python(
     scripts/draw_world
     nodes/world_model
     nodes/dispatcher
+    nodes/executor
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 
