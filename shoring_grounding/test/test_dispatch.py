@@ -14,10 +14,11 @@ from shoring_grounding.dispatch import (
     NavigationQuery,
     NoMotion,
     geometric_query,
+    known_obstacles,
     path_length_m,
 )
-from shoring_grounding.grounding import Grounding
-from shoring_grounding.transforms import inverse
+from shoring_grounding.grounding import HERE, Grounding
+from shoring_grounding.transforms import Pose, inverse, transform
 from shoring_grounding.world import load_world
 
 BLOCK_SIZE = (0.10, 0.60, 0.10)
@@ -145,3 +146,47 @@ def test_path_length():
     assert path_length_m([(0, 0), (3, 4), (3, 5)]) == pytest.approx(6.0)
     assert path_length_m([(1, 1)]) == 0.0
     assert path_length_m([]) == 0.0
+
+
+def _here_state():
+    return [a for a in heap_state() if a[0] != "position"] + [HERE]
+
+
+def test_move_from_here_starts_at_the_measured_pose(grounding):
+    measured = Pose(transform(5.0, 6.0, 0.0, 0.3))
+    query = geometric_query(grounding, _here_state(), ("moveTo", "tower", "n", 2), measured)
+    assert query.start is measured and query.start_atom == HERE
+    with pytest.raises(DispatchError, match="measured pose is not known"):
+        geometric_query(grounding, _here_state(), ("moveTo", "tower", "n", 2))
+
+
+def test_no_arm_action_starts_from_here(grounding):
+    measured = Pose(transform(5.0, 6.0, 0.0, 0.3))
+    with pytest.raises(DispatchError, match="stands at no named position"):
+        geometric_query(grounding, _here_state(), ("grabFromHeap", "a"), measured)
+
+
+def test_known_obstacles_join_navigation_and_the_arm(grounding):
+    boxes = known_obstacles([{"name": "crate", "x": 13.0, "y": 5.0, "size_m": [0.4, 0.4, 0.5]}])
+    assert boxes[0].pose.position == pytest.approx((13.0, 5.0, 0.25))
+    query = geometric_query(grounding, heap_state(), ("moveTo", "tower", "n", 1), None, boxes)
+    assert "crate" in [b.id for b in query.obstacles]
+    state = heap_state(robot=("position", "tower", "n", 1), holding="a")
+    query = geometric_query(grounding, state, ("putFirst", "a", 1, 1, 1), None, boxes)
+    [box] = query.obstacles
+    robot = grounding.world_matrix("mpos_t1_1")
+    assert np.allclose(robot @ box.pose.matrix, boxes[0].pose.matrix)
+
+
+@pytest.mark.parametrize(
+    ("entries", "message"),
+    [
+        ({"x": 1}, "a list of obstacles expected"),
+        ([{"x": 1.0, "y": float("nan"), "size_m": [1, 1, 1]}], r"\[0\]: key 'y' must be a finite"),
+        ([{"x": 1.0, "y": 2.0, "size_m": [1, 0, 1]}], "three finite sizes > 0"),
+        ([{"x": 1.0, "y": 2.0, "size_m": [1, 1, 1], "z": 3}], "unknown key"),
+    ],
+)
+def test_bad_known_obstacles_are_named(entries, message):
+    with pytest.raises(DispatchError, match=message):
+        known_obstacles(entries)

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from shoring_task_planner.terms import format_term
 
 from .grounding import HERE, GroundingError
-from .transforms import Pose, inverse
+from .transforms import Pose, inverse, transform
 
 PICK = "pick"
 PLACE = "place"
@@ -54,6 +54,7 @@ class ArmQuery:
     block_pose: Pose  # block centre in the robot frame
     block_size_m: tuple
     world_blocks: tuple  # Box in the robot frame, the target block excluded
+    obstacles: tuple = ()  # known obstacles, Box in the robot frame
 
 
 @dataclass(frozen=True)
@@ -81,6 +82,53 @@ def block_boxes(grounding, grounded_state, exclude=(), relative_to=None):
             continue
         matrix = placement.pose.matrix if to_frame is None else to_frame @ placement.pose.matrix
         boxes.append(Box(f"block_{name}", Pose(matrix), size))
+    return tuple(boxes)
+
+
+def known_obstacles(entries, source="~known_obstacles"):
+    """Boxes standing on the floor, from a list of {name, x, y, yaw, size_m} (a scenario's
+    ``obstacles:``): the environment the geometric planner knows beside the map.
+    """
+    if entries is None:
+        return ()
+    if not isinstance(entries, list):
+        raise DispatchError(f"{source}: a list of obstacles expected, got {entries!r}")
+    boxes = []
+    for i, entry in enumerate(entries):
+        where = f"{source}[{i}]"
+        if not isinstance(entry, dict):
+            raise DispatchError(f"{where}: a mapping {{name, x, y, yaw, size_m}} expected")
+        extra = set(entry) - {"name", "x", "y", "yaw", "size_m"}
+        if extra:
+            raise DispatchError(f"{where}: unknown key(s) {', '.join(sorted(extra))}")
+        values = {}
+        for key in ("x", "y", "yaw"):
+            value = entry.get(key, 0.0 if key == "yaw" else None)
+            if (
+                isinstance(value, bool)
+                or not isinstance(value, int | float)
+                or not math.isfinite(value)
+            ):
+                raise DispatchError(f"{where}: key {key!r} must be a finite number, got {value!r}")
+            values[key] = float(value)
+        size = entry.get("size_m")
+        if (
+            not isinstance(size, list)
+            or len(size) != 3
+            or not all(
+                isinstance(v, int | float)
+                and not isinstance(v, bool)
+                and math.isfinite(v)
+                and v > 0
+                for v in size
+            )
+        ):
+            raise DispatchError(
+                f"{where}: key 'size_m' must be three finite sizes > 0, got {size!r}"
+            )
+        name = str(entry.get("name", f"obstacle_{i}"))
+        pose = Pose(transform(values["x"], values["y"], size[2] / 2.0, values["yaw"]))
+        boxes.append(Box(name, pose, tuple(float(v) for v in size)))
     return tuple(boxes)
 
 
@@ -112,7 +160,7 @@ def _robot(grounding, grounded, action):
     return grounding.robot_frame_of(grounded.robot_atom)
 
 
-def _move_to(grounding, grounded, action):
+def _move_to(grounding, grounded, action, obstacles=()):
     _arity(action, 3)
     goal_atom = ("position", *action[1:])
     goal_frame = grounding.robot_frame_of(goal_atom)
@@ -130,13 +178,14 @@ def _move_to(grounding, grounded, action):
         goal=grounding.pose(goal_frame),
         start_atom=grounded.robot_atom,
         goal_atom=goal_atom,
-        obstacles=block_boxes(grounding, grounded),
+        obstacles=block_boxes(grounding, grounded) + tuple(obstacles),
     )
 
 
-def _arm(grounding, grounded, action, operation, block, block_world_matrix):
+def _arm(grounding, grounded, action, operation, block, block_world_matrix, obstacles=()):
     robot_frame = _robot(grounding, grounded, action)
     robot_matrix = grounding.world_matrix(robot_frame)
+    to_robot = inverse(robot_matrix)
     return ArmQuery(
         operation=operation,
         block=block,
@@ -144,19 +193,20 @@ def _arm(grounding, grounded, action, operation, block, block_world_matrix):
         block_pose=Pose(inverse(robot_matrix) @ block_world_matrix),
         block_size_m=block_size_m(grounding),
         world_blocks=block_boxes(grounding, grounded, exclude=(block,), relative_to=robot_matrix),
+        obstacles=tuple(Box(b.id, Pose(to_robot @ b.pose.matrix), b.size_m) for b in obstacles),
     )
 
 
-def _grab(grounding, grounded, action):
+def _grab(grounding, grounded, action, obstacles=()):
     _arity(action, 1)
     block = action[1]
     placement = grounded.blocks.get(block)
     if placement is None or placement.where != "heap":
         raise DispatchError(f"{format_term(action)}: the state has no block({block},heap,0,0)")
-    return _arm(grounding, grounded, action, PICK, block, placement.pose.matrix)
+    return _arm(grounding, grounded, action, PICK, block, placement.pose.matrix, obstacles)
 
 
-def _put(grounding, grounded, action, level_index):
+def _put(grounding, grounded, action, level_index, obstacles=()):
     block = action[1]
     level = _integer(action, level_index, "the level")
     slot = _integer(action, level_index + 1, "the slot")
@@ -166,20 +216,20 @@ def _put(grounding, grounded, action, level_index):
         raise DispatchError(f"{format_term(action)}: the state has no block({block},grab,0,0)")
     slot_atom = ("tpos", grounding.world.tower.name, level, direction, slot)
     target = grounding.world_matrix(grounding.frame_of(slot_atom))
-    return _arm(grounding, grounded, action, PLACE, block, target)
+    return _arm(grounding, grounded, action, PLACE, block, target, obstacles)
 
 
-def _put_first(grounding, grounded, action):
+def _put_first(grounding, grounded, action, obstacles=()):
     _arity(action, 4)
-    return _put(grounding, grounded, action, 2)
+    return _put(grounding, grounded, action, 2, obstacles)
 
 
-def _put_parallel(grounding, grounded, action):
+def _put_parallel(grounding, grounded, action, obstacles=()):
     _arity(action, 5)
-    return _put(grounding, grounded, action, 3)
+    return _put(grounding, grounded, action, 3, obstacles)
 
 
-def _finish_level(_grounding, _grounded, action):
+def _finish_level(_grounding, _grounded, action, _obstacles=()):
     _arity(action, 1)
     return NoMotion("no geometry")
 
@@ -193,11 +243,13 @@ _DISPATCH = {
 }
 
 
-def geometric_query(grounding, atoms, action, robot_pose=None):
+def geometric_query(grounding, atoms, action, robot_pose=None, obstacles=()):
     """The query that decides whether ``action`` is feasible in the state ``atoms``.
 
     ``robot_pose`` (a Pose in the world frame) is where the robot measurably stands; it is used
     only when the state's robot position is :data:`~shoring_grounding.grounding.HERE`.
+    ``obstacles`` (Box in the world frame, :func:`known_obstacles`) join the blocks of the
+    state as obstacles of navigation and of the arm.
     """
     handler = _DISPATCH.get(action[0])
     if handler is None:
@@ -214,7 +266,7 @@ def geometric_query(grounding, atoms, action, robot_pose=None):
                     f"and {format_term(grounded.robot_atom)}"
                 )
             grounded.robot_atom, grounded.robot = HERE, robot_pose
-        return handler(grounding, grounded, action)
+        return handler(grounding, grounded, action, obstacles)
     except GroundingError as error:
         raise DispatchError(f"{format_term(action)}: {error}") from None
 

@@ -40,6 +40,7 @@ from ..dispatch import (
     NavigationQuery,
     NoMotion,
     geometric_query,
+    known_obstacles,
     path_length_m,
 )
 from ..grounding import HERE, Grounding
@@ -112,6 +113,17 @@ class DispatcherNode:
         self.tf_timeout_s = _positive(params, "tf_timeout_s", 1.0)
         for name in ("server_wait_s", "arm_timeout_s"):
             _positive(params, name, 1.0)
+        try:
+            if params.get("known_obstacles") is not None:
+                self.obstacles = known_obstacles(params["known_obstacles"])
+            else:
+                scenario = params.get("scenario") or {}
+                self.obstacles = known_obstacles(
+                    scenario.get("obstacles") if isinstance(scenario, dict) else None,
+                    "~scenario/obstacles",
+                )
+        except DispatchError as error:
+            raise DispatcherConfigError(str(error)) from None
         self._published_objects = None
         self._lock = threading.Lock()
         self.known_objects_pub = rospy.Publisher(
@@ -155,7 +167,7 @@ class DispatcherNode:
         try:
             atoms = msg_to_atoms(goal.state)
             robot_pose = self._robot_pose() if HERE in atoms else None
-            query = geometric_query(self.grounding, atoms, action, robot_pose)
+            query = geometric_query(self.grounding, atoms, action, robot_pose, self.obstacles)
             if goal.execute:
                 self.server.publish_feedback(GeometricCheckFeedback(stage="executing"))
                 result = self._execute(query)
@@ -302,6 +314,10 @@ class DispatcherNode:
         goal.world_blocks = [
             CollisionBox(box.id, pose_stamped(frame, to_frame(box.pose)), Vector3(*box.size_m))
             for box in query.world_blocks
+        ]
+        goal.obstacles = [
+            CollisionBox(box.id, pose_stamped(frame, to_frame(box.pose)), Vector3(*box.size_m))
+            for box in query.obstacles
         ]
         goal.execute = execute
         return goal
