@@ -1,0 +1,11 @@
+# Parameters of the dispatcher (shoring_grounding) in sim.launch; see shoring_grounding/README.md.
+global_frame: map
+robot_base_frame: base_link
+server_wait_s: 30.0            # move_base and the arm planner start together with the dispatcher
+arm_timeout_s: 30.0            # longest wait for an arm plan (check)
+move_timeout_s: 300.0          # longest wait for move_base to arrive (sim seconds)
+arm_execute_timeout_s: 300.0   # longest wait for an executed pick or place (sim seconds)
+known_objects_settle_s: 0.2
+arm_start_pick: home           # named configurations of the arm planner (check mode)
+arm_start_place: transport
+named_configurations_param: /arm_planner/named_configurations

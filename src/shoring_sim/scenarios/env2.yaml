@@ -1,0 +1,12 @@
+# Mission environment 2 of thesis 6.2 on the simplified Willow map: an obstacle beside the tower that the base must drive around (figure 6.2).
+# Tower t1 at (28.0, 18.0), heap h1 at (23.5, 18.0) (launch/config/mission_world.yaml); the
+# robot starts at tower position 1, (29.0, 18.0), facing the tower.
+# roslaunch shoring_bringup sim.launch env:=2
+map: package://shoring_bringup/config/willow_simple.yaml
+world: package://shoring_bringup/config/mission_world.yaml
+robot_start: {x: 29.0, y: 18.0, yaw: 3.141592653589793}
+obstacles:
+  # figure 6.2: a crate between heap and tower, beside the tower; the base drives around it
+  - {name: crate, x: 25.9, y: 18.0, yaw: 0.0, size_m: [0.4, 2.0, 0.6]}
+initial_state:
+  heap: [a, b, c, d]
