@@ -6,4 +6,14 @@ find_package(catkin REQUIRED)
 catkin_package()
 
 # Launch files are used from the source tree (roslaunch finds them by package name).
-install(FILES planning.launch geometric_planning.launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(FILES planning.launch geometric_planning.launch sim.launch
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  # One rostest per launch file: it includes the real file and checks what it promises.
+  add_rostest(test/planning_launch.test)
+  add_rostest(test/geometric_planning_launch.test)
+  add_rostest(test/sim_launch.test)
+endif()

@@ -17,4 +17,8 @@
   <exec_depend>shoring_grounding</exec_depend>
   <exec_depend>shoring_nav</exec_depend>
   <exec_depend>shoring_task_planner</exec_depend>
+  <exec_depend>shoring_sim</exec_depend>
+  <exec_depend>rosbag</exec_depend>
+  <exec_depend>rviz</exec_depend>
+  <test_depend>rostest</test_depend>
 </package>
