@@ -16,5 +16,14 @@ if(CATKIN_ENABLE_TESTING)
   # One line per launch file, relative to this directory; results land in catkin's test
   # results dir and are counted by `make test`. Example:
   add_rostest(system/plan_grounds_to_frames.test)
+  # The whole mission in simulation (sim.launch): the four environments of thesis 6.2 and the
+  # three faults. Each runs a mission of a few simulated minutes.
+  add_rostest(mission/mission_env1.test)
+  add_rostest(mission/mission_env2.test)
+  add_rostest(mission/mission_env3.test)
+  add_rostest(mission/mission_env4.test)
+  add_rostest(mission/mission_block_slip.test)
+  add_rostest(mission/mission_obstacle.test)
+  add_rostest(mission/mission_arm_goal_fails.test)
   # --- end of rostest system tests ------------------------------------------------------
 endif()

@@ -19,4 +19,5 @@
   <test_depend>shoring_msgs</test_depend>
   <test_depend>tf2_ros</test_depend>
   <test_depend>shoring_task_planner</test_depend>
+  <test_depend>shoring_sim</test_depend>
 </package>
