@@ -1,7 +1,9 @@
 # Build and test the shoring workspace on Debian 12.
 #
-#   make demo   install what is missing, build, and plan one shoring mission from the CLI
-#   make test   install what is missing, build, lint, run every test, print the totals
+#   make demo       install what is missing, build, and run the mission of thesis 6.2
+#                   environment 4 in simulation (headless); prints the report folder
+#   make plan-demo  plan the same tower from the CLI only (no simulation)
+#   make test       install what is missing, build, lint, run every test, print the totals
 #
 # Helper targets: deps (apt + venv), apt, venv, workspace, build, lint, format, run-tests,
 # clean (workspace), distclean (workspace and venv). PKGS="a b" limits build and run-tests.
@@ -14,7 +16,7 @@ SHELL := /bin/bash
 .SHELLFLAGS := -e -o pipefail -c
 .DEFAULT_GOAL := help
 .NOTPARALLEL:
-.PHONY: help demo test deps apt venv workspace build lint format run-tests clean distclean
+.PHONY: help demo plan-demo test deps apt venv workspace build lint format run-tests clean distclean
 
 ROOT := $(abspath $(dir $(lastword $(MAKEFILE_LIST))))
 VENV := $(ROOT)/.venv
@@ -55,12 +57,20 @@ PY_SCRIPTS = $(shell cd $(ROOT) && find . $(PRUNE) -o -type f ! -name '*.*' -pri
 
 DEMO_PROBLEM := shoring_task_planner/problems/shoring_table6_1_variant4.yaml
 
+DEMO_ENV ?= 4
+
 help:
-	@echo "make demo   install what is missing, build, plan $(DEMO_PROBLEM)"
+	@echo "make demo   install what is missing, build, run the mission of environment $(DEMO_ENV) in simulation"
+	@echo "make plan-demo   plan $(DEMO_PROBLEM) from the CLI"
 	@echo "make test   install what is missing, build, lint, run all tests, print the totals"
 
 # ---------------------------------------------------------------------------------------------
+# The mission in simulation: progress per action, a rosbag and a report folder (printed at the
+# end: plan.txt, metrics.json, top.png, tower.png); fails when the tower check fails.
 demo: build
+	cd $(ROOT) && . $(DEVEL_SETUP) && rosrun shoring_bringup mission_demo --env $(DEMO_ENV)
+
+plan-demo: build
 	cd $(ROOT) && . $(DEVEL_SETUP) && \
 	  rosrun shoring_task_planner plan $(DEMO_PROBLEM) --opt length,toggle,action --verifier thesis
 

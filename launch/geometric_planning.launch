@@ -8,7 +8,12 @@
      display on /map, a TF display, MarkerArrays on /world_model/markers and /known_objects.
 
      roslaunch shoring_bringup geometric_planning.launch [map_file:=...] [world_file:=...]
-         [problem_file:=...]  -->
+         [problem_file:=...] [rviz:=true]
+
+     The arm planner draws its tool path and collision boxes in base_link. No robot stands
+     anywhere here (every check assumes the robot at the state's position), so for rviz a
+     static transform puts base_link at tower position 1 (`arm_markers_at`), where the plan's
+     first put is checked.  -->
 <launch>
   <arg name="map_file" default="$(find shoring_grounding)/config/dispatch_room.yaml" />
   <arg name="world_file" default="$(find shoring_grounding)/config/dispatch_room_world.yaml" />
@@ -41,4 +46,10 @@
     <param name="geometric_check_action" value="/geometric_check" />
     <param name="server_wait_s" value="30.0" />
   </node>
+
+  <arg name="rviz" default="false" doc="start rviz with rviz/geometric_planning.rviz" />
+  <arg name="arm_markers_at" default="mpos_t1_1" doc="frame at which base_link is drawn" />
+  <node pkg="tf2_ros" type="static_transform_publisher" name="arm_markers_frame"
+        args="0 0 0 0 0 0 $(arg arm_markers_at) base_link" />
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find shoring_bringup)/rviz/geometric_planning.rviz" />
 </launch>

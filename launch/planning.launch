@@ -3,7 +3,7 @@
      geometric dispatcher exists. View in rviz with the fixed frame "world", a TF display and
      a MarkerArray display on /world_model/markers.
 
-     roslaunch shoring_bringup planning.launch [world_file:=...] [problem_file:=...]  -->
+     roslaunch shoring_bringup planning.launch [world_file:=...] [problem_file:=...] [rviz:=true]  -->
 <launch>
   <arg name="world_file" default="$(find shoring_grounding)/config/thesis_example.yaml" />
   <arg name="problem_file" default="$(find shoring_task_planner)/problems/shoring_table6_1_variant4.yaml" />
@@ -18,4 +18,7 @@
     <param name="geometric_check_action" value="$(arg geometric_check_action)" />
     <param name="offline_verifier" value="thesis" />
   </node>
+
+  <arg name="rviz" default="false" doc="start rviz with rviz/planning.rviz" />
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find shoring_bringup)/rviz/planning.rviz" />
 </launch>
