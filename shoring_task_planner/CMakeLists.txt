@@ -28,5 +28,6 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/planner_geometric_check.test)
   add_rostest(test/planner_dead_server.test)
   add_rostest(test/planner_server_dies.test)
+  add_rostest(test/planner_plan_from_state.test)
   # --- end of rostest lines -------------------------------------------------------------
 endif()

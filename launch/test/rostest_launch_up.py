@@ -11,8 +11,8 @@ import unittest
 
 import rosgraph
 import rospy
-import rostest
 import rosservice
+import rostest
 import rostopic
 
 

@@ -20,6 +20,7 @@ import unittest
 
 import rospy
 import rostest
+from geometry_msgs.msg import Pose as PoseMsg
 
 from shoring_grounding.grounding import Grounding
 from shoring_grounding.ros.messages import pose_msg
@@ -27,7 +28,6 @@ from shoring_grounding.transforms import Pose, matrix_of
 from shoring_grounding.world import load_world
 from shoring_msgs.msg import BlockStates, MissionProgress, Plan
 from shoring_msgs.srv import CheckTower, CheckTowerRequest
-from geometry_msgs.msg import Pose as PoseMsg
 
 POSITION_TOLERANCE_M = 0.02
 YAW_TOLERANCE_RAD = math.radians(3.0)
