@@ -39,6 +39,7 @@ add_library(${PROJECT_NAME}
   src/map.cpp
   src/geometry.cpp
   src/costmap.cpp
+  src/move_base_config.cpp
   src/global_planner.cpp
   src/local_planner.cpp
   src/navigator.cpp
@@ -79,6 +80,9 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_global_planner ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
   catkin_add_gtest(test_local_planner test/test_local_planner.cpp)
   target_link_libraries(test_local_planner ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
+  catkin_add_gtest(test_move_base_config test/test_move_base_config.cpp)
+  target_link_libraries(test_move_base_config ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
+  target_compile_definitions(test_move_base_config PRIVATE TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
   catkin_add_gtest(test_particle_filter test/test_particle_filter.cpp)
   target_link_libraries(test_particle_filter ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
 
@@ -103,6 +107,7 @@ if(CATKIN_ENABLE_TESTING)
   # rostest: the nodes with a real master (test/<name>.test, test scripts test/rostest_*.py).
   find_package(rostest REQUIRED)
   add_rostest(test/make_plan_willow.test DEPENDENCIES map_server move_base)
+  add_rostest(test/user_config.test DEPENDENCIES map_server move_base)
   add_rostest(test/move_base_drive.test DEPENDENCIES map_server move_base diff_drive_sim)
   add_rostest(test/localization.test DEPENDENCIES map_server localization diff_drive_sim)
 endif()
