@@ -86,7 +86,7 @@
         args="-O $(arg bag) /tf /tf_static /scan /joint_states /odom /clock /planner/plan
               /world_model/markers /known_objects /executor/progress /executor/status_marker
               /sim/blocks /sim/ground_truth /move_base/current_goal /move_base/NavfnROS/plan
-              /move_base/GlobalPlanner/plan /move_base/global_plan
+              /move_base/GlobalPlanner/plan /move_base/local_costmap/costmap
               /geometric_check/goal /geometric_check/result /geometric_check/feedback
               /arm_planner/pick_place/goal /arm_planner/pick_place/result
               /move_base/global_costmap/costmap /map" />
