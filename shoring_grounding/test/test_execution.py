@@ -392,3 +392,16 @@ def test_tower_blocks_are_grounded_slots(grounding):
     [(block, matrix)] = ex.tower_blocks(grounding, atoms)
     assert block == "a"
     assert np.allclose(matrix, grounding.world_matrix("t1_l1_north_1"))
+
+
+def test_a_block_on_its_slot_is_not_held_however_near_the_gripper(grounding):
+    problem = problem_of()
+    spec = ex.TowerSpec.from_problem(problem)
+    world = PoseWorld(grounding, problem)
+    obs = world.observation()
+    gripper = world.block_matrix("a") @ transform(0.0, 0.0, 0.04, 0.0)  # a grasp stopped short
+    observed = ex.observe_state(grounding, spec, ex.Observation(obs.blocks, obs.robot, gripper))
+    assert ("block", "a", "heap", 0, 0) in observed.atoms
+    lifted = dict(obs.blocks, a=gripper)  # lifted with the gripper: off its slot, at the grasp
+    observed = ex.observe_state(grounding, spec, ex.Observation(lifted, obs.robot, gripper))
+    assert ("block", "a", "grab", 0, 0) in observed.atoms

@@ -164,10 +164,13 @@ def observe_state(grounding, spec, observation, tolerances=Tolerances()):
             continue
         matrix = _finite_matrix(f"block {block}", matrix)
         where = f"at ({matrix[0, 3]:.2f}, {matrix[1, 3]:.2f}, {matrix[2, 3]:.2f})"
-        if grasp is not None and np.linalg.norm(matrix[:3, 3] - grasp) <= tolerances.held_m:
-            held.append(block)
-            continue
+        # A block resting on a slot is there, however near the gripper is (e.g. a grasp that
+        # stopped half way); only a block off every slot and at the grasp point is held.
         place = grounding.locate_block(matrix, tolerances.block_m, tolerances.block_rad)
+        if place is None and grasp is not None:
+            if np.linalg.norm(matrix[:3, 3] - grasp) <= tolerances.held_m:
+                held.append(block)
+                continue
         if place is None:
             lost.append((block, f"{where}, no slot of the tower or heap"))
         elif place[0] == "hpos":
