@@ -402,6 +402,7 @@ def test_a_block_on_its_slot_is_not_held_however_near_the_gripper(grounding):
     gripper = world.block_matrix("a") @ transform(0.0, 0.0, 0.04, 0.0)  # a grasp stopped short
     observed = ex.observe_state(grounding, spec, ex.Observation(obs.blocks, obs.robot, gripper))
     assert ("block", "a", "heap", 0, 0) in observed.atoms
-    lifted = dict(obs.blocks, a=gripper)  # lifted with the gripper: off its slot, at the grasp
+    gripper = world.block_matrix("a") @ transform(0.0, 0.0, 0.10, 0.0)  # lifted 10 cm
+    lifted = dict(obs.blocks, a=gripper)  # off its slot, at the grasp point
     observed = ex.observe_state(grounding, spec, ex.Observation(lifted, obs.robot, gripper))
     assert ("block", "a", "grab", 0, 0) in observed.atoms
