@@ -24,6 +24,7 @@
   <arg name="initial_y" default="18.0" />
   <arg name="initial_yaw" default="$(eval 0.0 if env == '1_obstacle' else 3.141592653589793)" />
   <arg name="drivers" default="direct" doc="direct | can" />
+  <arg name="localization" default="true" doc="true: shoring_nav's particle filter publishes map -> odom; false: the simulator publishes the true map -> odom" />
   <arg name="real_time_factor" default="8.0" doc="simulated seconds per wall second; 0: as fast as possible" />
   <arg name="rviz" default="false" />
   <arg name="record" default="false" />
@@ -39,13 +40,14 @@
     <arg name="real_time_factor" value="$(arg real_time_factor)" />
     <arg name="drivers" value="$(arg drivers)" />
     <arg name="use_sim_time" value="true" />
+    <arg name="publish_map_odom" value="$(eval not localization)" />
   </include>
 
   <!-- navigation: shoring_nav's own parameter files -->
   <node pkg="shoring_nav" type="map_server" name="map_server" args="$(arg map_file)">
     <param name="frame_id" value="map" />
   </node>
-  <node pkg="shoring_nav" type="localization" name="localization" output="log">
+  <node if="$(arg localization)" pkg="shoring_nav" type="localization" name="localization" output="log">
     <rosparam file="$(find shoring_nav)/config/localization_params.yaml" command="load" />
     <param name="initial_pose_x" value="$(arg initial_x)" />
     <param name="initial_pose_y" value="$(arg initial_y)" />
@@ -53,6 +55,8 @@
   </node>
   <node pkg="shoring_nav" type="move_base" name="move_base" output="log">
     <rosparam file="$(find shoring_nav)/config/move_base_params.yaml" command="load" />
+    <!-- the arm picks a block on the floor only from 0.80-0.88 m: arrive within 3 cm -->
+    <rosparam command="load" file="$(find shoring_bringup)/config/move_base_mission.yaml" />
   </node>
 
   <!-- arm planning and execution: shoring_arm's own parameter file -->
