@@ -365,12 +365,12 @@ def test_gives_up_after_max_replans_with_the_reason(grounding):
     )
 
 
-def test_no_plan_from_the_observed_state_fails(grounding):
+def test_too_few_blocks_left_fails_without_a_search(grounding):
     problem = problem_of()  # no spare block: a lost block leaves too few
     world = PoseWorld(grounding, problem, slip="a")
-    _runner, finish, _ = run(grounding, problem, world)
-    assert not finish.succeeded
-    assert finish.reason.startswith("no plan from the observed state")
+    runner, finish, _ = run(grounding, problem, world)
+    assert not finish.succeeded and runner.replans == 0  # no search: too few blocks
+    assert "only 3 usable blocks are left (b, c, d; lost: a), the tower needs 4" in finish.reason
 
 
 def test_tower_check_failure_fails_the_mission():
@@ -406,3 +406,17 @@ def test_a_block_on_its_slot_is_not_held_however_near_the_gripper(grounding):
     lifted = dict(obs.blocks, a=gripper)  # off its slot, at the grasp point
     observed = ex.observe_state(grounding, spec, ex.Observation(lifted, obs.robot, gripper))
     assert ("block", "a", "grab", 0, 0) in observed.atoms
+
+
+def test_no_plan_from_the_observed_state_fails():
+    problem = problem_of()
+    result = depth_first(problem, SearchOptions(), shoring.ThesisPlacementRule())
+    runner = ex.MissionRunner(problem)
+    runner.start(True, result.plan)
+    runner.on_executed(False, "move_base aborted: blocked", 1.0)
+    command = runner.on_observed(ex.ObservedState(problem.init, True, ()))
+    assert isinstance(command, ex.Replan) and command.length_bound == 18
+    command = runner.on_replanned(False, [], "no plan with at most 19 actions")
+    assert command == ex.Finish(
+        False, "no plan from the observed state: no plan with at most 19 actions"
+    )

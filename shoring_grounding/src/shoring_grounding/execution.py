@@ -449,6 +449,16 @@ class MissionRunner:
                 f"{'failed' if not self._last_ok else 'left an unexpected state'}: {why}"
             )
             return self._go("replan_limit")
+        usable = [a[1] for a in observed.atoms if a[0] == "block" and a[2] in ("heap", "grab")]
+        usable += [a[1] for a in observed.atoms if a[0] == "block" and a[2] == "tower"]
+        needed = self.spec.height * self.spec.blocks_per_level
+        if len(usable) < needed:
+            self.reason = (
+                f"{format_term(record.action)}: only {len(usable)} usable blocks are left "
+                f"({', '.join(sorted(usable)) or 'none'}; lost: {', '.join(self.lost)}), "
+                f"the tower needs {needed}: no plan can exist"
+            )
+            return self._go("replan_limit")
         self.replans += 1
         return self._go("deviation")
 
