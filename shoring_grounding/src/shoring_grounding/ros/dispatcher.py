@@ -26,6 +26,8 @@ from shoring_msgs.msg import (
     GeometricCheckAction,
     GeometricCheckFeedback,
     GeometricCheckResult,
+    MoveArmToAction,
+    MoveArmToGoal,
     PlanPickPlaceAction,
     PlanPickPlaceGoal,
 )
@@ -108,6 +110,8 @@ class DispatcherNode:
         self.start_pick_name = str(params.get("arm_start_pick", "home"))
         self.start_place_name = str(params.get("arm_start_place", "transport"))
         self.move_base_name = str(params.get("move_base_action", "move_base"))
+        self.move_to_name = str(params.get("move_arm_action", "arm_planner/move_to"))
+        self.travel_configuration = str(params.get("arm_travel_configuration", "transport"))
         self.move_timeout_s = _positive(params, "move_timeout_s", 300.0)
         self.arm_execute_timeout_s = _positive(params, "arm_execute_timeout_s", 300.0)
         self.tf_timeout_s = _positive(params, "tf_timeout_s", 1.0)
@@ -136,6 +140,7 @@ class DispatcherNode:
         self.make_plan = rospy.ServiceProxy(self.make_plan_name, GetPlan)
         self.arm = actionlib.SimpleActionClient(self.pick_place_name, PlanPickPlaceAction)
         self.move_base = actionlib.SimpleActionClient(self.move_base_name, MoveBaseAction)
+        self.move_arm = actionlib.SimpleActionClient(self.move_to_name, MoveArmToAction)
         self.tf_buffer = tf2_ros.Buffer()
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
         self.server = actionlib.SimpleActionServer(
@@ -368,7 +373,43 @@ class DispatcherNode:
             return self._execute_arm(query)
         raise TypeError(f"unknown query {query!r}")
 
+    def _stow_arm(self, query):
+        """Fold the arm into the travel configuration before the base moves; None or a reason.
+
+        After a place the arm hangs just above the tower; a turning base would sweep it
+        through the blocks.
+        """
+        if not self.travel_configuration:
+            return None
+        if not wait_until_connected(self.move_arm, self.server_wait_s):
+            raise PlannerUnavailable(
+                f"arm planner action {self.move_to_name} is not available "
+                f"(waited {self.server_wait_s:g} s)"
+            )
+        goal = MoveArmToGoal(name=self.travel_configuration, execute=True)
+        # the state's blocks and the known obstacles, in the world frame (the arm planner
+        # looks up where the robot stands)
+        goal.world_blocks = [
+            CollisionBox(box.id, pose_stamped(self.global_frame, box.pose), Vector3(*box.size_m))
+            for box in query.obstacles
+        ]
+        self.move_arm.send_goal(goal)
+        if not self.move_arm.wait_for_result(rospy.Duration(self.arm_execute_timeout_s)):
+            self.move_arm.cancel_goal()
+            return (
+                f"arm not stowed: no answer from {self.move_to_name} within "
+                f"{self.arm_execute_timeout_s:g} s"
+            )
+        result = self.move_arm.get_result()
+        if result is None or not result.success:
+            why = f"{result.reason}: {result.message}" if result is not None else "no result"
+            return f"arm not stowed in {self.travel_configuration!r}: {why}"
+        return None
+
     def _execute_navigation(self, query):
+        stow_failure = self._stow_arm(query)
+        if stow_failure is not None:
+            return GeometricCheckResult(False, stow_failure, 0.0)
         self._publish_known_objects(query.obstacles)
         goal = MoveBaseGoal(
             target_pose=pose_stamped(self.global_frame, query.goal, rospy.Time.now())
