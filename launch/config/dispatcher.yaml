@@ -9,3 +9,6 @@ known_objects_settle_s: 0.2
 arm_start_pick: home           # named configurations of the arm planner (check mode)
 arm_start_place: transport
 named_configurations_param: /arm_planner/named_configurations
+# The arm folds into this named configuration before every drive: `home` (straight up) keeps
+# the gripper clear of the tower whichever way the base turns.
+arm_travel_configuration: home

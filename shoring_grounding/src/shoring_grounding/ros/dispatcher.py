@@ -19,6 +19,7 @@ from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import PoseStamped, Vector3
 from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 from nav_msgs.srv import GetPlan
+from sensor_msgs.msg import JointState
 from visualization_msgs.msg import Marker, MarkerArray
 
 from shoring_msgs.msg import (
@@ -141,6 +142,8 @@ class DispatcherNode:
         self.arm = actionlib.SimpleActionClient(self.pick_place_name, PlanPickPlaceAction)
         self.move_base = actionlib.SimpleActionClient(self.move_base_name, MoveBaseAction)
         self.move_arm = actionlib.SimpleActionClient(self.move_to_name, MoveArmToAction)
+        self._arm_positions = {}
+        rospy.Subscriber("joint_states", JointState, self._on_joint_states, queue_size=5)
         self.tf_buffer = tf2_ros.Buffer()
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
         self.server = actionlib.SimpleActionServer(
@@ -373,6 +376,19 @@ class DispatcherNode:
             return self._execute_arm(query)
         raise TypeError(f"unknown query {query!r}")
 
+    def _on_joint_states(self, msg):
+        for name, position in zip(msg.name, msg.position):
+            if name.startswith("arm_") and name.endswith("_joint"):
+                self._arm_positions[name] = position
+
+    def _arm_is_at(self, configuration, tolerance_rad=0.01):
+        names = [f"arm_{i}_joint" for i in range(1, 7)]
+        if not all(n in self._arm_positions for n in names):
+            return False
+        return all(
+            abs(self._arm_positions[n] - q) <= tolerance_rad for n, q in zip(names, configuration)
+        )
+
     def _stow_arm(self, query):
         """Fold the arm into the travel configuration before the base moves; None or a reason.
 
@@ -381,6 +397,8 @@ class DispatcherNode:
         """
         if not self.travel_configuration:
             return None
+        if self._arm_is_at(self.named_configuration(self.travel_configuration)):
+            return None  # already there: no motion to send
         if not wait_until_connected(self.move_arm, self.server_wait_s):
             raise PlannerUnavailable(
                 f"arm planner action {self.move_to_name} is not available "
