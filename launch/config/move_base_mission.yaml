@@ -5,3 +5,9 @@
 DWAPlannerROS:
   xy_goal_tolerance: 0.03
   yaw_goal_tolerance: 0.05
+
+# The robot's outline from shoring_description's URDF (the Forbot body 0.80 m x 0.50 m, the
+# wheels reaching 0.42 m to the front and back and 0.35 m to the sides, the LMS100 to 0.48 m
+# in front), with 2 cm to spare. shoring_nav's 0.70 m x 0.50 m footprint leaves wheels and
+# laser outside it, and a turn beside the tower pushed a placed block aside.
+footprint: [[0.50, 0.37], [-0.44, 0.37], [-0.44, -0.37], [0.50, -0.37]]
