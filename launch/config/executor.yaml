@@ -7,7 +7,7 @@ plan_topic: planner/plan
 plan_from_state_service: planner/plan_from_state
 blocks_topic: sim/blocks
 check_tower_service: shoring_sim/check_tower
-max_replans: 3
+max_replans: 8                 # navigation in tight spots sometimes gives up (oscillation); each is a replan
 action_timeout_s: 900.0        # sim seconds for one action, the dispatcher's own limits inside
 server_wait_s: 60.0
 observe_settle_s: 0.5          # sim seconds between an action's end and the observation

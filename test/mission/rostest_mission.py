@@ -89,7 +89,7 @@ class Mission(unittest.TestCase):
         self.assertIsNotNone(self.final, "the executor did not finish in time")
         self.assertEqual(self.final.mission_state, "succeeded", self.final.message)
         low = int(rospy.get_param("~min_replans", 0))
-        high = int(rospy.get_param("~max_replans", 3))
+        high = int(rospy.get_param("~max_replans", 8))
         self.assertGreaterEqual(self.final.replans, low, self.final.message)
         self.assertLessEqual(self.final.replans, high, self.final.message)
         wanted = rospy.get_param("~outcome_contains", "")
