@@ -24,7 +24,11 @@
   <arg name="initial_y" default="18.0" />
   <arg name="initial_yaw" default="$(eval 0.0 if env == '1_obstacle' else 3.141592653589793)" />
   <arg name="drivers" default="direct" doc="direct | can" />
-  <arg name="localization" default="true" doc="true: shoring_nav's particle filter publishes map -> odom; false: the simulator publishes the true map -> odom" />
+  <!-- The WSG fingers open to 110 mm on a 100 mm block: the arm must know where the robot
+       stands to 5 mm. shoring_nav's particle filter does not give that (its first grasp in
+       environment 1 pushed the block 12 cm off its slot), so by default the simulator
+       publishes the true map -> odom; localization:=true runs the particle filter instead. -->
+  <arg name="localization" default="false" doc="true: shoring_nav's particle filter publishes map -> odom; false: the simulator publishes the true map -> odom" />
   <arg name="real_time_factor" default="8.0" doc="simulated seconds per wall second; 0: as fast as possible" />
   <arg name="rviz" default="false" />
   <arg name="record" default="false" />
