@@ -16,13 +16,13 @@
 <launch>
   <arg name="env" default="1" />
   <arg name="scenario" default="$(find shoring_sim)/scenarios/env$(arg env).yaml" />
-  <arg name="world_file" default="$(eval find('shoring_bringup') + '/config/' + ('mission_world_8.yaml' if env == '1_obstacle' else 'mission_world.yaml'))" />
-  <arg name="problem_file" default="$(eval (find('shoring_bringup') + '/config/problem_spare_block.yaml') if env == '1_block_slip' else (find('shoring_bringup') + '/config/problem_eight_positions.yaml') if env == '1_obstacle' else (find('shoring_task_planner') + '/problems/shoring_table6_1_variant4.yaml'))" />
+  <arg name="world_file" default="$(eval find('shoring_bringup') + '/config/' + ('mission_world_8.yaml' if arg('env') == '1_obstacle' else 'mission_world.yaml'))" />
+  <arg name="problem_file" default="$(eval (find('shoring_bringup') + '/config/problem_spare_block.yaml') if arg('env') == '1_block_slip' else (find('shoring_bringup') + '/config/problem_eight_positions.yaml') if arg('env') == '1_obstacle' else (find('shoring_task_planner') + '/problems/shoring_table6_1_variant4.yaml'))" />
   <arg name="map_file" default="$(find shoring_bringup)/config/willow_simple.yaml" />
   <!-- the scenario's robot_start, where localization starts -->
-  <arg name="initial_x" default="$(eval 27.0 if env == '1_obstacle' else 29.0)" />
+  <arg name="initial_x" default="$(eval 27.0 if arg('env') == '1_obstacle' else 29.0)" />
   <arg name="initial_y" default="18.0" />
-  <arg name="initial_yaw" default="$(eval 0.0 if env == '1_obstacle' else 3.141592653589793)" />
+  <arg name="initial_yaw" default="$(eval 0.0 if arg('env') == '1_obstacle' else 3.141592653589793)" />
   <arg name="drivers" default="direct" doc="direct | can" />
   <!-- The WSG fingers open to 110 mm on a 100 mm block: the arm must know where the robot
        stands to 5 mm. shoring_nav's particle filter does not give that (its first grasp in
@@ -32,7 +32,7 @@
   <arg name="real_time_factor" default="8.0" doc="simulated seconds per wall second; 0: as fast as possible" />
   <arg name="rviz" default="false" />
   <arg name="record" default="false" />
-  <arg name="bag" default="$(env ROS_HOME)/mission.bag" />
+  <arg name="bag" default="$(optenv ROS_HOME /tmp)/mission.bag" />
   <arg name="report_file" default="" doc="the executor writes its JSON report here" />
   <arg name="headless_exit" default="false" doc="end the launch when the mission ends" />
 
