@@ -67,6 +67,7 @@ class PlannerNode:
             "~plan_from_state", PlanFromState, self._on_plan_from_state
         )
         self._lock = threading.Lock()
+        self._check_client = None
 
     @classmethod
     def from_parameters(cls):
@@ -76,9 +77,14 @@ class PlannerNode:
         """The verifier and its name: the ROS server if configured, else the offline rule."""
         action = self.params.get("geometric_check_action", "")
         if action:
-            verifier = GeometricCheckVerifier(
-                action, float(self.params.get("answer_timeout_s", 30.0))
-            )
+            # One action client for the node's life: a client made anew for each plan (each
+            # replan) can miss the answer to its first goal while its result subscriber is
+            # still connecting.
+            if self._check_client is None:
+                self._check_client = GeometricCheckVerifier(
+                    action, float(self.params.get("answer_timeout_s", 30.0))
+                )
+            verifier = self._check_client
             verifier.wait_for_server(float(self.params.get("server_wait_s", 5.0)))
             if self.params.get("cache_checks", True):
                 rospy.loginfo("planner: candidate actions go to %s, each distinct one once", action)
