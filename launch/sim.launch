@@ -59,7 +59,7 @@
   </node>
   <node pkg="shoring_nav" type="move_base" name="move_base" output="log">
     <rosparam file="$(find shoring_nav)/config/move_base_params.yaml" command="load" />
-    <!-- the arm picks a block on the floor only from 0.80-0.88 m: arrive within 3 cm -->
+    <!-- the arm picks a block on the floor only from 0.80-0.88 m: arrive within 4 cm -->
     <rosparam command="load" file="$(find shoring_bringup)/config/move_base_mission.yaml" />
   </node>
 

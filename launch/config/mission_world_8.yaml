@@ -29,6 +29,6 @@ heap:
     - [0.0, 1.0, 0.0]
     - [0.0, 2.0, 0.0]
   grab_positions: 2
-  standoff_m: 0.83
+  standoff_m: 0.84
 gripper:
   grasp_height_offset_m: 0.0
