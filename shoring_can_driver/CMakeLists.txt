@@ -13,6 +13,7 @@ find_package(catkin REQUIRED COMPONENTS
   roscpp
   roslib
   sensor_msgs
+  shoring_common
   shoring_msgs
   std_srvs
   tf2_ros
@@ -26,12 +27,11 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES shoring_can_driver shoring_can_driver_ros
   CATKIN_DEPENDS actionlib diagnostic_msgs geometry_msgs nav_msgs roscpp roslib sensor_msgs
-    shoring_msgs std_srvs tf2_ros trajectory_msgs
+    shoring_common shoring_msgs std_srvs tf2_ros trajectory_msgs
 )
 
 # --- ROS-free library: transports, CANopen master, CiA 402, devices, simulators -------------
 add_library(shoring_can_driver
-  src/logging.cpp
   src/can_frame.cpp
   src/virtual_bus.cpp
   src/socketcan_transport.cpp
@@ -49,8 +49,11 @@ add_library(shoring_can_driver
   src/sim_wsg_gripper.cpp
   src/diff_drive.cpp
 )
-target_include_directories(shoring_can_driver PUBLIC include ${YAML_CPP_INCLUDE_DIRS})
-target_link_libraries(shoring_can_driver ${YAML_CPP_LIBRARIES} Threads::Threads)
+# shoring_common (logging facade, bus URI) is ROS-free: only its own include and library.
+target_include_directories(shoring_can_driver PUBLIC include ${shoring_common_INCLUDE_DIRS}
+  ${YAML_CPP_INCLUDE_DIRS})
+target_link_libraries(shoring_can_driver ${shoring_common_LIBRARIES} ${YAML_CPP_LIBRARIES}
+  Threads::Threads)
 
 # Benchmark (run through bench/can_master at the repository root).
 add_executable(can_master_bench bench/can_master_bench.cpp)

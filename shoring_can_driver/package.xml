@@ -22,6 +22,7 @@
   <depend>roscpp</depend>
   <depend>roslib</depend>
   <depend>sensor_msgs</depend>
+  <depend>shoring_common</depend>
   <depend>shoring_msgs</depend>
   <depend>std_srvs</depend>
   <depend>tf2_ros</depend>

@@ -31,6 +31,10 @@ std::vector<canopen::PdoConfig> parsePdos(const YAML::Node& list, const std::str
     pdo.number = get<unsigned>(p, "number", 0, at);
     if (pdo.number < 1 || pdo.number > 4) throw ConfigError(at + ".number must be 1..4");
     pdo.cob_id = get<uint32_t>(p, "cob_id", 0, at);
+    if (pdo.cob_id > 0x7FF) {
+      throw ConfigError(at + ".cob_id " + std::to_string(pdo.cob_id) +
+                        " is not an 11-bit CAN id (1..0x7FF; 0: the pre-defined one)");
+    }
     const unsigned type = get<unsigned>(p, "transmission_type", 1, at);
     if (type > 255 || (type > 240 && type < 254)) {
       throw ConfigError(at + ".transmission_type " + std::to_string(type) +

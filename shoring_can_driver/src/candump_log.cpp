@@ -52,6 +52,17 @@ LoggedFrame parseCandumpLine(const std::string& line) {
   while (!frame_text.empty() && isspace(static_cast<unsigned char>(frame_text.back()))) {
     frame_text.pop_back();
   }
+  // python-can's writer: "<frame> R" (received) or "<frame> T" (transmitted).
+  const size_t gap = frame_text.find_first_of(" \t");
+  if (gap != std::string::npos) {
+    const size_t column = frame_text.find_first_not_of(" \t", gap);
+    const std::string direction = frame_text.substr(column);
+    if (direction != "R" && direction != "T") {
+      throw std::invalid_argument("'" + direction + "' after the frame is not a direction (R or T)");
+    }
+    logged.direction = direction[0];
+    frame_text.erase(gap);
+  }
   const size_t hash = frame_text.find('#');
   if (hash == std::string::npos)
     throw std::invalid_argument("no '#' in frame '" + frame_text + "'");
@@ -99,7 +110,9 @@ LoggedFrame parseCandumpLine(const std::string& line) {
 std::string formatCandumpLine(const LoggedFrame& logged) {
   char stamp[48];
   std::snprintf(stamp, sizeof(stamp), "(%.6f) ", logged.time_s);
-  return std::string(stamp) + logged.interface + " " + toString(logged.frame);
+  std::string line = std::string(stamp) + logged.interface + " " + toString(logged.frame);
+  if (logged.direction) line += std::string(" ") + logged.direction;
+  return line;
 }
 
 std::vector<LoggedFrame> readCandumpLog(const std::string& path) {
@@ -125,13 +138,15 @@ CandumpWriter::CandumpWriter(const std::string& path, std::string interface)
   if (!out_) throw CanError("cannot write candump log '" + path + "'");
 }
 
-void CandumpWriter::write(const CanFrame& frame) { write(frame, wallClockSeconds()); }
+void CandumpWriter::write(const CanFrame& frame, char direction) {
+  write(frame, wallClockSeconds(), direction);
+}
 
-void CandumpWriter::write(const CanFrame& frame, double time_s) {
+void CandumpWriter::write(const CanFrame& frame, double time_s, char direction) {
   std::lock_guard<std::mutex> lock(mutex_);
   // One line at a time reaches the file, so a log stays readable up to the last frame even
   // when the process dies or another reads it while it grows.
-  out_ << formatCandumpLine({time_s, interface_, frame}) << '\n' << std::flush;
+  out_ << formatCandumpLine({time_s, interface_, frame, direction}) << '\n' << std::flush;
 }
 
 void CandumpWriter::flush() {
@@ -205,41 +220,49 @@ RecordingTransport::RecordingTransport(std::unique_ptr<CanTransport> inner, cons
 
 bool RecordingTransport::send(const CanFrame& frame) {
   const bool sent = inner_->send(frame);
-  if (sent) writer_.write(frame);
+  if (sent) writer_.write(frame, 'T');
   return sent;
 }
 
 bool RecordingTransport::receive(CanFrame& frame, std::chrono::microseconds timeout) {
   if (!inner_->receive(frame, timeout)) return false;
-  writer_.write(frame);
+  writer_.write(frame, 'R');
   return true;
 }
 
-std::unique_ptr<CanTransport> makeTransport(const std::string& uri, const std::string& record_path,
-                                            double replay_speed) {
-  const size_t colon = uri.find(':');
-  if (colon == std::string::npos || colon + 1 >= uri.size()) {
-    throw CanError("bus '" + uri + "' is not one of socketcan:IFACE, virtual:NAME or replay:FILE");
-  }
-  const std::string scheme = uri.substr(0, colon);
-  const std::string rest = uri.substr(colon + 1);
+std::unique_ptr<CanTransport> makeTransport(const shoring_common::BusUri& uri,
+                                            const std::string& record_path, double replay_speed) {
+  using Scheme = shoring_common::BusUri::Scheme;
   std::unique_ptr<CanTransport> transport;
-  if (scheme == "socketcan") {
-    transport = std::make_unique<SocketCanTransport>(rest);
-  } else if (scheme == "virtual") {
-    transport = std::make_unique<VirtualTransport>(VirtualBus::get(rest));
-  } else if (scheme == "udp") {
-    transport = std::make_unique<UdpBusTransport>(rest);
-  } else if (scheme == "replay") {
-    transport = std::make_unique<ReplayTransport>(rest, replay_speed);
-  } else {
-    throw CanError("bus '" + uri + "': unknown scheme '" + scheme +
-                   "' (use socketcan:, virtual:, udp: or replay:)");
+  switch (uri.scheme) {
+    case Scheme::kSocketCan:
+      transport = std::make_unique<SocketCanTransport>(uri.interface);
+      break;
+    case Scheme::kVirtual:
+      transport = std::make_unique<VirtualTransport>(VirtualBus::get(uri.name));
+      break;
+    case Scheme::kUdp:
+      transport = std::make_unique<UdpBusTransport>(uri.port, uri.name);
+      break;
+    case Scheme::kReplay:
+      transport = std::make_unique<ReplayTransport>(uri.path, replay_speed);
+      break;
   }
   if (!record_path.empty()) {
     transport = std::make_unique<RecordingTransport>(std::move(transport), record_path);
   }
   return transport;
+}
+
+std::unique_ptr<CanTransport> makeTransport(const std::string& uri, const std::string& record_path,
+                                            double replay_speed) {
+  shoring_common::BusUri parsed;
+  try {
+    parsed = shoring_common::BusUri::parse(uri);
+  } catch (const shoring_common::BusUriError& e) {
+    throw CanError(e.what());
+  }
+  return makeTransport(parsed, record_path, replay_speed);
 }
 
 }  // namespace shoring_can_driver

@@ -151,19 +151,41 @@ void CanopenMaster::dispatch(const CanFrame& frame) {
   const uint8_t node = uint8_t(id & 0x7F);
 
   if (function == canopen::kSdoTxBase && node != 0) {
-    std::lock_guard<std::mutex> lock(sdo_mutex_);
-    if (sdo_node_ == node) {
-      sdo_response_ = frame;
-      sdo_cv_.notify_all();
+    bool stray = true;
+    {
+      std::lock_guard<std::mutex> lock(sdo_mutex_);
+      if (sdo_node_ == node && !sdo_response_) {
+        // An abort names its object in every phase, an initiate answer the requested object;
+        // a segment answer names none (the transfer checks its toggle bit). A short frame is
+        // taken and reported by the transfer.
+        const bool names_object = frame.dlc == 8 && (frame.data[0] == 0x80 || sdo_match_object_);
+        const bool same_object =
+            frame.dlc == 8 && uint16_t(canopen::readLe(frame.data.data() + 1, 2)) == sdo_index_ &&
+            frame.data[3] == sdo_sub_;
+        if (!names_object || same_object) {
+          sdo_response_ = frame;
+          sdo_cv_.notify_all();
+          stray = false;
+        }
+      }
+    }
+    if (stray) {
+      SCD_DEBUG("SDO answer " << toString(frame) << " matches no request: ignored");
+      std::lock_guard<std::mutex> lock(mutex_);
+      stats_.sdo_stray++;
     }
     return;
   }
   if (function == canopen::kHeartbeatBase && node != 0 && frame.dlc >= 1) {
     const NmtState state = NmtState(frame.data[0] & 0x7F);
+    const NmtState now_state = state == NmtState::kBootUp ? NmtState::kPreOperational : state;
     bool resumed = false;
+    NmtState previous;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      nmt_states_[node] = state == NmtState::kBootUp ? NmtState::kPreOperational : state;
+      auto known = nmt_states_.find(node);
+      previous = known == nmt_states_.end() ? NmtState::kUnknown : known->second;
+      nmt_states_[node] = now_state;
       auto it = heartbeats_.find(node);
       if (it != heartbeats_.end()) {
         it->second.last_seen = Clock::now();
@@ -176,7 +198,21 @@ void CanopenMaster::dispatch(const CanFrame& frame) {
       bootup_cv_.notify_all();
       MasterEvent event{MasterEvent::Type::kBootUp};
       event.node = node;
-      event.text = "node " + std::to_string(node) + " booted";
+      event.nmt_state = now_state;
+      event.nmt_previous = previous;
+      event.text = "node " + std::to_string(node) + " sent its boot-up message (it rebooted" +
+                   (previous == NmtState::kUnknown
+                        ? std::string(")")
+                        : std::string(", was ") + canopen::nmtStateName(previous) + ")");
+      emit(event);
+    } else if (now_state != previous) {
+      MasterEvent event{MasterEvent::Type::kNmtStateChanged};
+      event.node = node;
+      event.nmt_state = now_state;
+      event.nmt_previous = previous;
+      event.text = "heartbeat of node " + std::to_string(node) + ": NMT state " +
+                   canopen::nmtStateName(now_state) + " (was " +
+                   canopen::nmtStateName(previous) + ")";
       emit(event);
     }
     if (resumed) {
@@ -255,11 +291,14 @@ NmtState CanopenMaster::nmtState(uint8_t node_id) const {
 // --- SDO ---------------------------------------------------------------------------------
 
 CanFrame CanopenMaster::sdoExchange(uint8_t node, uint16_t index, uint8_t sub,
-                                    const CanFrame& request) {
+                                    const CanFrame& request, bool initiate) {
   {
     std::lock_guard<std::mutex> lock(sdo_mutex_);
     sdo_response_.reset();
     sdo_node_ = node;
+    sdo_match_object_ = initiate;
+    sdo_index_ = index;
+    sdo_sub_ = sub;
   }
   if (!sendFrame(request)) {
     throw SdoError(node, index, sub, abort_code::kGeneral,
@@ -282,6 +321,7 @@ CanFrame CanopenMaster::sdoExchange(uint8_t node, uint16_t index, uint8_t sub,
   }
   const CanFrame response = *sdo_response_;
   sdo_response_.reset();
+  sdo_node_ = -1;  // answers from now on match no request
   lock.unlock();
   if (response.dlc < 8) {
     sdoAbort(node, index, sub, abort_code::kGeneral);
@@ -312,7 +352,7 @@ void CanopenMaster::sdoAbort(uint8_t node, uint16_t index, uint8_t sub, uint32_t
 
 std::vector<uint8_t> CanopenMaster::sdoUpload(uint8_t node, uint16_t index, uint8_t sub) {
   std::lock_guard<std::mutex> transfer(sdo_transfer_mutex_);
-  const CanFrame initiate = sdoExchange(node, index, sub, sdoFrame(node, 0x40, index, sub));
+  const CanFrame initiate = sdoExchange(node, index, sub, sdoFrame(node, 0x40, index, sub), true);
   const uint8_t scs = initiate.data[0] >> 5;
   const uint16_t answered_index = uint16_t(canopen::readLe(initiate.data.data() + 1, 2));
   if (scs != 2 || answered_index != index || initiate.data[3] != sub) {
@@ -334,7 +374,7 @@ std::vector<uint8_t> CanopenMaster::sdoUpload(uint8_t node, uint16_t index, uint
     while (true) {
       CanFrame request = sdoFrame(node, uint8_t(0x60 | (toggle ? 0x10 : 0)), 0, 0);
       for (int i = 1; i < 8; ++i) request.data[i] = 0;
-      const CanFrame segment = sdoExchange(node, index, sub, request);
+      const CanFrame segment = sdoExchange(node, index, sub, request, false);
       if ((segment.data[0] >> 5) != 0) {
         sdoAbort(node, index, sub, abort_code::kCommandSpecifier);
         throw SdoError(node, index, sub, abort_code::kCommandSpecifier,
@@ -381,12 +421,13 @@ void CanopenMaster::sdoDownload(uint8_t node, uint16_t index, uint8_t sub,
   if (data.size() <= 4 && !data.empty()) {
     const uint8_t command = uint8_t(0x23 | ((4 - data.size()) << 2));
     expectAnswer(sdoExchange(node, index, sub,
-                             sdoFrame(node, command, index, sub, data.data(), data.size())),
+                             sdoFrame(node, command, index, sub, data.data(), data.size()), true),
                  3);
   } else {
     uint8_t size[4];
     canopen::writeLe(size, 4, data.size());
-    expectAnswer(sdoExchange(node, index, sub, sdoFrame(node, 0x21, index, sub, size, 4)), 3);
+    expectAnswer(sdoExchange(node, index, sub, sdoFrame(node, 0x21, index, sub, size, 4), true),
+                 3);
     bool toggle = false;
     size_t offset = 0;
     do {
@@ -397,7 +438,7 @@ void CanopenMaster::sdoDownload(uint8_t node, uint16_t index, uint8_t sub,
       segment.dlc = 8;
       segment.data[0] = uint8_t((toggle ? 0x10 : 0) | ((7 - n) << 1) | (last ? 1 : 0));
       std::copy(data.begin() + offset, data.begin() + offset + n, segment.data.begin() + 1);
-      const CanFrame answer = sdoExchange(node, index, sub, segment);
+      const CanFrame answer = sdoExchange(node, index, sub, segment, false);
       expectAnswer(answer, 1);
       if (bool(answer.data[0] & 0x10) != toggle) {
         sdoAbort(node, index, sub, abort_code::kToggleBit);
@@ -458,9 +499,11 @@ void CanopenMaster::configurePdo(uint8_t node, const canopen::PdoConfig& config,
   }
   const uint16_t comm = uint16_t((receive ? 0x1400 : 0x1800) + config.number - 1);
   const uint16_t map = uint16_t((receive ? 0x1600 : 0x1A00) + config.number - 1);
-  const uint32_t cob_id = config.cob_id ? config.cob_id
+  const uint32_t can_id = config.cob_id ? config.cob_id
                           : receive     ? canopen::defaultRpdoCobId(config.number, node)
                                         : canopen::defaultTpdoCobId(config.number, node);
+  // TPDOs are never requested remotely here: bit 30 marks RTR as not allowed.
+  const uint32_t cob_id = receive ? can_id : can_id | canopen::kPdoNoRtrBit;
   downloadValue(node, comm, 1, cob_id | canopen::kPdoInvalidBit, 4);  // 1. invalidate
   downloadValue(node, comm, 2, config.transmission_type, 1);
   downloadValue(node, map, 0, 0, 1);  // 2. clear the mapping

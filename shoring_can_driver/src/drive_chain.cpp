@@ -45,8 +45,8 @@ void Cia402Drive::configure(std::chrono::milliseconds heartbeat, std::chrono::mi
   master_.downloadValue(id, obj::kModesOfOperation, 0, uint8_t(config_.mode), 1);
   master_.downloadValue(id, obj::kQuickStopOptionCode, 0, uint16_t(config_.quick_stop_option_code),
                         2);
-  if (config_.mode == cia402::Mode::kInterpolatedPosition ||
-      config_.mode == cia402::Mode::kProfileVelocity) {
+  // 0x60C2 belongs to interpolated position mode; a velocity-only drive has no such object.
+  if (config_.mode == cia402::Mode::kInterpolatedPosition) {
     master_.downloadValue(id, obj::kIpTimePeriod, 1, uint64_t(cycle.count()), 1);
     master_.downloadValue(id, obj::kIpTimePeriod, 2, uint8_t(int8_t(-3)), 1);  // milliseconds
   }
@@ -233,6 +233,11 @@ void Cia402Drive::writeRpdos() {
     }
   }
   for (const auto& f : frames) master_.sendFrame(f);
+}
+
+void Cia402Drive::forgetStatus() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  feedback_.erase(key(obj::kStatusword, 0));
 }
 
 // --- DriveChain ------------------------------------------------------------------------------
@@ -443,12 +448,15 @@ void DriveChain::shutdown() {
   if (!waitAll(State::kSwitchOnDisabled, config_.state_timeout, &laggard)) {
     SCD_WARN(config_.name << ": shutdown: " << laggard);
   }
+  {
+    // Before NMT stop: the drives' "stopped" heartbeats are then no fault.
+    std::lock_guard<std::mutex> lock(mutex_);
+    state_ = ChainState::kShutdown;
+  }
   streaming_ = false;
   master_.setSyncPeriod(std::chrono::microseconds(0));
   for (auto& d : drives_) master_.stopConsumingHeartbeat(d->config().node_id);
   master_.sendNmt(NmtCommand::kStop, 0);
-  std::lock_guard<std::mutex> lock(mutex_);
-  state_ = ChainState::kShutdown;
 }
 
 ChainState DriveChain::state() const {
@@ -506,7 +514,29 @@ void DriveChain::onMasterEvent(const MasterEvent& event) {
     }
     return nullptr;
   };
+  auto running = [this] {
+    const ChainState s = state();
+    return s == ChainState::kReady || s == ChainState::kHalted;
+  };
   switch (event.type) {
+    case MasterEvent::Type::kBootUp:
+      // Expected while booting or recovering (the chain resets the node itself); once
+      // running, the drive has rebooted on its own: it is in pre-operational, disabled.
+      for (auto& d : drives_) {
+        if (d->config().node_id == event.node) d->forgetStatus();
+      }
+      if (const DriveConfig* c = ours(event.node)) {
+        if (running()) fault(nodeName(*c) + ": boot-up message: the drive rebooted");
+      }
+      break;
+    case MasterEvent::Type::kNmtStateChanged:
+      if (const DriveConfig* c = ours(event.node)) {
+        if (event.nmt_state != NmtState::kOperational && running()) {
+          fault(nodeName(*c) + ": left Operational: its heartbeat says " +
+                canopen::nmtStateName(event.nmt_state));
+        }
+      }
+      break;
     case MasterEvent::Type::kHeartbeatTimeout:
       if (const DriveConfig* c = ours(event.node)) fault(nodeName(*c) + ": " + event.text);
       break;

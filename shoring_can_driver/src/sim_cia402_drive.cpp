@@ -73,13 +73,17 @@ void SimCia402Drive::buildDictionary() {
   addEntry(obj::kVelocityActual, 0, 4, true, false, true, 0);
   addEntry(obj::kTargetPosition, 0, 4, true, true, true, 0);
   addEntry(obj::kProfileVelocity, 0, 4, true, true, true, 0);
-  addEntry(obj::kIpDataRecord, 0, 1, true, false, false, 1);
-  addEntry(obj::kIpDataRecord, 1, 4, true, true, true, 0);
-  addEntry(obj::kIpTimePeriod, 0, 1, true, false, false, 2);
-  addEntry(obj::kIpTimePeriod, 1, 1, true, true, false, 0);
-  addEntry(obj::kIpTimePeriod, 2, 1, true, true, false, 0);
+  if (options_.interpolated_position) {
+    addEntry(obj::kIpDataRecord, 0, 1, true, false, false, 1);
+    addEntry(obj::kIpDataRecord, 1, 4, true, true, true, 0);
+    addEntry(obj::kIpTimePeriod, 0, 1, true, false, false, 2);
+    addEntry(obj::kIpTimePeriod, 1, 1, true, true, false, 0);
+    addEntry(obj::kIpTimePeriod, 2, 1, true, true, false, 0);
+  }
   addEntry(obj::kTargetVelocity, 0, 4, true, true, true, 0);
-  addEntry(obj::kSupportedDriveModes, 0, 4, true, false, false, 0x45);  // pp, pv, ip
+  // 0x6502: bit 0 pp, bit 2 pv, bit 6 ip.
+  addEntry(obj::kSupportedDriveModes, 0, 4, true, false, false,
+           options_.interpolated_position ? 0x45 : 0x05);
   resetCommunication();
 }
 
@@ -90,7 +94,10 @@ void SimCia402Drive::resetCommunication() {
       const uint16_t map = uint16_t((rx ? 0x1600 : 0x1A00) + n);
       const uint32_t cob = rx ? canopen::defaultRpdoCobId(n + 1, node_id_)
                               : canopen::defaultTpdoCobId(n + 1, node_id_);
-      od_[key(comm, 1)].value = canopen::toLe(n == 0 ? cob : cob | canopen::kPdoInvalidBit, 4);
+      // TPDOs: RTR not allowed (bit 30) unless the master clears it.
+      const uint32_t rtr = rx ? 0 : canopen::kPdoNoRtrBit;
+      od_[key(comm, 1)].value =
+          canopen::toLe(n == 0 ? cob | rtr : cob | rtr | canopen::kPdoInvalidBit, 4);
       od_[key(comm, 2)].value = {255};
       od_[key(map, 0)].value = {uint8_t(n == 0 ? 1 : 0)};
       const uint32_t first =
@@ -121,8 +128,10 @@ void SimCia402Drive::resetApplication() {
   pp_target_latched_ = false;
   target_position_ = ip_target_ = int32_t(std::lround(position_));
   target_velocity_ = 0;
-  od_[key(obj::kIpTimePeriod, 1)].value = {0};
-  od_[key(obj::kIpTimePeriod, 2)].value = {0};
+  if (options_.interpolated_position) {
+    od_[key(obj::kIpTimePeriod, 1)].value = {0};
+    od_[key(obj::kIpTimePeriod, 2)].value = {0};
+  }
 }
 
 void SimCia402Drive::bootUp() {
@@ -208,6 +217,24 @@ void SimCia402Drive::raiseFault(uint16_t emcy_code) {
   sendTpdos(false);
 }
 
+void SimCia402Drive::reboot() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (nmt_ == NmtState::kUnknown) return;
+    resetApplication();
+    resetCommunication();
+    bootUp();
+  }
+  flush();
+}
+
+void SimCia402Drive::enterPreOperational() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (nmt_ == NmtState::kUnknown) return;
+  nmt_ = NmtState::kPreOperational;
+  next_heartbeat_ = Clock::now();  // the next heartbeat says so at once
+}
+
 void SimCia402Drive::setSilent(bool silent) {
   std::lock_guard<std::mutex> lock(mutex_);
   silent_ = silent;
@@ -244,12 +271,19 @@ std::vector<int> SimCia402Drive::transitionsTaken() const {
 }
 
 void SimCia402Drive::onFrame(const CanFrame& frame) {
+  if (frame.is_rtr) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (nmt_ == NmtState::kOperational && !silent_ && !frame.is_extended) {
+        handleRemoteRequest(frame);
+      }
+    }
+    flush();
+    return;
+  }
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (nmt_ == NmtState::kUnknown || silent_ || frame.is_error || frame.is_rtr ||
-        frame.is_extended) {
-      return;
-    }
+    if (nmt_ == NmtState::kUnknown || silent_ || frame.is_error || frame.is_extended) return;
     const uint32_t id = frame.id;
     const uint32_t consumer = uint32_t(entryValue(0x1016, 1));
     if ((consumer & 0xFFFF) != 0 && id == canopen::kHeartbeatBase + ((consumer >> 16) & 0x7F)) {
@@ -332,7 +366,10 @@ void SimCia402Drive::handleSdo(const CanFrame& frame) {
       if (!entry) return sendSdoAbort(index, sub, code);
       if (!entry->writable) return sendSdoAbort(index, sub, abort_code::kReadOnly);
       if (cmd & 0x02) {
-        const unsigned n = (cmd & 0x01) ? 4 - ((cmd >> 2) & 3) : 4;
+        // Expedited: with s = 1 the size is 4 - n; with s = 0 (CiA 301 allows it) the size
+        // is unspecified and the object's own size counts (a domain takes all four bytes).
+        unsigned n = (cmd & 0x01) ? 4 - ((cmd >> 2) & 3) : 4;
+        if (!(cmd & 0x01) && entry->size > 0 && entry->size < 4) n = entry->size;
         std::vector<uint8_t> data(frame.data.begin() + 4, frame.data.begin() + 4 + n);
         if ((code = writeEntry(index, sub, data)) != 0) return sendSdoAbort(index, sub, code);
         sdo_mode_ = SdoMode::kIdle;
@@ -485,7 +522,9 @@ uint32_t SimCia402Drive::writeEntry(uint16_t index, uint8_t sub, const std::vect
   if (const uint32_t code = checkPdoWrite(index, sub, value)) return code;
   if (index == obj::kModesOfOperation) {
     const int8_t m = int8_t(value);
-    if (m != 1 && m != 3 && m != 7) return abort_code::kValueRange;
+    if (m != 1 && m != 3 && (m != 7 || !options_.interpolated_position)) {
+      return abort_code::kValueRange;
+    }
   }
   if (index == obj::kIpTimePeriod && sub == 2 && (int8_t(value) < -6 || int8_t(value) > 0)) {
     return abort_code::kValueRange;
@@ -700,6 +739,33 @@ void SimCia402Drive::applyRpdo(unsigned number, const std::vector<uint8_t>& data
   for (const auto& [entry, bytes] : writes) writeEntry(entry.index, entry.sub, bytes);
 }
 
+std::vector<uint8_t> SimCia402Drive::tpdoPayload(unsigned n) {
+  const uint16_t map = uint16_t(0x1A00 + n - 1);
+  const auto count = entryValue(map, 0);
+  std::vector<uint8_t> payload;
+  for (uint8_t s = 1; s <= count; ++s) {
+    const auto entry = canopen::PdoEntry::decode(uint32_t(entryValue(map, s)));
+    refreshEntry(entry.index, entry.sub);
+    const auto& value = od_[key(entry.index, entry.sub)].value;
+    payload.insert(payload.end(), value.begin(), value.begin() + entry.bits / 8);
+  }
+  return payload;
+}
+
+void SimCia402Drive::handleRemoteRequest(const CanFrame& frame) {
+  // CiA 301: a TPDO answers a remote request only where bit 30 of its COB-ID ("RTR allowed"
+  // = 0) allows it; otherwise the request is not answered. Node guarding is not offered.
+  for (unsigned n = 1; n <= 4; ++n) {
+    const uint32_t cob = uint32_t(entryValue(0x1800 + n - 1, 1));
+    if ((cob & canopen::kPdoInvalidBit) || (cob & 0x7FF) != frame.id) continue;
+    if (cob & canopen::kPdoNoRtrBit) return;
+    if (entryValue(0x1A00 + n - 1, 0) == 0) return;
+    const auto payload = tpdoPayload(n);
+    outbox_.push_back(CanFrame::withData(cob & 0x7FF, payload.data(), uint8_t(payload.size())));
+    return;
+  }
+}
+
 void SimCia402Drive::sendTpdos(bool on_sync) {
   if (nmt_ != NmtState::kOperational || silent_) return;
   for (unsigned n = 1; n <= 4; ++n) {
@@ -712,13 +778,7 @@ void SimCia402Drive::sendTpdos(bool on_sync) {
     const bool synchronous = type <= 240;
     if (synchronous != on_sync) continue;
     if (synchronous && type > 1 && syncs_ % type != 0) continue;
-    std::vector<uint8_t> payload;
-    for (uint8_t s = 1; s <= count; ++s) {
-      const auto entry = canopen::PdoEntry::decode(uint32_t(entryValue(map, s)));
-      refreshEntry(entry.index, entry.sub);
-      const auto& value = od_[key(entry.index, entry.sub)].value;
-      payload.insert(payload.end(), value.begin(), value.begin() + entry.bits / 8);
-    }
+    const std::vector<uint8_t> payload = tpdoPayload(n);
     if (!synchronous) {
       auto& last = last_event_tpdo_[n];
       if (last == payload) continue;  // event-driven: only on change

@@ -154,8 +154,9 @@ void TrajectoryExecutor::onFault(const std::string& cause) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!goal_ || status_.phase != Phase::kActive) return;
   status_.phase = Phase::kAborted;
-  status_.error = TrajectoryError::kHardwareFault;
-  status_.message = cause;
+  status_.error = TrajectoryError::kPathToleranceViolated;
+  status_.hardware_fault = true;
+  status_.message = kHardwareFaultPrefix + cause;
   goal_.reset();
 }
 

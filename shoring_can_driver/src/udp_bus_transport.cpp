@@ -27,16 +27,12 @@ uint64_t fnv1a(const std::string& text) {
 
 }  // namespace
 
-UdpBusTransport::UdpBusTransport(const std::string& spec) : spec_(spec) {
-  const size_t slash = spec.find('/');
-  const std::string port_text = spec.substr(0, slash);
-  char* end = nullptr;
-  const long port = std::strtol(port_text.c_str(), &end, 10);
-  if (port_text.empty() || *end != '\0' || port < 1024 || port > 65535) {
-    throw CanError("udp bus '" + spec + "': the port must be a number in 1024..65535");
+UdpBusTransport::UdpBusTransport(uint16_t port, const std::string& bus_name)
+    : spec_(std::to_string(port) + (bus_name.empty() ? "" : "/" + bus_name)), port_(port) {
+  if (port < 1024) {
+    throw CanError("udp bus '" + spec_ + "': the port must be a number in 1024..65535");
   }
-  port_ = uint16_t(port);
-  bus_hash_ = fnv1a(slash == std::string::npos ? "" : spec.substr(slash + 1));
+  bus_hash_ = fnv1a(bus_name);
   std::random_device random;
   sender_id_ = (uint64_t(random()) << 32) ^ random() ^ (uint64_t(getpid()) << 16);
 }

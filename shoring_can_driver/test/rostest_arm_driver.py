@@ -103,7 +103,9 @@ class ArmDriverTest(unittest.TestCase):
         self.assertTrue(self.client.wait_for_result(rospy.Duration(10)))
         result = self.client.get_result()
         self.assertEqual(self.client.get_state(), actionlib.GoalStatus.ABORTED)
-        self.assertEqual(result.error_code, Result.HARDWARE_FAULT)
+        # control_msgs has no code of its own for a hardware fault.
+        self.assertEqual(result.error_code, Result.PATH_TOLERANCE_VIOLATED)
+        self.assertTrue(result.error_string.startswith("hardware fault: "), result.error_string)
         self.assertIn("arm_3_joint", result.error_string)
         self.assertIn("0x8611", result.error_string)
         # The arm stopped part way.
@@ -149,9 +151,44 @@ class ArmDriverTest(unittest.TestCase):
         rospy.sleep(0.5)
         self.assertTrue(self.call("halt").success)
         self.assertTrue(self.client.wait_for_result(rospy.Duration(5)))
-        self.assertEqual(self.client.get_result().error_code, Result.HARDWARE_FAULT)
+        self.assertEqual(self.client.get_result().error_code, Result.PATH_TOLERANCE_VIOLATED)
         self.assertIn("halt", self.client.get_result().error_string)
         self.assertTrue(self.call("recover").success)
+
+    def test_6_drive_that_reboots_mid_trajectory_aborts_naming_it(self):
+        self.client.send_goal(goal_to([0.4, -0.3, 0.3, -0.4, 0.3, 0.3], 3.0))
+        rospy.sleep(1.0)
+        self.assertTrue(self.call("sim/arm_5_joint/reboot", self.sim_ns).success)
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(10)))
+        self.assertEqual(self.client.get_state(), actionlib.GoalStatus.ABORTED)
+        result = self.client.get_result()
+        self.assertEqual(result.error_code, Result.PATH_TOLERANCE_VIOLATED)
+        self.assertTrue(result.error_string.startswith("hardware fault: "), result.error_string)
+        self.assertIn("arm_5_joint", result.error_string)
+        # Found from the boot-up message, not from a heartbeat that stopped coming.
+        self.assertIn("boot-up", result.error_string)
+        self.assertNotIn("lost", result.error_string)
+        # The other joints stand still.
+        stopped = self.positions()["arm_1_joint"]
+        rospy.sleep(0.5)
+        self.assertAlmostEqual(self.positions()["arm_1_joint"], stopped, delta=1e-6)
+        recovered = self.call("recover")
+        self.assertTrue(recovered.success, recovered.message)
+        self.client.send_goal(goal_to([0.0] * 6, 2.0))
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(15)))
+        self.assertEqual(self.client.get_result().error_code, Result.SUCCESSFUL)
+
+    def test_7_drive_that_drops_to_pre_operational_aborts_naming_it(self):
+        self.client.send_goal(goal_to([0.3, 0.3, -0.3, 0.3, -0.3, 0.3], 3.0))
+        rospy.sleep(1.0)
+        self.assertTrue(self.call("sim/arm_2_joint/enter_preoperational", self.sim_ns).success)
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(10)))
+        self.assertEqual(self.client.get_state(), actionlib.GoalStatus.ABORTED)
+        result = self.client.get_result()
+        self.assertIn("arm_2_joint", result.error_string)
+        self.assertIn("pre-operational", result.error_string)
+        recovered = self.call("recover")
+        self.assertTrue(recovered.success, recovered.message)
 
 
 if __name__ == "__main__":

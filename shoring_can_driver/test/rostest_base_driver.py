@@ -8,9 +8,12 @@ import rostest
 import tf2_ros
 from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
+from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 
 NODE = "/base_driver"
+LEFT = ["wheel_front_left_joint", "wheel_middle_left_joint", "wheel_rear_left_joint"]
+RIGHT = ["wheel_front_right_joint", "wheel_middle_right_joint", "wheel_rear_right_joint"]
 
 
 class BaseDriverTest(unittest.TestCase):
@@ -51,6 +54,22 @@ class BaseDriverTest(unittest.TestCase):
         x1 = self.odom().pose.pose.position.x
         rospy.sleep(0.5)
         self.assertAlmostEqual(self.odom().pose.pose.position.x, x1, delta=1e-6)
+
+    def wheels(self):
+        msg = rospy.wait_for_message("/joint_states", JointState, 5)
+        self.assertEqual(msg.name, LEFT + RIGHT)  # the URDF's wheel joints
+        return dict(zip(msg.name, msg.position))
+
+    def test_3_wheel_joints_turn_with_their_side(self):
+        before = self.wheels()
+        self.drive(0.0, 0.5, 1.0)  # turn left on the spot: left wheels back, right forward
+        after = self.wheels()
+        for name in LEFT:
+            self.assertLess(after[name] - before[name], -0.1, name)
+            self.assertEqual(after[name], after[LEFT[0]])
+        for name in RIGHT:
+            self.assertGreater(after[name] - before[name], 0.1, name)
+            self.assertEqual(after[name], after[RIGHT[0]])
 
     def test_2_halt_ignores_cmd_vel_until_recover(self):
         halt = rospy.ServiceProxy(NODE + "/halt", Trigger)()

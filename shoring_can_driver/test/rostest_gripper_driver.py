@@ -24,8 +24,10 @@ class GripperDriverTest(unittest.TestCase):
     def width_m(self):
         rospy.sleep(0.3)  # a poll after the motion
         msg = rospy.wait_for_message("/joint_states", JointState, 5)
-        self.assertEqual(msg.name, ["gripper_finger_joint"])
-        return 2 * msg.position[0], msg.effort[0]
+        # The URDF's two fingers, each half the opening.
+        self.assertEqual(msg.name, ["gripper_finger_left_joint", "gripper_finger_right_joint"])
+        self.assertEqual(msg.position[0], msg.position[1])
+        return msg.position[0] + msg.position[1], msg.effort[0]
 
     def test_1_open_and_close_without_a_part(self):
         res = self.call("open")

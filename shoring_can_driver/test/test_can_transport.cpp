@@ -244,7 +244,7 @@ TEST(SocketCan, MissingInterfaceIsAClearError) {
 }
 
 TEST(UdpBus, ProcessesShareABusByPortAndName) {
-  UdpBusTransport a("47923/t1"), b("47923/t1"), other_name("47923/t2");
+  UdpBusTransport a(47923, "t1"), b(47923, "t1"), other_name(47923, "t2");
   a.open();
   b.open();
   other_name.open();
@@ -266,8 +266,9 @@ TEST(UdpBus, ProcessesShareABusByPortAndName) {
 }
 
 TEST(UdpBus, BadPortIsAClearError) {
-  EXPECT_THROW(UdpBusTransport("80/x"), CanError);
-  EXPECT_THROW(UdpBusTransport("port/x"), CanError);
+  EXPECT_THROW(UdpBusTransport(80, "x"), CanError);
+  EXPECT_THROW(makeTransport("udp:80/x"), CanError);
+  EXPECT_THROW(makeTransport("udp:port/x"), CanError);
   EXPECT_EQ(makeTransport("udp:47924/arm")->name(), "udp:47924/arm");
 }
 
@@ -275,7 +276,7 @@ TEST(BusBridge, SimulatorsOnAVirtualBusAnswerThroughAnotherTransport) {
   auto bus = std::make_shared<VirtualBus>("bridge_test");
   VirtualTransport device_side(bus);
   device_side.open();
-  UdpBusTransport outside_a("47925/bridge"), driver("47925/bridge");
+  UdpBusTransport outside_a(47925, "bridge"), driver(47925, "bridge");
   driver.open();
   BusBridge bridge(bus, outside_a);
   bridge.start();

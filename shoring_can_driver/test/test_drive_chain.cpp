@@ -204,7 +204,9 @@ TEST_F(ArmTest, JointFaultMidTrajectoryAbortsWithTheCauseAndQuickStopsTheOthers)
   sims_.find("arm_3_joint")->injectFault(0x8611);
   ASSERT_EQ(waitDone(), Phase::kAborted);
   const TrajectoryStatus status = executor_.status();
-  EXPECT_EQ(status.error, TrajectoryError::kHardwareFault);
+  EXPECT_EQ(status.error, TrajectoryError::kPathToleranceViolated);
+  EXPECT_TRUE(status.hardware_fault);
+  EXPECT_EQ(status.message.rfind(kHardwareFaultPrefix, 0), 0u) << status.message;
   EXPECT_NE(status.message.find("arm_3_joint"), std::string::npos) << status.message;
   EXPECT_NE(status.message.find("0x8611"), std::string::npos) << status.message;
   EXPECT_NE(status.message.find("following error"), std::string::npos) << status.message;

@@ -1,6 +1,7 @@
 // can-utils' candump log format ("(1436509052.249713) can0 123#DEADBEEF", written by
-// `candump -l`, read by `canplayer`): a line parser and formatter, a writer, a replaying
-// transport and a recording transport decorator.
+// `candump -l`, read by `canplayer`), with the optional direction column that python-can's
+// log writer adds ("... 123#DEADBEEF R": received, "T": transmitted): a line parser and
+// formatter, a writer, a replaying transport and a recording transport decorator.
 #pragma once
 
 #include <fstream>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "shoring_can_driver/transport.h"
+#include "shoring_common/bus_uri.h"
 
 namespace shoring_can_driver {
 
@@ -17,6 +19,7 @@ struct LoggedFrame {
   double time_s = 0.0;
   std::string interface;
   CanFrame frame;
+  char direction = 0;  // 'R' received, 'T' transmitted, 0: not logged
 };
 
 // Parses one log line; throws std::invalid_argument naming what is wrong.
@@ -29,8 +32,9 @@ std::vector<LoggedFrame> readCandumpLog(const std::string& path);
 class CandumpWriter {
  public:
   CandumpWriter(const std::string& path, std::string interface);
-  void write(const CanFrame& frame);  // time-stamped with the wall clock
-  void write(const CanFrame& frame, double time_s);
+  // Time-stamped with the wall clock; direction 'R', 'T' or 0 (no column).
+  void write(const CanFrame& frame, char direction = 0);
+  void write(const CanFrame& frame, double time_s, char direction);
   void flush();
 
  private:
@@ -72,7 +76,8 @@ class ReplayTransport : public CanTransport {
 };
 
 // Passes everything to the wrapped transport and logs both directions, as candump would see
-// them on the interface.
+// them on the interface, each line marked T (sent) or R (received) as python-can marks them;
+// canplayer ignores the column.
 class RecordingTransport : public CanTransport {
  public:
   RecordingTransport(std::unique_ptr<CanTransport> inner, const std::string& path);
@@ -97,10 +102,13 @@ class RecordingTransport : public CanTransport {
   CandumpWriter writer_;
 };
 
-// Makes a transport from a bus URI: "socketcan:IFACE", "virtual:NAME", "udp:PORT/NAME"
-// (a bus shared by the processes of this machine) or "replay:FILE".
-// With a non-empty record_path the traffic is also written to that candump log. Throws
-// CanError for an unknown scheme.
+// Makes a transport from a bus URI (shoring_common::BusUri): "socketcan:IFACE",
+// "virtual:NAME", "udp:PORT/NAME" (a bus shared by the processes of this machine) or
+// "replay:FILE". With a non-empty record_path the traffic is also written to that candump log.
+std::unique_ptr<CanTransport> makeTransport(const shoring_common::BusUri& uri,
+                                            const std::string& record_path = "",
+                                            double replay_speed = 1.0);
+// The same from the URI's text; throws CanError for text that does not parse.
 std::unique_ptr<CanTransport> makeTransport(const std::string& uri,
                                             const std::string& record_path = "",
                                             double replay_speed = 1.0);

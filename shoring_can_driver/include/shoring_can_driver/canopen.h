@@ -19,6 +19,7 @@ constexpr uint32_t kSdoTxBase = 0x580;  // server -> client
 constexpr uint32_t kSdoRxBase = 0x600;  // client -> server
 constexpr uint32_t kHeartbeatBase = 0x700;
 constexpr uint32_t kPdoInvalidBit = 0x80000000u;
+constexpr uint32_t kPdoNoRtrBit = 0x40000000u;  // TPDO COB-ID bit 30: remote requests not allowed
 
 enum class NmtCommand : uint8_t {
   kStart = 0x01,

@@ -31,10 +31,21 @@ class SdoError : public std::runtime_error {
 };
 
 struct MasterEvent {
-  enum class Type { kBootUp, kHeartbeatTimeout, kHeartbeatResumed, kEmergency, kBusError };
+  // kBootUp: the node sent its boot-up message (it has just (re)booted into pre-operational).
+  // kNmtStateChanged: a heartbeat carried another NMT state than the node's last one.
+  enum class Type {
+    kBootUp,
+    kNmtStateChanged,
+    kHeartbeatTimeout,
+    kHeartbeatResumed,
+    kEmergency,
+    kBusError
+  };
   explicit MasterEvent(Type event_type) : type(event_type) {}
   Type type;
   uint8_t node = 0;
+  canopen::NmtState nmt_state = canopen::NmtState::kUnknown;     // kNmtStateChanged, kBootUp
+  canopen::NmtState nmt_previous = canopen::NmtState::kUnknown;  // kNmtStateChanged, kBootUp
   canopen::Emergency emergency;            // kEmergency
   BusState bus_state = BusState::kActive;  // kBusError
   std::string text;                        // human-readable cause
@@ -47,6 +58,7 @@ struct MasterStats {
   uint64_t sdo_transfers = 0;
   uint64_t sdo_aborts = 0;
   uint64_t sdo_timeouts = 0;
+  uint64_t sdo_stray = 0;  // SDO answers that matched no request (late, or another object's)
 };
 
 class CanopenMaster {
@@ -74,6 +86,9 @@ class CanopenMaster {
   canopen::NmtState nmtState(uint8_t node_id) const;  // last heartbeat's state
 
   // --- SDO client (throw SdoError) ---
+  // Every confirmation is matched to its request: an initiate answer or an abort must name the
+  // requested index and sub-index, or it is dropped as a stray (a late answer to an earlier,
+  // timed-out request is never taken for the next one); segments must alternate the toggle.
   std::vector<uint8_t> sdoUpload(uint8_t node_id, uint16_t index, uint8_t sub);
   void sdoDownload(uint8_t node_id, uint16_t index, uint8_t sub, const std::vector<uint8_t>& data);
   uint64_t uploadUnsigned(uint8_t node_id, uint16_t index, uint8_t sub);
@@ -126,8 +141,11 @@ class CanopenMaster {
   void dispatch(const CanFrame& frame);
   void checkHeartbeats(Clock::time_point now);
   void emit(const MasterEvent& event);
-  // Sends one SDO request and waits for the server's answer (aborts are thrown).
-  CanFrame sdoExchange(uint8_t node_id, uint16_t index, uint8_t sub, const CanFrame& request);
+  // Sends one SDO request and waits for the server's answer (aborts are thrown). With
+  // `initiate` the answer must carry the requested index and sub-index; answers that do not
+  // are counted in MasterStats::sdo_stray and ignored.
+  CanFrame sdoExchange(uint8_t node_id, uint16_t index, uint8_t sub, const CanFrame& request,
+                       bool initiate);
   void sdoAbort(uint8_t node_id, uint16_t index, uint8_t sub, uint32_t code);
   void configurePdo(uint8_t node_id, const canopen::PdoConfig& config, bool receive);
 
@@ -157,6 +175,10 @@ class CanopenMaster {
   std::condition_variable sdo_cv_;
   int sdo_node_ = -1;  // server of the transfer in progress
   std::optional<CanFrame> sdo_response_;
+  // What the awaited answer must name (initiate answers and aborts carry index/sub-index).
+  bool sdo_match_object_ = false;
+  uint16_t sdo_index_ = 0;
+  uint8_t sdo_sub_ = 0;
   std::chrono::milliseconds sdo_timeout_{200};
 };
 

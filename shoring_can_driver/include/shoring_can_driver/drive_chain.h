@@ -1,7 +1,9 @@
 // The drives of one bus as one chain: boot (NMT reset, boot-up, configuration over SDO, NMT
 // start), CiA 402 enabling through the RPDO controlword on SYNC, set-points streamed on SYNC,
-// feedback from the TPDOs, and the safety reaction: a lost heartbeat, an EMCY, a bus-off or a
-// drive in Fault quick-stops every drive of the chain; recover() brings it back.
+// feedback from the TPDOs, and the safety reaction: a lost heartbeat, an EMCY, a bus-off, a
+// drive in Fault, a boot-up message or a heartbeat whose NMT state is not Operational (a drive
+// that rebooted or dropped to pre-operational or stopped) quick-stops every drive of the chain;
+// recover() brings it back.
 #pragma once
 
 #include <atomic>
@@ -49,6 +51,9 @@ class Cia402Drive {
 
   // Pre-SYNC: next controlword and the RPDOs.
   void writeRpdos();
+  // The drive rebooted: its CiA 402 state is unknown until its next statusword (the last
+  // position stays as the best estimate).
+  void forgetStatus();
 
  private:
   void onTpdo(const canopen::PdoConfig& pdo, const CanFrame& frame);

@@ -1,30 +1,16 @@
-// Logging hook of the library: it never calls ROS itself; a node installs a sink that
-// forwards to rosout, tests may capture messages.
+// Logging of the library through shoring_common's facade (component "shoring_can_driver"):
+// it never calls ROS itself; a node installs shoring_common's rosout bridge, tests may capture
+// messages with shoring_common::setLogSink.
 #pragma once
 
-#include <functional>
-#include <sstream>
-#include <string>
+#include "shoring_common/log.h"
 
 namespace shoring_can_driver {
-
-enum class LogLevel { kDebug, kInfo, kWarn, kError };
-
-using LogSink = std::function<void(LogLevel, const std::string&)>;
-
-// Replaces the sink (thread-safe). The default sink prints warnings and errors to stderr.
-void setLogSink(LogSink sink);
-void logMessage(LogLevel level, const std::string& message);
-
+using shoring_common::LogLevel;
+constexpr const char* kLogComponent = "shoring_can_driver";
 }  // namespace shoring_can_driver
 
-#define SCD_LOG(level, expr)                                        \
-  do {                                                              \
-    std::ostringstream scd_log_stream_;                             \
-    scd_log_stream_ << expr;                                        \
-    ::shoring_can_driver::logMessage(level, scd_log_stream_.str()); \
-  } while (0)
-#define SCD_DEBUG(expr) SCD_LOG(::shoring_can_driver::LogLevel::kDebug, expr)
-#define SCD_INFO(expr) SCD_LOG(::shoring_can_driver::LogLevel::kInfo, expr)
-#define SCD_WARN(expr) SCD_LOG(::shoring_can_driver::LogLevel::kWarn, expr)
-#define SCD_ERROR(expr) SCD_LOG(::shoring_can_driver::LogLevel::kError, expr)
+#define SCD_DEBUG(expr) SHORING_LOG_DEBUG(::shoring_can_driver::kLogComponent, expr)
+#define SCD_INFO(expr) SHORING_LOG_INFO(::shoring_can_driver::kLogComponent, expr)
+#define SCD_WARN(expr) SHORING_LOG_WARN(::shoring_can_driver::kLogComponent, expr)
+#define SCD_ERROR(expr) SHORING_LOG_ERROR(::shoring_can_driver::kLogComponent, expr)

@@ -2,8 +2,9 @@
 // boot-up, an SDO server (expedited and segmented, with abort codes), heartbeat producer
 // (0x1017), configurable PDOs (0x1400-0x1A03, changed with the standard's procedure), the
 // CiA 402 state machine of cia402::transitionTable(), modes profile position, profile
-// velocity and interpolated position, motion at limited speed per SYNC, and EMCY with Fault
-// on command.
+// velocity and interpolated position, motion at limited speed per SYNC, EMCY with Fault on
+// command, reboot and pre-operational on command, and remote (RTR) requests of the TPDOs whose
+// COB-ID allows them (bit 30 clear; by default it is set: no RTR).
 #pragma once
 
 #include <chrono>
@@ -24,6 +25,9 @@ struct SimDriveOptions {
   int32_t initial_position = 0;   // counts
   int32_t max_velocity = 90000;   // counts/s (90 deg/s for milli-degrees)
   double default_cycle_s = 0.05;  // motion step per SYNC unless 0x60C2 says otherwise
+  // false: a velocity drive without interpolated position mode (no 0x60C0-0x60C2, 0x6502
+  // without ip); writing 0x60C2 is then aborted with "object does not exist".
+  bool interpolated_position = true;
 };
 
 class SimCia402Drive {
@@ -42,6 +46,12 @@ class SimCia402Drive {
   void injectFault(uint16_t emcy_code);
   // Stops answering anything and stops the heartbeat (a cut cable); false resumes.
   void setSilent(bool silent);
+  // Reboots on its own (a brown-out or a watchdog reset): boot-up message, pre-operational,
+  // CiA 402 Switch on disabled, the communication parameters back to their defaults.
+  void reboot();
+  // Drops to pre-operational on its own (as a drive does on a communication error with
+  // 0x1029 = 0): no PDOs, heartbeats carrying 0x7F.
+  void enterPreOperational();
 
   uint8_t nodeId() const { return node_id_; }
   cia402::State state() const;
@@ -69,6 +79,7 @@ class SimCia402Drive {
   void handleSdo(const CanFrame& frame);
   void handleSync();
   void handleRpdo(unsigned number, const CanFrame& frame);
+  void handleRemoteRequest(const CanFrame& frame);
   void applyRpdo(unsigned number, const std::vector<uint8_t>& data);
 
   void resetApplication();
@@ -90,6 +101,7 @@ class SimCia402Drive {
   void sendSdoAbort(uint16_t index, uint8_t sub, uint32_t code);
   void sendSdo(const uint8_t bytes[8]);
   void sendTpdos(bool on_sync);
+  std::vector<uint8_t> tpdoPayload(unsigned number);
 
   std::shared_ptr<VirtualBus> bus_;
   const uint8_t node_id_;

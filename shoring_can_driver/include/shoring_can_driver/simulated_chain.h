@@ -25,6 +25,9 @@ class SimulatedChain {
       options.initial_position = it == initial_rad.end() ? 0 : d.units.toCounts(it->second);
       options.max_velocity = d.units.toCounts(d.max_velocity_rad_s * speed_factor);
       options.default_cycle_s = std::chrono::duration<double>(config.sync_period).count();
+      // A drive run in profile velocity (the base's wheels) is simulated as a velocity drive
+      // without interpolated position mode.
+      options.interpolated_position = d.mode != cia402::Mode::kProfileVelocity;
       auto drive = std::make_unique<SimCia402Drive>(bus, d.node_id, options);
       SimCia402Drive* raw = drive.get();
       runner_.add([raw](SimulationRunner::Clock::time_point now) { raw->tick(now); });

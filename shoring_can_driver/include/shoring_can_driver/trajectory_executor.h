@@ -38,8 +38,12 @@ enum class TrajectoryError {
   kOldHeaderTimestamp = -3,
   kPathToleranceViolated = -4,
   kGoalToleranceViolated = -5,
-  kHardwareFault = -6,
 };
+
+// A hardware fault (EMCY, a drive that rebooted or left Operational, a lost heartbeat, a
+// bus-off) aborts with kPathToleranceViolated, like control_msgs has no code of its own for
+// it, and a message that starts with this prefix and names the drive and the cause.
+constexpr const char* kHardwareFaultPrefix = "hardware fault: ";
 
 struct TrajectoryDefaults {
   double path_tolerance_rad = -1.0;  // no path check unless the goal asks for one
@@ -50,6 +54,7 @@ struct TrajectoryDefaults {
 struct TrajectoryStatus {
   enum class Phase { kIdle, kActive, kSucceeded, kAborted, kPreempted } phase = Phase::kIdle;
   TrajectoryError error = TrajectoryError::kSuccessful;
+  bool hardware_fault = false;  // aborted by a chain fault (error is kPathToleranceViolated)
   std::string message;
   uint64_t goal_id = 0;
   std::vector<std::string> joint_names;

@@ -16,8 +16,8 @@ namespace shoring_can_driver {
 
 class UdpBusTransport : public CanTransport {
  public:
-  // spec: "PORT/NAME" (NAME may be empty).
-  explicit UdpBusTransport(const std::string& spec);
+  // The bus "udp:PORT/NAME" (parse the text with shoring_common::BusUri); NAME may be empty.
+  UdpBusTransport(uint16_t port, const std::string& bus_name);
   ~UdpBusTransport() override;
 
   void open() override;

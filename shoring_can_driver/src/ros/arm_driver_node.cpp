@@ -18,18 +18,18 @@ ArmDriverNode::ArmDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh
   const std::string config_path = pnh_.param<std::string>(
       "bus_config", ros::package::getPath("shoring_can_driver") + "/config/lwa4p_bus.yaml");
   config_ = loadBusConfig(config_path);
-  const std::string bus = pnh_.param<std::string>("bus", "virtual:arm");
+  const shoring_common::BusUri bus = ros_glue::busParameter(pnh_, "virtual:arm");
   if (pnh_.param("simulate", false)) {
-    if (!ros_glue::isVirtual(bus)) {
-      throw CanError("~simulate needs a virtual bus, ~bus is '" + bus + "'");
+    if (!bus.isVirtual()) {
+      throw CanError("~simulate needs a virtual bus, ~bus is '" + bus.str() + "'");
     }
-    sims_ = std::make_unique<SimulatedChain>(VirtualBus::get(bus.substr(8)), config_,
+    sims_ = std::make_unique<SimulatedChain>(VirtualBus::get(bus.name), config_,
                                              pnh_.param("sim_speed_factor", 1.5));
     sims_->powerOn();
     sim_services_ = std::make_unique<ros_glue::SimulationServices>(pnh_, *sims_, config_);
-    ROS_INFO("arm_driver: %zu simulated joints on %s", sims_->size(), bus.c_str());
+    ROS_INFO("arm_driver: %zu simulated joints on %s", sims_->size(), bus.str().c_str());
   }
-  transport_ = ros_glue::openBus(pnh_, "virtual:arm");
+  transport_ = ros_glue::openBus(pnh_, bus);
   master_ = std::make_unique<CanopenMaster>(*transport_);
   chain_ = std::make_unique<DriveChain>(*master_, config_);
   TrajectoryDefaults defaults;
@@ -124,13 +124,14 @@ void ArmDriverNode::onCancel(GoalHandle handle) {
 void ArmDriverNode::update(const ros::TimerEvent&) {
   sensor_msgs::JointState js;
   js.header.stamp = ros::Time::now();
+  bool complete = true;
   for (const JointReading& r : chain_->readings()) {
-    if (!r.has_feedback) return;  // publish only complete states
+    complete = complete && r.has_feedback;
     js.name.push_back(r.name);
     js.position.push_back(r.position_rad);
     js.velocity.push_back(r.velocity_rad_s);
   }
-  joint_states_.publish(js);
+  if (complete) joint_states_.publish(js);  // publish only complete states
 
   std::lock_guard<std::mutex> lock(goal_mutex_);
   if (!active_) return;

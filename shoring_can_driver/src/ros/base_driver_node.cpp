@@ -2,6 +2,7 @@
 
 #include <nav_msgs/Odometry.h>
 #include <ros/package.h>
+#include <sensor_msgs/JointState.h>
 
 #include <cmath>
 
@@ -21,18 +22,25 @@ BaseDriverNode::BaseDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(
   if (!(geometry.wheel_radius_m > 0) || !(geometry.track_width_m > 0)) {
     throw std::invalid_argument("~wheel_radius_m and ~track_width_m must be > 0");
   }
+  // The URDF's six wheels: the three of a side turn with that side's drive.
+  left_wheel_joints_ = pnh_.param<std::vector<std::string>>(
+      "left_wheel_joints",
+      {"wheel_front_left_joint", "wheel_middle_left_joint", "wheel_rear_left_joint"});
+  right_wheel_joints_ = pnh_.param<std::vector<std::string>>(
+      "right_wheel_joints",
+      {"wheel_front_right_joint", "wheel_middle_right_joint", "wheel_rear_right_joint"});
   odom_frame_ = pnh_.param<std::string>("odom_frame", "odom");
   base_frame_ = pnh_.param<std::string>("base_frame", "base_link");
   publish_tf_ = pnh_.param("publish_tf", true);
-  const std::string bus = pnh_.param<std::string>("bus", "virtual:base");
+  const shoring_common::BusUri bus = ros_glue::busParameter(pnh_, "virtual:base");
   if (pnh_.param("simulate", false)) {
-    if (!ros_glue::isVirtual(bus))
-      throw CanError("~simulate needs a virtual bus, ~bus is '" + bus + "'");
-    sims_ = std::make_unique<SimulatedChain>(VirtualBus::get(bus.substr(8)), config_, 1.0);
+    if (!bus.isVirtual())
+      throw CanError("~simulate needs a virtual bus, ~bus is '" + bus.str() + "'");
+    sims_ = std::make_unique<SimulatedChain>(VirtualBus::get(bus.name), config_, 1.0);
     sims_->powerOn();
     sim_services_ = std::make_unique<ros_glue::SimulationServices>(pnh_, *sims_, config_);
   }
-  transport_ = ros_glue::openBus(pnh_, "virtual:base");
+  transport_ = ros_glue::openBus(pnh_, bus);
   master_ = std::make_unique<CanopenMaster>(*transport_);
   chain_ = std::make_unique<DriveChain>(*master_, config_);
   base_ = std::make_unique<BaseController>(
@@ -45,7 +53,10 @@ BaseDriverNode::BaseDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(
     boot_ = std::make_unique<ros_glue::BootRetry>(nh_, pnh_, *chain_, "base_driver");
   }
   services_ = std::make_unique<ros_glue::ChainServices>(pnh_, *chain_);
+  left_index_ = chain_->indexOf(left);  // checked by BaseController
+  right_index_ = chain_->indexOf(right);
   odom_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
+  joint_states_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
   diagnostics_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
   cmd_vel_ = nh_.subscribe("cmd_vel", 10, &BaseDriverNode::onCmdVel, this);
   publish_timer_ = nh_.createTimer(ros::Duration(1.0 / pnh_.param("publish_rate_hz", 50.0)),
@@ -88,6 +99,21 @@ void BaseDriverNode::publish(const ros::TimerEvent&) {
   for (int i : {0, 7, 35}) odom.twist.covariance[size_t(i)] = 0.01;
   for (int i : {14, 21, 28}) odom.twist.covariance[size_t(i)] = 1e6;
   odom_.publish(odom);
+  const Cia402Drive& left = chain_->drive(size_t(left_index_));
+  const Cia402Drive& right = chain_->drive(size_t(right_index_));
+  if (left.hasFeedback() && right.hasFeedback()) {
+    sensor_msgs::JointState js;
+    js.header.stamp = now;
+    for (const auto& [names, drive] :
+         {std::pair{&left_wheel_joints_, &left}, std::pair{&right_wheel_joints_, &right}}) {
+      for (const std::string& name : *names) {
+        js.name.push_back(name);
+        js.position.push_back(drive->positionRad());  // wheel angle, rad
+        js.velocity.push_back(drive->velocityRadS());
+      }
+    }
+    joint_states_.publish(js);
+  }
   if (publish_tf_) {
     geometry_msgs::TransformStamped t;
     t.header = odom.header;

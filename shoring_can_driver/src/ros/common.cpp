@@ -2,35 +2,31 @@
 
 #include "shoring_can_driver/candump_log.h"
 #include "shoring_can_driver/logging.h"
+#include "shoring_common/rosout_log.h"
+
+#include <cmath>
 
 namespace shoring_can_driver {
 namespace ros_glue {
 
-void bridgeLogging() {
-  setLogSink([](LogLevel level, const std::string& message) {
-    switch (level) {
-      case LogLevel::kDebug:
-        ROS_DEBUG_NAMED("shoring_can_driver", "%s", message.c_str());
-        break;
-      case LogLevel::kInfo:
-        ROS_INFO_NAMED("shoring_can_driver", "%s", message.c_str());
-        break;
-      case LogLevel::kWarn:
-        ROS_WARN_NAMED("shoring_can_driver", "%s", message.c_str());
-        break;
-      case LogLevel::kError:
-        ROS_ERROR_NAMED("shoring_can_driver", "%s", message.c_str());
-        break;
-    }
-  });
+void bridgeLogging() { shoring_common::bridgeLogToRosout(); }
+
+shoring_common::BusUri busParameter(ros::NodeHandle& pnh, const std::string& default_bus) {
+  const std::string text = pnh.param<std::string>("bus", default_bus);
+  try {
+    return shoring_common::BusUri::parse(text);
+  } catch (const shoring_common::BusUriError& e) {
+    throw CanError(pnh.resolveName("bus") + ": " + e.what());
+  }
 }
 
-bool isVirtual(const std::string& bus_uri) { return bus_uri.rfind("virtual:", 0) == 0; }
-
-std::unique_ptr<CanTransport> openBus(ros::NodeHandle& pnh, const std::string& default_bus) {
-  const std::string bus = pnh.param<std::string>("bus", default_bus);
+std::unique_ptr<CanTransport> openBus(ros::NodeHandle& pnh, const shoring_common::BusUri& bus) {
   const std::string record = pnh.param<std::string>("record", "");
   const double speed = pnh.param<double>("replay_speed", 1.0);
+  if (!std::isfinite(speed) || speed < 0) {
+    throw CanError(pnh.resolveName("replay_speed") + " is " + std::to_string(speed) +
+                   ": give a finite speed >= 0 (0: as fast as possible)");
+  }
   auto transport = makeTransport(bus, record, speed);
   transport->open();
   ROS_INFO("%s: bus %s%s", ros::this_node::getName().c_str(), transport->name().c_str(),
@@ -132,6 +128,22 @@ SimulationServices::SimulationServices(ros::NodeHandle& pnh, SimulatedChain& sim
               sim->setSilent(true);
               res.success = true;
               res.message = name + ": simulated drive is silent";
+              return true;
+            }));
+    servers_.push_back(
+        pnh.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
+            "sim/" + d.name + "/reboot", [sim, name = d.name](auto&, auto& res) {
+              sim->reboot();
+              res.success = true;
+              res.message = name + ": simulated drive rebooted (boot-up, pre-operational)";
+              return true;
+            }));
+    servers_.push_back(
+        pnh.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
+            "sim/" + d.name + "/enter_preoperational", [sim, name = d.name](auto&, auto& res) {
+              sim->enterPreOperational();
+              res.success = true;
+              res.message = name + ": simulated drive dropped to pre-operational";
               return true;
             }));
     servers_.push_back(

@@ -7,10 +7,10 @@
 namespace shoring_can_driver {
 
 DeviceSimulatorNode::DeviceSimulatorNode(ros::NodeHandle&, ros::NodeHandle& pnh) : pnh_(pnh) {
-  std::string bus;
-  if (!pnh_.getParam("bus", bus)) throw CanError("~bus is required (e.g. udp:47000/arm)");
-  if (ros_glue::isVirtual(bus)) {
-    throw CanError("~bus '" + bus + "' is in-process: use the drivers' ~simulate instead");
+  if (!pnh_.hasParam("bus")) throw CanError("~bus is required (e.g. udp:47000/arm)");
+  const shoring_common::BusUri bus = ros_glue::busParameter(pnh_, "");
+  if (bus.isVirtual()) {
+    throw CanError("~bus '" + bus.str() + "' is in-process: use the drivers' ~simulate instead");
   }
   internal_ = std::make_shared<VirtualBus>(ros::this_node::getName());
   outside_ = makeTransport(bus);

@@ -19,12 +19,19 @@ GripperDriverNode::GripperDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
   if (!(limits.closed_width_mm < limits.open_width_mm)) {
     throw std::invalid_argument("~closed_width_mm must be below ~open_width_mm");
   }
-  joint_name_ = pnh_.param<std::string>("joint_name", "gripper_finger_joint");
-  const std::string bus = pnh_.param<std::string>("bus", "virtual:gripper");
+  // The URDF's two prismatic fingers; each moves half the opening width.
+  finger_joints_ = {pnh_.param<std::string>("left_finger_joint", "gripper_finger_left_joint"),
+                    pnh_.param<std::string>("right_finger_joint", "gripper_finger_right_joint")};
+  if (pnh_.hasParam("joint_name")) {
+    ROS_WARN("gripper_driver: ~joint_name is no longer read: the fingers are "
+             "~left_finger_joint (%s) and ~right_finger_joint (%s)",
+             finger_joints_[0].c_str(), finger_joints_[1].c_str());
+  }
+  const shoring_common::BusUri bus = ros_glue::busParameter(pnh_, "virtual:gripper");
   if (pnh_.param("simulate", false)) {
-    if (!ros_glue::isVirtual(bus))
-      throw CanError("~simulate needs a virtual bus, ~bus is '" + bus + "'");
-    sim_ = std::make_unique<SimWsgGripper>(VirtualBus::get(bus.substr(8)), command_id, reply_id);
+    if (!bus.isVirtual())
+      throw CanError("~simulate needs a virtual bus, ~bus is '" + bus.str() + "'");
+    sim_ = std::make_unique<SimWsgGripper>(VirtualBus::get(bus.name), command_id, reply_id);
     sim_runner_.add([this](SimulationRunner::Clock::time_point now) { sim_->tick(now); });
     sim_runner_.start();
     auto add_sim = [&](const char* name, std::function<std::string()> action) {
@@ -45,7 +52,7 @@ GripperDriverNode::GripperDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
       return std::string("no part between the fingers");
     });
   }
-  transport_ = ros_glue::openBus(pnh_, "virtual:gripper");
+  transport_ = ros_glue::openBus(pnh_, bus);
   master_ = std::make_unique<CanopenMaster>(*transport_);
   gripper_ = std::make_unique<wsg::WsgGripper>(*master_, command_id, reply_id, limits);
   master_->start();
@@ -138,9 +145,10 @@ void GripperDriverNode::poll(const ros::TimerEvent&) {
   {
     std::lock_guard<std::mutex> state(state_mutex_);
     js.header.stamp = ros::Time::now();
-    js.name = {joint_name_};
-    js.position = {width_mm_ / 2000.0};  // one finger's travel from the middle, m
-    js.effort = {force_n_};
+    js.name = finger_joints_;
+    const double finger_m = width_mm_ / 2000.0;  // each finger's travel from the middle, m
+    js.position = {finger_m, finger_m};
+    js.effort = {force_n_, force_n_};  // grip force (N) on each finger
     diagnostic_msgs::DiagnosticStatus s;
     s.name = ros::this_node::getName() + ": WSG gripper";
     s.hardware_id = transport_->name();

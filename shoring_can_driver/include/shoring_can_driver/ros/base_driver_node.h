@@ -1,5 +1,5 @@
 // base_driver: the Forbot base on CAN: cmd_vel in; odom (nav_msgs/Odometry) and tf
-// odom -> base_link out; ~init, ~recover, ~halt, ~shutdown; diagnostics.
+// odom -> base_link and the six wheel joints on joint_states out; ~init, ~recover, ~halt, ~shutdown; diagnostics.
 #pragma once
 
 #include <geometry_msgs/Twist.h>
@@ -7,6 +7,8 @@
 #include <tf2_ros/transform_broadcaster.h>
 
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "shoring_can_driver/diff_drive.h"
 #include "shoring_can_driver/ros/common.h"
@@ -34,9 +36,11 @@ class BaseDriverNode {
   std::unique_ptr<ros_glue::SimulationServices> sim_services_;
   tf2_ros::TransformBroadcaster tf_;
   std::string odom_frame_, base_frame_;
+  std::vector<std::string> left_wheel_joints_, right_wheel_joints_;
+  int left_index_ = -1, right_index_ = -1;
   bool publish_tf_ = true;
   ros::Subscriber cmd_vel_;
-  ros::Publisher odom_, diagnostics_;
+  ros::Publisher odom_, joint_states_, diagnostics_;
   std::unique_ptr<ros_glue::BootRetry> boot_;
   ros::Timer publish_timer_, diagnostics_timer_;
 };

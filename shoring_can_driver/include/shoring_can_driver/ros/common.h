@@ -13,18 +13,22 @@
 #include "shoring_can_driver/drive_chain.h"
 #include "shoring_can_driver/simulated_chain.h"
 #include "shoring_can_driver/transport.h"
+#include "shoring_common/bus_uri.h"
 
 namespace shoring_can_driver {
 namespace ros_glue {
 
-// Sends the library's messages to rosout (named logger "shoring_can_driver").
+// Sends the library's messages to rosout (logger "ros.shoring_can_driver").
 void bridgeLogging();
 
-// ~bus ("socketcan:can0", "virtual:NAME", "replay:FILE"), ~record (candump log path),
-// ~replay_speed. Throws CanError naming the bad parameter.
-std::unique_ptr<CanTransport> openBus(ros::NodeHandle& private_nh, const std::string& default_bus);
+// ~bus ("socketcan:can0", "virtual:NAME", "udp:PORT/NAME", "replay:FILE"), parsed once;
+// throws CanError naming the parameter.
+shoring_common::BusUri busParameter(ros::NodeHandle& private_nh, const std::string& default_bus);
 
-bool isVirtual(const std::string& bus_uri);
+// Opens the bus, with ~record (candump log path) and ~replay_speed. Throws CanError naming the
+// bad parameter.
+std::unique_ptr<CanTransport> openBus(ros::NodeHandle& private_nh,
+                                      const shoring_common::BusUri& bus);
 
 // init / recover / halt / shutdown (std_srvs/Trigger) of a chain, advertised under `nh`.
 class ChainServices {

@@ -7,6 +7,8 @@
 
 #include <memory>
 #include <mutex>
+#include <string>
+#include <vector>
 
 #include "shoring_can_driver/ros/common.h"
 #include "shoring_can_driver/sim_runner.h"
@@ -38,7 +40,7 @@ class GripperDriverNode {
   double force_n_ = 0.0;
   std::string grasping_ = "unknown";
   std::string last_error_;
-  std::string joint_name_;
+  std::vector<std::string> finger_joints_;  // left, right
   std::vector<ros::ServiceServer> services_;
   ros::Publisher joint_states_, diagnostics_;
   ros::Timer poll_timer_;
