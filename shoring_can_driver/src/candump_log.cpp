@@ -58,7 +58,8 @@ LoggedFrame parseCandumpLine(const std::string& line) {
     const size_t column = frame_text.find_first_not_of(" \t", gap);
     const std::string direction = frame_text.substr(column);
     if (direction != "R" && direction != "T") {
-      throw std::invalid_argument("'" + direction + "' after the frame is not a direction (R or T)");
+      throw std::invalid_argument("'" + direction +
+                                  "' after the frame is not a direction (R or T)");
     }
     logged.direction = direction[0];
     frame_text.erase(gap);

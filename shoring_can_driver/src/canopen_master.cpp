@@ -211,8 +211,8 @@ void CanopenMaster::dispatch(const CanFrame& frame) {
       event.nmt_state = now_state;
       event.nmt_previous = previous;
       event.text = "heartbeat of node " + std::to_string(node) + ": NMT state " +
-                   canopen::nmtStateName(now_state) + " (was " +
-                   canopen::nmtStateName(previous) + ")";
+                   canopen::nmtStateName(now_state) + " (was " + canopen::nmtStateName(previous) +
+                   ")";
       emit(event);
     }
     if (resumed) {
@@ -426,8 +426,7 @@ void CanopenMaster::sdoDownload(uint8_t node, uint16_t index, uint8_t sub,
   } else {
     uint8_t size[4];
     canopen::writeLe(size, 4, data.size());
-    expectAnswer(sdoExchange(node, index, sub, sdoFrame(node, 0x21, index, sub, size, 4), true),
-                 3);
+    expectAnswer(sdoExchange(node, index, sub, sdoFrame(node, 0x21, index, sub, size, 4), true), 3);
     bool toggle = false;
     size_t offset = 0;
     do {

@@ -160,7 +160,9 @@ TEST_F(MasterTest, PdoMappingOverSdoThenSyncedTpdoCarriesTheMappedObjects) {
   master_.configureRpdo(3, rpdo);
   EXPECT_EQ(master_.uploadUnsigned(3, 0x1A00, 0), 2u);
   EXPECT_EQ(master_.uploadUnsigned(3, 0x1A00, 2), 0x60640020u);
-  EXPECT_EQ(master_.uploadUnsigned(3, 0x1800, 1), 0x183u);
+  // Valid (bit 31 clear), remote requests not allowed (bit 30 set), COB-ID 0x183.
+  EXPECT_EQ(master_.uploadUnsigned(3, 0x1800, 1), 0x40000183u);
+  EXPECT_EQ(master_.uploadUnsigned(3, 0x1400, 1), 0x203u);
   std::atomic<int> tpdos{0};
   std::atomic<uint16_t> statusword{0};
   master_.onCobId(0x183, [&](const CanFrame& f) {

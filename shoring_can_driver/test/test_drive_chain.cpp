@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cstdio>
+#include <mutex>
 #include <thread>
 
 #include "shoring_can_driver/candump_log.h"
@@ -60,8 +61,8 @@ drive_defaults:
 
 class ArmTest : public ::testing::Test {
  protected:
-  explicit ArmTest(const std::string& bus_name = "arm_test")
-      : config_(fastConfig()),
+  explicit ArmTest(const std::string& bus_name = "arm_test", BusConfig config = fastConfig())
+      : config_(std::move(config)),
         bus_(std::make_shared<VirtualBus>(bus_name)),
         sims_(bus_, config_),
         transport_(bus_),
@@ -93,7 +94,151 @@ class ArmTest : public ::testing::Test {
   TrajectoryExecutor executor_;
 };
 
+// Frames on the bus in the order they were sent, seen by a listener of its own.
+class FrameLog {
+ public:
+  explicit FrameLog(std::shared_ptr<VirtualBus> bus) : bus_(std::move(bus)) {
+    id_ = bus_->addListener([this](const CanFrame& f) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      frames_.push_back(f);
+    });
+  }
+  ~FrameLog() { bus_->removeListener(id_); }
+  std::vector<CanFrame> frames() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return frames_;
+  }
+
+ private:
+  std::shared_ptr<VirtualBus> bus_;
+  int id_;
+  mutable std::mutex mutex_;
+  std::vector<CanFrame> frames_;
+};
+
+// SYNCs sent between frame `from` and the first RPDO1 to `node` with the Quick stop command
+// (controlword xxxx x01x, CiA 402), or -1 when none was sent.
+int syncsBeforeQuickStop(const std::vector<CanFrame>& frames, size_t from, uint8_t node) {
+  int syncs = 0;
+  for (size_t i = from; i < frames.size(); ++i) {
+    const CanFrame& f = frames[i];
+    if (f.id == canopen::kSyncCobId) syncs++;
+    if (f.id == canopen::kRpdoBase[0] + node && f.dlc >= 2 && (f.data[0] & 0x87) == 0x02) {
+      return syncs;
+    }
+  }
+  return -1;
+}
+
+size_t indexOf(const std::vector<CanFrame>& frames, const CanFrame& wanted) {
+  for (size_t i = 0; i < frames.size(); ++i) {
+    if (frames[i] == wanted) return i;
+  }
+  return frames.size();
+}
+
+// Heartbeats that count as lost only after 20 s: a fault within the test's waits comes from
+// what the heartbeats say (boot-up, NMT state), not from their absence.
+BusConfig patientHeartbeatConfig() {
+  BusConfig config = fastConfig();
+  config.heartbeat_timeout_factor = 1000.0;
+  return config;
+}
+
+class PatientArmTest : public ArmTest {
+ protected:
+  PatientArmTest() : ArmTest("arm_patient_test", patientHeartbeatConfig()) {}
+};
+
 }  // namespace
+
+TEST_F(PatientArmTest, DriveThatRebootsMidTrajectoryStopsTheChainAndAbortsNamingIt) {
+  chain_.init();
+  FrameLog log(bus_);
+  TrajectoryError error;
+  std::string message;
+  ASSERT_NE(executor_.start(goalTo({0.5, 0.5, 0.5, 0.5, 0.5, 0.5}, 1.0), &error, &message), 0u);
+  std::this_thread::sleep_for(milliseconds(300));
+  sims_.find("arm_4_joint")->reboot();  // node 6
+  ASSERT_EQ(waitDone(), Phase::kAborted);
+  const TrajectoryStatus status = executor_.status();
+  EXPECT_EQ(status.error, TrajectoryError::kPathToleranceViolated);
+  EXPECT_TRUE(status.hardware_fault);
+  EXPECT_NE(status.message.find("hardware fault: arm_4_joint (node 6)"), std::string::npos)
+      << status.message;
+  EXPECT_NE(status.message.find("boot-up"), std::string::npos) << status.message;
+  EXPECT_EQ(chain_.state(), ChainState::kFault);
+  EXPECT_NE(chain_.faultCause().find("rebooted"), std::string::npos) << chain_.faultCause();
+  // Within one SYNC of the boot-up message (the robot's SYNC is half its heartbeat period),
+  // the master commands Quick stop to the other drives: counted in frames, not in time.
+  ASSERT_TRUE(waitFor([&] {
+    const auto frames = log.frames();
+    return syncsBeforeQuickStop(frames, indexOf(frames, CanFrame(0x706, {0x00})), 3) >= 0;
+  }));
+  const auto frames = log.frames();
+  const size_t boot = indexOf(frames, CanFrame(0x706, {0x00}));
+  ASSERT_LT(boot, frames.size()) << "no boot-up message of node 6 on the bus";
+  for (uint8_t node : {3, 4, 5, 7, 8}) {
+    const int syncs = syncsBeforeQuickStop(frames, boot, node);
+    EXPECT_GE(syncs, 0) << "node " << int(node);
+    EXPECT_LE(syncs, 1) << "node " << int(node);
+  }
+  ASSERT_TRUE(waitFor([&] {
+    for (size_t i = 0; i < 6; ++i) {
+      if (i != 3 && sims_.at(i).state() != State::kQuickStopActive) return false;
+    }
+    return true;
+  }));
+  // The master no longer shows the rebooted drive's last statusword.
+  for (const JointReading& r : chain_.readings()) {
+    if (r.name != "arm_4_joint") continue;
+    EXPECT_EQ(r.nmt, canopen::NmtState::kPreOperational);
+    EXPECT_NE(r.state, State::kOperationEnabled);
+  }
+  ASSERT_NO_THROW(chain_.recover());
+  EXPECT_EQ(chain_.state(), ChainState::kReady);
+  EXPECT_EQ(sims_.find("arm_4_joint")->state(), State::kOperationEnabled);
+  ASSERT_NE(executor_.start(goalTo({0.0, 0.0, 0.0, 0.0, 0.0, 0.0}, 0.5), &error, &message), 0u)
+      << message;
+  EXPECT_EQ(waitDone(), Phase::kSucceeded) << executor_.status().message;
+}
+
+TEST_F(PatientArmTest, DriveThatDropsToPreOperationalStopsTheChainNamingIt) {
+  chain_.init();
+  FrameLog log(bus_);
+  TrajectoryError error;
+  std::string message;
+  ASSERT_NE(executor_.start(goalTo({-0.5, 0.5, -0.5, 0.5, -0.5, 0.5}, 1.0), &error, &message), 0u);
+  std::this_thread::sleep_for(milliseconds(300));
+  sims_.find("arm_2_joint")->enterPreOperational();  // node 4
+  ASSERT_EQ(waitDone(), Phase::kAborted);
+  const TrajectoryStatus status = executor_.status();
+  EXPECT_TRUE(status.hardware_fault);
+  EXPECT_NE(status.message.find("arm_2_joint (node 4): left Operational"), std::string::npos)
+      << status.message;
+  EXPECT_NE(status.message.find("pre-operational"), std::string::npos) << status.message;
+  // Within one SYNC of the first heartbeat that says pre-operational.
+  ASSERT_TRUE(waitFor([&] {
+    const auto frames = log.frames();
+    return syncsBeforeQuickStop(frames, indexOf(frames, CanFrame(0x704, {0x7F})), 3) >= 0;
+  }));
+  const auto frames = log.frames();
+  const size_t beat = indexOf(frames, CanFrame(0x704, {0x7F}));
+  ASSERT_LT(beat, frames.size());
+  EXPECT_LE(syncsBeforeQuickStop(frames, beat, 3), 1);
+  ASSERT_NO_THROW(chain_.recover());
+  EXPECT_EQ(chain_.state(), ChainState::kReady);
+}
+
+TEST_F(ArmTest, ShutdownsStoppedHeartbeatsAreNoFault) {
+  chain_.init();
+  chain_.shutdown();
+  // The drives keep beating, now "stopped" (0x04): not a drive leaving Operational.
+  std::this_thread::sleep_for(milliseconds(200));
+  EXPECT_EQ(chain_.state(), ChainState::kShutdown);
+  EXPECT_EQ(chain_.faultCause(), "");
+  EXPECT_EQ(master_.nmtState(3), canopen::NmtState::kStopped);
+}
 
 TEST(BusConfig, TheLwa4pBusIsSixJointsOnNodes3To8) {
   const BusConfig c = loadBusConfig(kConfigPath);
@@ -137,6 +282,10 @@ TEST(BusConfig, BadConfigurationsNameTheField) {
                 .find("reserved"),
             std::string::npos);
   EXPECT_NE(configError(base + "drives: [{name: a, node_id: three}]").find("node_id"),
+            std::string::npos);
+  EXPECT_NE(configError(base + "drives: [{name: a, node_id: 3, tpdo: [{number: 1, cob_id: "
+                               "0x40000183, mapping: [{index: 0x6041, bits: 16}]}]}]")
+                .find("cob_id"),
             std::string::npos);
   EXPECT_THROW(loadBusConfig("/nonexistent.yaml"), ConfigError);
 }

@@ -46,9 +46,9 @@ struct MasterEvent {
   uint8_t node = 0;
   canopen::NmtState nmt_state = canopen::NmtState::kUnknown;     // kNmtStateChanged, kBootUp
   canopen::NmtState nmt_previous = canopen::NmtState::kUnknown;  // kNmtStateChanged, kBootUp
-  canopen::Emergency emergency;            // kEmergency
-  BusState bus_state = BusState::kActive;  // kBusError
-  std::string text;                        // human-readable cause
+  canopen::Emergency emergency;                                  // kEmergency
+  BusState bus_state = BusState::kActive;                        // kBusError
+  std::string text;                                              // human-readable cause
 };
 
 struct MasterStats {

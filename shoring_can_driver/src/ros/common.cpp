@@ -1,10 +1,10 @@
 #include "shoring_can_driver/ros/common.h"
 
+#include <cmath>
+
 #include "shoring_can_driver/candump_log.h"
 #include "shoring_can_driver/logging.h"
 #include "shoring_common/rosout_log.h"
-
-#include <cmath>
 
 namespace shoring_can_driver {
 namespace ros_glue {

@@ -23,9 +23,10 @@ GripperDriverNode::GripperDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
   finger_joints_ = {pnh_.param<std::string>("left_finger_joint", "gripper_finger_left_joint"),
                     pnh_.param<std::string>("right_finger_joint", "gripper_finger_right_joint")};
   if (pnh_.hasParam("joint_name")) {
-    ROS_WARN("gripper_driver: ~joint_name is no longer read: the fingers are "
-             "~left_finger_joint (%s) and ~right_finger_joint (%s)",
-             finger_joints_[0].c_str(), finger_joints_[1].c_str());
+    ROS_WARN(
+        "gripper_driver: ~joint_name is no longer read: the fingers are "
+        "~left_finger_joint (%s) and ~right_finger_joint (%s)",
+        finger_joints_[0].c_str(), finger_joints_[1].c_str());
   }
   const shoring_common::BusUri bus = ros_glue::busParameter(pnh_, "virtual:gripper");
   if (pnh_.param("simulate", false)) {

@@ -18,7 +18,8 @@ TEST(RosoutLog, ForwardsToTheComponentsLoggerAndFollowsItsLevel) {
   testing::internal::CaptureStdout();
   SHORING_LOG_DEBUG("shoring_bridge_test", "hidden detail");
   EXPECT_EQ(testing::internal::GetCapturedStdout().find("hidden detail"), std::string::npos);
-  ASSERT_TRUE(ros::console::set_logger_level("ros.shoring_bridge_test", ros::console::levels::Debug));
+  ASSERT_TRUE(
+      ros::console::set_logger_level("ros.shoring_bridge_test", ros::console::levels::Debug));
   ros::console::notifyLoggerLevelsChanged();
   testing::internal::CaptureStdout();
   SHORING_LOG_DEBUG("shoring_bridge_test", "shown detail");

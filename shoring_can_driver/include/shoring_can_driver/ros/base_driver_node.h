@@ -1,5 +1,6 @@
 // base_driver: the Forbot base on CAN: cmd_vel in; odom (nav_msgs/Odometry) and tf
-// odom -> base_link and the six wheel joints on joint_states out; ~init, ~recover, ~halt, ~shutdown; diagnostics.
+// odom -> base_link and the six wheel joints on joint_states out; ~init, ~recover, ~halt,
+// ~shutdown; diagnostics.
 #pragma once
 
 #include <geometry_msgs/Twist.h>
