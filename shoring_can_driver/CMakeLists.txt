@@ -116,6 +116,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/arm_driver_udp.test)
   add_rostest(test/gripper_driver.test)
   add_rostest(test/base_driver.test)
+  add_rostest(test/python_canopen.test)
   # The launch files parse and name existing packages and nodes.
   find_package(roslaunch REQUIRED)
   roslaunch_add_file_check(launch)

@@ -1,0 +1,126 @@
+#!/usr/bin/python3
+"""python-canopen, an independent CANopen stack, against the simulated drives of
+device_simulator on a `udp:` bus: SDO (expedited, segmented, both ways, aborts), NMT,
+heartbeat and boot-up as python-canopen implements CiA 301."""
+
+import glob
+import os
+import sys
+import time
+import unittest
+
+import rospy
+import rostest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+try:
+    import canopen
+except ImportError as missing:
+    # rostest starts this script with ROS's /usr/bin/python3; python-canopen is in the
+    # workspace's virtual environment (deps/requirements.txt), beside the source space.
+    sites = glob.glob(os.path.join(HERE, "../../.venv/lib/python3*/site-packages"))
+    if not sites:
+        raise ImportError(
+            "python-canopen not found: run `make venv` (deps/requirements.txt)"
+        ) from missing
+    sys.path.append(os.path.abspath(sites[0]))
+    import canopen
+from canopen import objectdictionary as odict  # noqa: E402
+from udp_can_bus import UdpCanBus  # noqa: E402
+
+
+def variable(index, sub, name, data_type, access="rw"):
+    v = odict.ODVariable(name, index, sub)
+    v.data_type = data_type
+    v.access_type = access
+    return v
+
+
+def drive_dictionary():
+    """What python-canopen needs to know of a simulated PowerBall joint (CiA 301/402)."""
+    od = odict.ObjectDictionary()
+    od.add_object(variable(0x1000, 0, "Device type", odict.UNSIGNED32, "ro"))
+    od.add_object(variable(0x1008, 0, "Manufacturer device name", odict.VISIBLE_STRING, "ro"))
+    od.add_object(variable(0x1017, 0, "Producer heartbeat time", odict.UNSIGNED16))
+    identity = odict.ODRecord("Identity object", 0x1018)
+    for sub, name in enumerate(["Vendor-ID", "Product code", "Revision", "Serial"], 1):
+        identity.add_member(variable(0x1018, sub, name, odict.UNSIGNED32, "ro"))
+    od.add_object(identity)
+    od.add_object(variable(0x6040, 0, "Controlword", odict.UNSIGNED16))
+    od.add_object(variable(0x6041, 0, "Statusword", odict.UNSIGNED16, "ro"))
+    od.add_object(variable(0x6060, 0, "Modes of operation", odict.INTEGER8))
+    return od
+
+
+class PythonCanopenTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("rostest_python_canopen")
+        port, _, name = rospy.get_param("~bus").partition(":")[2].partition("/")
+        rospy.wait_for_service("/device_simulator/sim/arm_1_joint/reboot", 30)
+        cls.network = canopen.Network(UdpCanBus(int(port), name))
+        cls.network.connect()
+        cls.node = cls.network.add_node(3, drive_dictionary())  # arm_1_joint
+        cls.node.sdo.RESPONSE_TIMEOUT = 2.0  # a loaded machine
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.network.disconnect()
+
+    def test_1_expedited_and_segmented_uploads(self):
+        self.assertEqual(self.node.sdo["Device type"].raw, 0x00020192)  # CiA 402 drive
+        self.assertEqual(self.node.sdo["Device type"].raw & 0xFFFF, 402)
+        # 27 bytes: a segmented upload, python-canopen's segments and toggles.
+        self.assertEqual(
+            self.node.sdo["Manufacturer device name"].raw, "simulated drive arm_1_joint"
+        )
+        self.assertEqual(self.node.sdo[0x1018][4].raw, 1003)  # serial 1000 + node id
+
+    def test_2_expedited_and_segmented_downloads(self):
+        self.node.sdo["Producer heartbeat time"].raw = 40
+        self.assertEqual(self.node.sdo["Producer heartbeat time"].raw, 40)
+        self.node.sdo.download(0x1017, 0, (60).to_bytes(2, "little"), force_segment=True)
+        self.assertEqual(self.node.sdo.upload(0x1017, 0), (60).to_bytes(2, "little"))
+        self.node.sdo["Producer heartbeat time"].raw = 0
+
+    def test_3_aborts_carry_the_standards_codes(self):
+        with self.assertRaises(canopen.SdoAbortedError) as no_object:
+            self.node.sdo.upload(0x3000, 0)
+        self.assertEqual(no_object.exception.code, 0x06020000)
+        with self.assertRaises(canopen.SdoAbortedError) as read_only:
+            self.node.sdo.download(0x1000, 0, b"\0\0\0\0")
+        self.assertEqual(read_only.exception.code, 0x06010002)
+        with self.assertRaises(canopen.SdoAbortedError) as value_range:
+            self.node.sdo["Modes of operation"].raw = 9
+        self.assertEqual(value_range.exception.code, 0x06090030)
+
+    def test_4_nmt_heartbeat_and_boot_up(self):
+        self.node.sdo["Producer heartbeat time"].raw = 50
+        self.assertEqual(self.node.nmt.wait_for_heartbeat(timeout=5), "PRE-OPERATIONAL")
+        self.node.nmt.state = "OPERATIONAL"
+        deadline = time.monotonic() + 5
+        while self.node.nmt.wait_for_heartbeat(timeout=5) != "OPERATIONAL":
+            self.assertLess(time.monotonic(), deadline, "never operational")
+        self.node.nmt.state = "RESET"
+        self.node.nmt.wait_for_bootup(timeout=5)  # raises on a timeout
+        # The reset restored the default heartbeat time (0): no more heartbeats.
+        self.assertEqual(self.node.sdo["Producer heartbeat time"].raw, 0)
+
+    def test_5_cia402_statusword_through_the_enable_sequence(self):
+        def state_bits():
+            return self.node.sdo["Statusword"].raw & 0x6F
+
+        self.assertEqual(state_bits() & 0x4F, 0x40)  # Switch on disabled
+        self.node.sdo["Controlword"].raw = 0x06
+        self.assertEqual(state_bits(), 0x21)  # Ready to switch on
+        self.node.sdo["Controlword"].raw = 0x07
+        self.assertEqual(state_bits(), 0x23)  # Switched on
+        self.node.sdo["Controlword"].raw = 0x00
+        self.assertEqual(state_bits() & 0x4F, 0x40)
+
+
+if __name__ == "__main__":
+    rostest.rosrun(
+        "shoring_can_driver", "python_canopen_against_the_simulated_drives", PythonCanopenTest
+    )
