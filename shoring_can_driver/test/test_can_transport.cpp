@@ -128,6 +128,42 @@ TEST(CandumpLog, ParsesAndFormatsCanUtilsLines) {
   EXPECT_EQ(parseCandumpLine("(0.1) can0 080#").frame.dlc, 0);
 }
 
+TEST(CandumpLog, ReadsTheDirectionColumnPythonCanWrites) {
+  // Lines as python-can's CanutilsLogWriter writes them (python-can 4.6): " T" for a frame the
+  // writer sent, " R" for one it received, also after a remote request and an empty frame.
+  const std::string path = tempPath("python_can.log");
+  std::ofstream(path) << "(1700000000.123456) can0 601#4000100000000000 T\n"
+                         "(1700000000.124000) can0 581#4300100092010200 R\n"
+                         "(1700000000.125000) can0 705#R R\n"
+                         "(1700000000.126000) can0 1F334455#1122 R\n"
+                         "(1700000000.127000) can0 080# R\n"
+                         "(1700000000.128000) can0 20000040#0000000000000000\n";
+  const auto frames = readCandumpLog(path);
+  ASSERT_EQ(frames.size(), 6u);
+  EXPECT_EQ(frames[0].direction, 'T');
+  EXPECT_EQ(frames[0].frame, CanFrame(0x601, {0x40, 0x00, 0x10, 0x00, 0, 0, 0, 0}));
+  EXPECT_EQ(frames[1].direction, 'R');
+  EXPECT_EQ(frames[1].frame, CanFrame(0x581, {0x43, 0x00, 0x10, 0x00, 0x92, 0x01, 0x02, 0x00}));
+  EXPECT_TRUE(frames[2].frame.is_rtr);
+  EXPECT_EQ(frames[2].frame.id, 0x705u);
+  EXPECT_EQ(frames[2].direction, 'R');
+  EXPECT_TRUE(frames[3].frame.is_extended);
+  EXPECT_EQ(frames[4].frame.dlc, 0);
+  EXPECT_EQ(frames[5].direction, 0);
+  EXPECT_TRUE(frames[5].frame.is_error);
+  EXPECT_EQ(formatCandumpLine(frames[0]), "(1700000000.123456) can0 601#4000100000000000 T");
+  // Replayed, both directions were on the bus.
+  ReplayTransport replay(path, 0.0);
+  replay.open();
+  CanFrame f;
+  int count = 0;
+  while (replay.receive(f, milliseconds(10))) count++;
+  EXPECT_EQ(count, 6);
+  std::remove(path.c_str());
+  EXPECT_THROW(parseCandumpLine("(1.0) can0 123#00 X"), std::invalid_argument);
+  EXPECT_THROW(parseCandumpLine("(1.0) can0 123#00 R T"), std::invalid_argument);
+}
+
 TEST(CandumpLog, MalformedLinesNameTheProblem) {
   auto message = [](const std::string& line) {
     try {
@@ -170,6 +206,11 @@ TEST(CandumpLog, RecordingThenReplayGivesTheSameFramesInOrder) {
     ASSERT_TRUE(rec.receive(f, milliseconds(10)));
     rec.close();
   }
+  // Each line says which way its frame went.
+  const auto logged = readCandumpLog(path);
+  ASSERT_EQ(logged.size(), 2u);
+  EXPECT_EQ(logged[0].direction, 'T');
+  EXPECT_EQ(logged[1].direction, 'R');
   ReplayTransport replay(path, 0.0);
   replay.open();
   EXPECT_FALSE(replay.canTransmit());
