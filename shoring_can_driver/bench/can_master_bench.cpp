@@ -1,13 +1,15 @@
 // Benchmark of the CANopen master on the virtual bus (run it with bench/can_master): frames
 // per second through the master, SDO round trips against a simulated drive, and the
 // SYNC-to-set-point cycle of the six LWA4P joints against the 50 ms SYNC period and the
-// capacity of a 500 kbit/s bus. Prints Markdown tables.
+// capacity of a 500 kbit/s bus, and how fast a drive that reboots, leaves Operational, faults
+// or falls silent stops the chain. Prints Markdown tables.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <mutex>
 #include <numeric>
 #include <string>
@@ -16,6 +18,7 @@
 
 #include "shoring_can_driver/canopen_master.h"
 #include "shoring_can_driver/drive_chain.h"
+#include "shoring_can_driver/logging.h"
 #include "shoring_can_driver/simulated_chain.h"
 #include "shoring_can_driver/trajectory_executor.h"
 #include "shoring_can_driver/virtual_bus.h"
@@ -197,6 +200,90 @@ void analyticBusLoad() {
       1e3 * bits_per_cycle / 500000);
 }
 
+// How fast a drive that changes state is noticed, at the robot's timing (lwa4p_bus.yaml: SYNC
+// 50 ms, heartbeat 100 ms, lost after 3 x): from the simulated event to the first Quick stop
+// RPDO to another joint on the bus, and to the trajectory's abort.
+void stateDetection(int trials) {
+  // The faults are on purpose: keep their log lines out of the tables.
+  shoring_common::setLogSink([](LogLevel, const std::string&, const std::string&) {});
+  const BusConfig config =
+      loadBusConfig(std::string(PACKAGE_SOURCE_DIR) + "/config/lwa4p_bus.yaml");
+  struct Scenario {
+    const char* name;
+    std::function<void(SimCia402Drive&)> trigger;
+    std::function<void(SimCia402Drive&)> undo;
+  };
+  const std::vector<Scenario> scenarios = {
+      {"reboot (boot-up message)", [](SimCia402Drive& d) { d.reboot(); }, nullptr},
+      {"drop to pre-operational (heartbeat 0x7F)",
+       [](SimCia402Drive& d) { d.enterPreOperational(); }, nullptr},
+      {"EMCY 0x8611 and Fault", [](SimCia402Drive& d) { d.injectFault(0x8611); }, nullptr},
+      {"silent (heartbeat lost)", [](SimCia402Drive& d) { d.setSilent(true); },
+       [](SimCia402Drive& d) { d.setSilent(false); }},
+  };
+  for (const Scenario& scenario : scenarios) {
+    auto bus = std::make_shared<VirtualBus>(std::string("bench_state_") + scenario.name);
+    SimulatedChain sims(bus, config);
+    VirtualTransport transport(bus);
+    CanopenMaster master(transport);
+    std::mutex m;
+    Clock::time_point triggered{}, quick_stop{};
+    bus->addListener([&](const CanFrame& f) {
+      if (f.id == 0x203 && f.dlc >= 2 && (f.data[0] & 0x87) == 0x02) {
+        std::lock_guard<std::mutex> lock(m);
+        if (triggered != Clock::time_point{} && quick_stop == Clock::time_point{}) {
+          quick_stop = Clock::now();
+        }
+      }
+    });
+    DriveChain chain(master, config);
+    TrajectoryExecutor executor(chain);
+    sims.powerOn();
+    master.start();
+    chain.init();
+    std::vector<double> to_stop_ms, to_abort_ms;
+    std::string cause;
+    for (int t = 0; t < trials; ++t) {
+      TrajectoryGoal goal;
+      for (const auto& d : config.drives) goal.joint_names.push_back(d.name);
+      goal.points.push_back({std::vector<double>(6, t % 2 ? -0.2 : 0.2), {}, 2.0});
+      TrajectoryError error;
+      std::string message;
+      if (!executor.start(goal, &error, &message)) {
+        std::fprintf(stderr, "trajectory rejected: %s\n", message.c_str());
+        std::exit(1);
+      }
+      // Events at different phases of the SYNC cycle: 300 ms plus 0, 7, 14, ... ms.
+      std::this_thread::sleep_for(milliseconds(300 + 7 * (t % 8)));
+      const Clock::time_point t0 = Clock::now();
+      {
+        std::lock_guard<std::mutex> lock(m);
+        triggered = t0;
+        quick_stop = {};
+      }
+      scenario.trigger(*sims.find("arm_4_joint"));
+      while (executor.status().phase == TrajectoryStatus::Phase::kActive &&
+             Clock::now() - t0 < std::chrono::seconds(5)) {
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+      }
+      to_abort_ms.push_back(seconds(Clock::now() - t0) * 1e3);
+      std::this_thread::sleep_for(milliseconds(100));
+      {
+        std::lock_guard<std::mutex> lock(m);
+        if (quick_stop != Clock::time_point{}) to_stop_ms.push_back(seconds(quick_stop - t0) * 1e3);
+        triggered = {};
+      }
+      cause = executor.status().message;
+      if (scenario.undo) scenario.undo(*sims.find("arm_4_joint"));
+      chain.recover();
+    }
+    master.stop();
+    std::printf("| %s | %zu | %.1f ms | %.1f ms | %.1f ms | %.1f ms | %s |\n", scenario.name,
+                to_stop_ms.size(), percentile(to_stop_ms, 50), percentile(to_stop_ms, 100),
+                percentile(to_abort_ms, 50), percentile(to_abort_ms, 100), cause.c_str());
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -232,5 +319,14 @@ int main(int argc, char** argv) {
         jitter, r.frames_per_cycle, 100.0 * r.bus_load);
   }
   analyticBusLoad();
+  std::printf(
+      "\n### A drive that changes state: event to Quick stop and to the goal's abort\n\n"
+      "Robot timing (lwa4p_bus.yaml: SYNC 50 ms, heartbeat 100 ms, lost after 3 x 100 ms); "
+      "the event is simulated on arm_4_joint mid-trajectory, the Quick stop is the first "
+      "RPDO1 with that command to arm_1_joint.\n\n");
+  std::printf(
+      "| event | trials | to Quick stop (median) | (max) | to abort (median) | (max) | "
+      "abort message |\n|---|---:|---:|---:|---:|---:|---|\n");
+  stateDetection(quick ? 3 : 10);
   return 0;
 }
