@@ -230,6 +230,33 @@ TEST_F(PatientArmTest, DriveThatDropsToPreOperationalStopsTheChainNamingIt) {
   EXPECT_EQ(chain_.state(), ChainState::kReady);
 }
 
+TEST_F(ArmTest, EnablingSendsTheCia402CommandSequenceOneCommandPerSync) {
+  // Golden frames of node 3's RPDO1 (controlword, 0x60C1/1 set-point in milli-degrees) while
+  // the chain enables: Shutdown (0x0006, transition 2), Switch on (0x0007, 3), Enable
+  // operation (0x000F, 4), then enable operation with "enable ip mode" (bit 4: 0x001F), each
+  // holding the actual position (0) as set-point. CiA 402 table 1 and 6.3.
+  FrameLog log(bus_);
+  chain_.init();  // returns once every drive reports Operation enabled
+  // "Enable ip mode" follows at the next SYNC, once the drive is enabled.
+  ASSERT_TRUE(waitFor([&] {
+    for (const CanFrame& f : log.frames()) {
+      if (f.id == 0x203 && f.data[0] == 0x1F) return true;
+    }
+    return false;
+  }));
+  std::vector<std::string> sequence;
+  for (const CanFrame& f : log.frames()) {
+    if (f.id != 0x203) continue;
+    const std::string text = toString(f);
+    if (sequence.empty() || sequence.back() != text) sequence.push_back(text);
+  }
+  if (!sequence.empty() && sequence.front() == "203#000000000000") {
+    sequence.erase(sequence.begin());  // no command yet, before the first statusword
+  }
+  EXPECT_EQ(sequence, (std::vector<std::string>{"203#060000000000", "203#070000000000",
+                                                "203#0F0000000000", "203#1F0000000000"}));
+}
+
 TEST_F(ArmTest, ShutdownsStoppedHeartbeatsAreNoFault) {
   chain_.init();
   chain_.shutdown();
