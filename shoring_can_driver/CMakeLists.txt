@@ -60,6 +60,10 @@ add_executable(can_master_bench bench/can_master_bench.cpp)
 target_link_libraries(can_master_bench shoring_can_driver)
 target_compile_definitions(can_master_bench PRIVATE PACKAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
+# Command-line SDO client and NMT on any bus URI (ROS-free).
+add_executable(canopen_tool src/tools/canopen_tool.cpp)
+target_link_libraries(canopen_tool shoring_can_driver)
+
 # --- ROS glue and nodes ------------------------------------------------------------------------
 add_library(shoring_can_driver_ros
   src/ros/common.cpp
@@ -82,7 +86,7 @@ add_executable(device_simulator src/nodes/device_simulator.cpp)
 target_link_libraries(device_simulator shoring_can_driver_ros)
 
 install(TARGETS shoring_can_driver shoring_can_driver_ros arm_driver gripper_driver base_driver
-  device_simulator
+  device_simulator canopen_tool
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})

@@ -1,10 +1,12 @@
 #!/usr/bin/python3
-"""python-canopen, an independent CANopen stack, against the simulated drives of
-device_simulator on a `udp:` bus: SDO (expedited, segmented, both ways, aborts), NMT,
-heartbeat and boot-up as python-canopen implements CiA 301."""
+"""python-canopen, an independent CANopen stack, against shoring_can_driver on a `udp:` bus:
+as the master of device_simulator's drives (SDO expedited, segmented, both ways, aborts, NMT,
+heartbeat, boot-up, CiA 402 statusword), and as a device (LocalNode) that our master's SDO
+client (canopen_tool) reads and writes."""
 
 import glob
 import os
+import subprocess
 import sys
 import time
 import unittest
@@ -120,7 +122,88 @@ class PythonCanopenTest(unittest.TestCase):
         self.assertEqual(state_bits() & 0x4F, 0x40)
 
 
+class OurMasterAgainstPythonCanopenDevice(unittest.TestCase):
+    """canopen_tool (our CanopenMaster's SDO client) against python-canopen's SDO server."""
+
+    @classmethod
+    def setUpClass(cls):
+        if not rospy.core.is_initialized():
+            rospy.init_node("rostest_python_canopen")
+        cls.bus = rospy.get_param("~bus")
+        port, _, name = cls.bus.partition(":")[2].partition("/")
+        cls.network = canopen.Network(UdpCanBus(int(port), name))
+        cls.network.connect()
+        od = odict.ObjectDictionary()
+        od.add_object(variable(0x1000, 0, "Device type", odict.UNSIGNED32, "ro"))
+        od["Device type"].default = 0x00020192
+        od.add_object(variable(0x1008, 0, "Manufacturer device name", odict.VISIBLE_STRING, "ro"))
+        od["Manufacturer device name"].default = "python-canopen local node"
+        od.add_object(variable(0x1017, 0, "Producer heartbeat time", odict.UNSIGNED16))
+        od["Producer heartbeat time"].default = 0
+        od.add_object(variable(0x2000, 0, "User data", odict.DOMAIN))
+        cls.device = canopen.LocalNode(42, od)  # no node of the simulated arm (3..8)
+        cls.network.add_node(cls.device)
+        found = subprocess.run(
+            ["catkin_find", "--without-underlays", "shoring_can_driver", "canopen_tool"],
+            capture_output=True,
+            text=True,
+        ).stdout.split()
+        cls.tool = found[0] if found else "canopen_tool"
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.network.disconnect()
+
+    def run_tool(self, *args):
+        return subprocess.run(
+            [self.tool, "--timeout-ms", "3000", self.bus, *args],
+            capture_output=True,
+            text=True,
+            timeout=60,
+        )
+
+    def upload(self, index, sub):
+        done = self.run_tool("upload", "42", hex(index), str(sub))
+        self.assertEqual(done.returncode, 0, done.stderr)
+        return bytes.fromhex(done.stdout.strip().rpartition(" ")[2])
+
+    def test_1_expedited_upload(self):
+        self.assertEqual(self.upload(0x1000, 0), (0x00020192).to_bytes(4, "little"))
+
+    def test_2_segmented_upload(self):
+        self.assertEqual(self.upload(0x1008, 0), b"python-canopen local node")
+
+    def test_3_expedited_download(self):
+        done = self.run_tool("download", "42", "0x1017", "0", "6400")
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertEqual(self.device.sdo["Producer heartbeat time"].raw, 100)
+        self.device.sdo["Producer heartbeat time"].raw = 0
+
+    def test_4_segmented_download(self):
+        payload = bytes(range(20))
+        done = self.run_tool("download", "42", "0x2000", "0", payload.hex())
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertEqual(self.device.get_data(0x2000, 0), payload)
+        self.assertEqual(self.upload(0x2000, 0), payload)
+
+    def test_5_abort_from_the_device(self):
+        done = self.run_tool("upload", "42", "0x3000", "0")
+        self.assertEqual(done.returncode, 1)
+        self.assertIn("0x06020000", done.stderr)
+
+
+def both_directions():
+    """python-canopen as master, then as device."""
+    loader = unittest.TestLoader()
+    suite = unittest.TestSuite()
+    suite.addTests(loader.loadTestsFromTestCase(PythonCanopenTest))
+    suite.addTests(loader.loadTestsFromTestCase(OurMasterAgainstPythonCanopenDevice))
+    return suite
+
+
 if __name__ == "__main__":
     rostest.rosrun(
-        "shoring_can_driver", "python_canopen_against_the_simulated_drives", PythonCanopenTest
+        "shoring_can_driver",
+        "python_canopen_against_the_simulated_drives",
+        "__main__.both_directions",
     )
