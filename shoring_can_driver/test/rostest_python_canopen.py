@@ -8,6 +8,7 @@ import glob
 import os
 import subprocess
 import sys
+import threading
 import time
 import unittest
 
@@ -104,8 +105,12 @@ class PythonCanopenTest(unittest.TestCase):
         deadline = time.monotonic() + 5
         while self.node.nmt.wait_for_heartbeat(timeout=5) != "OPERATIONAL":
             self.assertLess(time.monotonic(), deadline, "never operational")
+        # The boot-up can come before wait_for_bootup() would start to listen: catch it with
+        # a heartbeat callback that is in place before the reset is sent.
+        booted = threading.Event()
+        self.node.nmt.add_heartbeat_callback(lambda state: state == 0 and booted.set())
         self.node.nmt.state = "RESET"
-        self.node.nmt.wait_for_bootup(timeout=5)  # raises on a timeout
+        self.assertTrue(booted.wait(10), "no boot-up message after NMT reset node")
         # The reset restored the default heartbeat time (0): no more heartbeats.
         self.assertEqual(self.node.sdo["Producer heartbeat time"].raw, 0)
 
