@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -112,7 +113,8 @@ BusConfig parseBusConfig(const std::string& text, const std::string& source) {
   if (config.heartbeat_producer.count() <= 0) {
     throw ConfigError(bw + ".heartbeat_producer_ms must be > 0");
   }
-  if (config.heartbeat_timeout_factor < 1.0) {
+  if (!std::isfinite(config.heartbeat_timeout_factor) ||
+      !(config.heartbeat_timeout_factor >= 1.0)) {
     throw ConfigError(bw + ".heartbeat_timeout_factor must be >= 1");
   }
   if (config.bitrate == 0 || config.bitrate > 1000000) {

@@ -18,6 +18,7 @@ ArmDriverNode::ArmDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh
   const std::string config_path = pnh_.param<std::string>(
       "bus_config", ros::package::getPath("shoring_can_driver") + "/config/lwa4p_bus.yaml");
   config_ = loadBusConfig(config_path);
+  ros_glue::applyBusOverrides(pnh_, config_);
   const shoring_common::BusUri bus = ros_glue::busParameter(pnh_, "virtual:arm");
   if (pnh_.param("simulate", false)) {
     if (!bus.isVirtual()) {

@@ -11,6 +11,7 @@ namespace shoring_can_driver {
 BaseDriverNode::BaseDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh) {
   config_ = loadBusConfig(pnh_.param<std::string>(
       "bus_config", ros::package::getPath("shoring_can_driver") + "/config/forbot_bus.yaml"));
+  ros_glue::applyBusOverrides(pnh_, config_);
   const std::string left = pnh_.param<std::string>("left_drive", "left_wheels");
   const std::string right = pnh_.param<std::string>("right_drive", "right_wheels");
   DiffDriveGeometry geometry;

@@ -34,6 +34,16 @@ std::unique_ptr<CanTransport> openBus(ros::NodeHandle& pnh, const shoring_common
   return transport;
 }
 
+void applyBusOverrides(ros::NodeHandle& pnh, BusConfig& config) {
+  double factor = 0.0;
+  if (!pnh.getParam("heartbeat_timeout_factor", factor)) return;
+  if (!std::isfinite(factor) || factor < 1.0 || factor > 1000.0) {
+    throw CanError(pnh.resolveName("heartbeat_timeout_factor") + " is " + std::to_string(factor) +
+                   ": give a finite factor in 1..1000");
+  }
+  config.heartbeat_timeout_factor = factor;
+}
+
 ChainServices::ChainServices(ros::NodeHandle& nh, DriveChain& chain) : chain_(chain) {
   auto add = [&](const char* name, std::function<void()> action) {
     servers_.push_back(nh.advertiseService<Request, Response>(

@@ -30,6 +30,11 @@ shoring_common::BusUri busParameter(ros::NodeHandle& private_nh, const std::stri
 std::unique_ptr<CanTransport> openBus(ros::NodeHandle& private_nh,
                                       const shoring_common::BusUri& bus);
 
+// ~heartbeat_timeout_factor, when set, replaces the bus configuration's (finite, 1..1000;
+// CanError naming the parameter otherwise): how many producer periods without a heartbeat
+// make a drive lost, and how long the drives wait for the master's.
+void applyBusOverrides(ros::NodeHandle& private_nh, BusConfig& config);
+
 // init / recover / halt / shutdown (std_srvs/Trigger) of a chain, advertised under `nh`.
 class ChainServices {
  public:
