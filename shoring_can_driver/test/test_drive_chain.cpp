@@ -38,9 +38,10 @@ BusConfig fastConfig() {
   config.sync_period = milliseconds(10);  // 5x the robot's rate keeps the tests short
   config.heartbeat_producer = milliseconds(20);
   config.master_heartbeat = milliseconds(20);
-  // 200 ms before a heartbeat counts as lost: on a loaded machine a 60 ms window (3 x 20 ms)
-  // expired between two scheduler slices and a lost heartbeat outran the fault under test.
-  config.heartbeat_timeout_factor = 10.0;
+  // 500 ms before a heartbeat counts as lost: on a loaded machine a 60 ms window (3 x 20 ms),
+  // and at times even 200 ms, expired between two scheduler slices and a lost heartbeat
+  // outran the fault under test.
+  config.heartbeat_timeout_factor = 25.0;
   return config;
 }
 
@@ -94,26 +95,32 @@ class ArmTest : public ::testing::Test {
   TrajectoryExecutor executor_;
 };
 
-// Frames on the bus in the order they were sent, seen by a listener of its own.
+// Frames on the bus in the order they were sent, seen by a listener of its own. The frames live
+// in shared state that the listener holds: the bus may still call a listener it copied just
+// before removeListener() (the master keeps sending until the fixture stops it).
 class FrameLog {
  public:
-  explicit FrameLog(std::shared_ptr<VirtualBus> bus) : bus_(std::move(bus)) {
-    id_ = bus_->addListener([this](const CanFrame& f) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      frames_.push_back(f);
+  explicit FrameLog(std::shared_ptr<VirtualBus> bus)
+      : bus_(std::move(bus)), state_(std::make_shared<State>()) {
+    id_ = bus_->addListener([state = state_](const CanFrame& f) {
+      std::lock_guard<std::mutex> lock(state->mutex);
+      state->frames.push_back(f);
     });
   }
   ~FrameLog() { bus_->removeListener(id_); }
   std::vector<CanFrame> frames() const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return frames_;
+    std::lock_guard<std::mutex> lock(state_->mutex);
+    return state_->frames;
   }
 
  private:
+  struct State {
+    std::mutex mutex;
+    std::vector<CanFrame> frames;
+  };
   std::shared_ptr<VirtualBus> bus_;
+  std::shared_ptr<State> state_;
   int id_;
-  mutable std::mutex mutex_;
-  std::vector<CanFrame> frames_;
 };
 
 // SYNCs sent between frame `from` and the first RPDO1 to `node` with the Quick stop command
@@ -619,7 +626,7 @@ TEST(Replay, RecordedLogReplaysToTheSameJointStates) {
 // own, and the driver sees why once it is back.
 TEST_F(ArmTest, JointsStopWhenTheMastersHeartbeatStops) {
   chain_.init();
-  EXPECT_EQ(master_.uploadUnsigned(3, 0x1016, 1), (127u << 16) | 200u) << "127, 10 x 20 ms";
+  EXPECT_EQ(master_.uploadUnsigned(3, 0x1016, 1), (127u << 16) | 500u) << "127, 25 x 20 ms";
   std::this_thread::sleep_for(milliseconds(100));
   for (size_t i = 0; i < 6; ++i) EXPECT_EQ(sims_.at(i).state(), State::kOperationEnabled);
   master_.setHeartbeatProducer(127, milliseconds(0));  // the driver hangs
