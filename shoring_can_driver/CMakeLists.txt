@@ -13,6 +13,7 @@ find_package(catkin REQUIRED COMPONENTS
   roscpp
   roslib
   sensor_msgs
+  shoring_common
   shoring_msgs
   std_srvs
   tf2_ros
@@ -26,12 +27,11 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES shoring_can_driver shoring_can_driver_ros
   CATKIN_DEPENDS actionlib diagnostic_msgs geometry_msgs nav_msgs roscpp roslib sensor_msgs
-    shoring_msgs std_srvs tf2_ros trajectory_msgs
+    shoring_common shoring_msgs std_srvs tf2_ros trajectory_msgs
 )
 
 # --- ROS-free library: transports, CANopen master, CiA 402, devices, simulators -------------
 add_library(shoring_can_driver
-  src/logging.cpp
   src/can_frame.cpp
   src/virtual_bus.cpp
   src/socketcan_transport.cpp
@@ -49,13 +49,20 @@ add_library(shoring_can_driver
   src/sim_wsg_gripper.cpp
   src/diff_drive.cpp
 )
-target_include_directories(shoring_can_driver PUBLIC include ${YAML_CPP_INCLUDE_DIRS})
-target_link_libraries(shoring_can_driver ${YAML_CPP_LIBRARIES} Threads::Threads)
+# shoring_common (logging facade, bus URI) is ROS-free: only its own include and library.
+target_include_directories(shoring_can_driver PUBLIC include ${shoring_common_INCLUDE_DIRS}
+  ${YAML_CPP_INCLUDE_DIRS})
+target_link_libraries(shoring_can_driver ${shoring_common_LIBRARIES} ${YAML_CPP_LIBRARIES}
+  Threads::Threads)
 
 # Benchmark (run through bench/can_master at the repository root).
 add_executable(can_master_bench bench/can_master_bench.cpp)
 target_link_libraries(can_master_bench shoring_can_driver)
 target_compile_definitions(can_master_bench PRIVATE PACKAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+# Command-line SDO client and NMT on any bus URI (ROS-free).
+add_executable(canopen_tool src/tools/canopen_tool.cpp)
+target_link_libraries(canopen_tool shoring_can_driver)
 
 # --- ROS glue and nodes ------------------------------------------------------------------------
 add_library(shoring_can_driver_ros
@@ -79,7 +86,7 @@ add_executable(device_simulator src/nodes/device_simulator.cpp)
 target_link_libraries(device_simulator shoring_can_driver_ros)
 
 install(TARGETS shoring_can_driver shoring_can_driver_ros arm_driver gripper_driver base_driver
-  device_simulator
+  device_simulator canopen_tool
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
@@ -92,6 +99,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_can_transport shoring_can_driver gtest_main)
   catkin_add_gtest(test_canopen_master test/test_canopen_master.cpp)
   target_link_libraries(test_canopen_master shoring_can_driver gtest_main)
+  catkin_add_gtest(test_golden_frames test/test_golden_frames.cpp)
+  target_link_libraries(test_golden_frames shoring_can_driver gtest_main)
   catkin_add_gtest(test_drive_chain test/test_drive_chain.cpp)
   target_link_libraries(test_drive_chain shoring_can_driver gtest_main)
   catkin_add_gtest(test_wsg test/test_wsg.cpp)
@@ -99,6 +108,11 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_diff_drive test/test_diff_drive.cpp)
   target_link_libraries(test_diff_drive shoring_can_driver gtest_main)
   target_compile_definitions(test_diff_drive PRIVATE PACKAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  # The action is wire-identical to control_msgs' (md5 sums).
+  catkin_add_gtest(test_action_md5 test/test_action_md5.cpp)
+  target_include_directories(test_action_md5 PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_action_md5 ${catkin_LIBRARIES} gtest_main)
+  add_dependencies(test_action_md5 ${catkin_EXPORTED_TARGETS})
   # rostest of the nodes: test/<name>.test, test scripts test/rostest_*.py.
   find_package(rostest REQUIRED)
   add_rostest(test/arm_driver.test)
@@ -106,6 +120,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/arm_driver_udp.test)
   add_rostest(test/gripper_driver.test)
   add_rostest(test/base_driver.test)
+  add_rostest(test/python_canopen.test)
   # The launch files parse and name existing packages and nodes.
   find_package(roslaunch REQUIRED)
   roslaunch_add_file_check(launch)

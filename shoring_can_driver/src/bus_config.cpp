@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -31,6 +32,10 @@ std::vector<canopen::PdoConfig> parsePdos(const YAML::Node& list, const std::str
     pdo.number = get<unsigned>(p, "number", 0, at);
     if (pdo.number < 1 || pdo.number > 4) throw ConfigError(at + ".number must be 1..4");
     pdo.cob_id = get<uint32_t>(p, "cob_id", 0, at);
+    if (pdo.cob_id > 0x7FF) {
+      throw ConfigError(at + ".cob_id " + std::to_string(pdo.cob_id) +
+                        " is not an 11-bit CAN id (1..0x7FF; 0: the pre-defined one)");
+    }
     const unsigned type = get<unsigned>(p, "transmission_type", 1, at);
     if (type > 255 || (type > 240 && type < 254)) {
       throw ConfigError(at + ".transmission_type " + std::to_string(type) +
@@ -108,7 +113,8 @@ BusConfig parseBusConfig(const std::string& text, const std::string& source) {
   if (config.heartbeat_producer.count() <= 0) {
     throw ConfigError(bw + ".heartbeat_producer_ms must be > 0");
   }
-  if (config.heartbeat_timeout_factor < 1.0) {
+  if (!std::isfinite(config.heartbeat_timeout_factor) ||
+      !(config.heartbeat_timeout_factor >= 1.0)) {
     throw ConfigError(bw + ".heartbeat_timeout_factor must be >= 1");
   }
   if (config.bitrate == 0 || config.bitrate > 1000000) {

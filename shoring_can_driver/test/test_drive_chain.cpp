@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cstdio>
+#include <mutex>
 #include <thread>
 
 #include "shoring_can_driver/candump_log.h"
@@ -37,9 +38,10 @@ BusConfig fastConfig() {
   config.sync_period = milliseconds(10);  // 5x the robot's rate keeps the tests short
   config.heartbeat_producer = milliseconds(20);
   config.master_heartbeat = milliseconds(20);
-  // 200 ms before a heartbeat counts as lost: on a loaded machine a 60 ms window (3 x 20 ms)
-  // expired between two scheduler slices and a lost heartbeat outran the fault under test.
-  config.heartbeat_timeout_factor = 10.0;
+  // 500 ms before a heartbeat counts as lost: on a loaded machine a 60 ms window (3 x 20 ms),
+  // and at times even 200 ms, expired between two scheduler slices and a lost heartbeat
+  // outran the fault under test.
+  config.heartbeat_timeout_factor = 25.0;
   return config;
 }
 
@@ -60,8 +62,8 @@ drive_defaults:
 
 class ArmTest : public ::testing::Test {
  protected:
-  explicit ArmTest(const std::string& bus_name = "arm_test")
-      : config_(fastConfig()),
+  explicit ArmTest(const std::string& bus_name = "arm_test", BusConfig config = fastConfig())
+      : config_(std::move(config)),
         bus_(std::make_shared<VirtualBus>(bus_name)),
         sims_(bus_, config_),
         transport_(bus_),
@@ -93,7 +95,184 @@ class ArmTest : public ::testing::Test {
   TrajectoryExecutor executor_;
 };
 
+// Frames on the bus in the order they were sent, seen by a listener of its own. The frames live
+// in shared state that the listener holds: the bus may still call a listener it copied just
+// before removeListener() (the master keeps sending until the fixture stops it).
+class FrameLog {
+ public:
+  explicit FrameLog(std::shared_ptr<VirtualBus> bus)
+      : bus_(std::move(bus)), state_(std::make_shared<State>()) {
+    id_ = bus_->addListener([state = state_](const CanFrame& f) {
+      std::lock_guard<std::mutex> lock(state->mutex);
+      state->frames.push_back(f);
+    });
+  }
+  ~FrameLog() { bus_->removeListener(id_); }
+  std::vector<CanFrame> frames() const {
+    std::lock_guard<std::mutex> lock(state_->mutex);
+    return state_->frames;
+  }
+
+ private:
+  struct State {
+    std::mutex mutex;
+    std::vector<CanFrame> frames;
+  };
+  std::shared_ptr<VirtualBus> bus_;
+  std::shared_ptr<State> state_;
+  int id_;
+};
+
+// SYNCs sent between frame `from` and the first RPDO1 to `node` with the Quick stop command
+// (controlword xxxx x01x, CiA 402), or -1 when none was sent.
+int syncsBeforeQuickStop(const std::vector<CanFrame>& frames, size_t from, uint8_t node) {
+  int syncs = 0;
+  for (size_t i = from; i < frames.size(); ++i) {
+    const CanFrame& f = frames[i];
+    if (f.id == canopen::kSyncCobId) syncs++;
+    if (f.id == canopen::kRpdoBase[0] + node && f.dlc >= 2 && (f.data[0] & 0x87) == 0x02) {
+      return syncs;
+    }
+  }
+  return -1;
+}
+
+size_t indexOf(const std::vector<CanFrame>& frames, const CanFrame& wanted) {
+  for (size_t i = 0; i < frames.size(); ++i) {
+    if (frames[i] == wanted) return i;
+  }
+  return frames.size();
+}
+
+// Heartbeats that count as lost only after 20 s: a fault within the test's waits comes from
+// what the heartbeats say (boot-up, NMT state), not from their absence.
+BusConfig patientHeartbeatConfig() {
+  BusConfig config = fastConfig();
+  config.heartbeat_timeout_factor = 1000.0;
+  return config;
+}
+
+class PatientArmTest : public ArmTest {
+ protected:
+  PatientArmTest() : ArmTest("arm_patient_test", patientHeartbeatConfig()) {}
+};
+
 }  // namespace
+
+TEST_F(PatientArmTest, DriveThatRebootsMidTrajectoryStopsTheChainAndAbortsNamingIt) {
+  chain_.init();
+  FrameLog log(bus_);
+  TrajectoryError error;
+  std::string message;
+  ASSERT_NE(executor_.start(goalTo({0.5, 0.5, 0.5, 0.5, 0.5, 0.5}, 1.0), &error, &message), 0u);
+  std::this_thread::sleep_for(milliseconds(300));
+  sims_.find("arm_4_joint")->reboot();  // node 6
+  ASSERT_EQ(waitDone(), Phase::kAborted);
+  const TrajectoryStatus status = executor_.status();
+  EXPECT_EQ(status.error, TrajectoryError::kPathToleranceViolated);
+  EXPECT_TRUE(status.hardware_fault);
+  EXPECT_NE(status.message.find("hardware fault: arm_4_joint (node 6)"), std::string::npos)
+      << status.message;
+  EXPECT_NE(status.message.find("boot-up"), std::string::npos) << status.message;
+  EXPECT_EQ(chain_.state(), ChainState::kFault);
+  EXPECT_NE(chain_.faultCause().find("rebooted"), std::string::npos) << chain_.faultCause();
+  // Within one SYNC of the boot-up message (the robot's SYNC is half its heartbeat period),
+  // the master commands Quick stop to the other drives: counted in frames, not in time.
+  ASSERT_TRUE(waitFor([&] {
+    const auto frames = log.frames();
+    return syncsBeforeQuickStop(frames, indexOf(frames, CanFrame(0x706, {0x00})), 3) >= 0;
+  }));
+  const auto frames = log.frames();
+  const size_t boot = indexOf(frames, CanFrame(0x706, {0x00}));
+  ASSERT_LT(boot, frames.size()) << "no boot-up message of node 6 on the bus";
+  for (uint8_t node : {3, 4, 5, 7, 8}) {
+    const int syncs = syncsBeforeQuickStop(frames, boot, node);
+    EXPECT_GE(syncs, 0) << "node " << int(node);
+    EXPECT_LE(syncs, 1) << "node " << int(node);
+  }
+  ASSERT_TRUE(waitFor([&] {
+    for (size_t i = 0; i < 6; ++i) {
+      if (i != 3 && sims_.at(i).state() != State::kQuickStopActive) return false;
+    }
+    return true;
+  }));
+  // The master no longer shows the rebooted drive's last statusword.
+  for (const JointReading& r : chain_.readings()) {
+    if (r.name != "arm_4_joint") continue;
+    EXPECT_EQ(r.nmt, canopen::NmtState::kPreOperational);
+    EXPECT_NE(r.state, State::kOperationEnabled);
+  }
+  ASSERT_NO_THROW(chain_.recover());
+  EXPECT_EQ(chain_.state(), ChainState::kReady);
+  EXPECT_EQ(sims_.find("arm_4_joint")->state(), State::kOperationEnabled);
+  ASSERT_NE(executor_.start(goalTo({0.0, 0.0, 0.0, 0.0, 0.0, 0.0}, 0.5), &error, &message), 0u)
+      << message;
+  EXPECT_EQ(waitDone(), Phase::kSucceeded) << executor_.status().message;
+}
+
+TEST_F(PatientArmTest, DriveThatDropsToPreOperationalStopsTheChainNamingIt) {
+  chain_.init();
+  FrameLog log(bus_);
+  TrajectoryError error;
+  std::string message;
+  ASSERT_NE(executor_.start(goalTo({-0.5, 0.5, -0.5, 0.5, -0.5, 0.5}, 1.0), &error, &message), 0u);
+  std::this_thread::sleep_for(milliseconds(300));
+  sims_.find("arm_2_joint")->enterPreOperational();  // node 4
+  ASSERT_EQ(waitDone(), Phase::kAborted);
+  const TrajectoryStatus status = executor_.status();
+  EXPECT_TRUE(status.hardware_fault);
+  EXPECT_NE(status.message.find("arm_2_joint (node 4): left Operational"), std::string::npos)
+      << status.message;
+  EXPECT_NE(status.message.find("pre-operational"), std::string::npos) << status.message;
+  // Within one SYNC of the first heartbeat that says pre-operational.
+  ASSERT_TRUE(waitFor([&] {
+    const auto frames = log.frames();
+    return syncsBeforeQuickStop(frames, indexOf(frames, CanFrame(0x704, {0x7F})), 3) >= 0;
+  }));
+  const auto frames = log.frames();
+  const size_t beat = indexOf(frames, CanFrame(0x704, {0x7F}));
+  ASSERT_LT(beat, frames.size());
+  EXPECT_LE(syncsBeforeQuickStop(frames, beat, 3), 1);
+  ASSERT_NO_THROW(chain_.recover());
+  EXPECT_EQ(chain_.state(), ChainState::kReady);
+}
+
+TEST_F(ArmTest, EnablingSendsTheCia402CommandSequenceOneCommandPerSync) {
+  // Golden frames of node 3's RPDO1 (controlword, 0x60C1/1 set-point in milli-degrees) while
+  // the chain enables: Shutdown (0x0006, transition 2), Switch on (0x0007, 3), Enable
+  // operation (0x000F, 4), then enable operation with "enable ip mode" (bit 4: 0x001F), each
+  // holding the actual position (0) as set-point. CiA 402 table 1 and 6.3.
+  FrameLog log(bus_);
+  chain_.init();  // returns once every drive reports Operation enabled
+  // "Enable ip mode" follows at the next SYNC, once the drive is enabled.
+  ASSERT_TRUE(waitFor([&] {
+    for (const CanFrame& f : log.frames()) {
+      if (f.id == 0x203 && f.data[0] == 0x1F) return true;
+    }
+    return false;
+  }));
+  std::vector<std::string> sequence;
+  for (const CanFrame& f : log.frames()) {
+    if (f.id != 0x203) continue;
+    const std::string text = toString(f);
+    if (sequence.empty() || sequence.back() != text) sequence.push_back(text);
+  }
+  if (!sequence.empty() && sequence.front() == "203#000000000000") {
+    sequence.erase(sequence.begin());  // no command yet, before the first statusword
+  }
+  EXPECT_EQ(sequence, (std::vector<std::string>{"203#060000000000", "203#070000000000",
+                                                "203#0F0000000000", "203#1F0000000000"}));
+}
+
+TEST_F(ArmTest, ShutdownsStoppedHeartbeatsAreNoFault) {
+  chain_.init();
+  chain_.shutdown();
+  // The drives keep beating, now "stopped" (0x04): not a drive leaving Operational.
+  std::this_thread::sleep_for(milliseconds(200));
+  EXPECT_EQ(chain_.state(), ChainState::kShutdown);
+  EXPECT_EQ(chain_.faultCause(), "");
+  EXPECT_EQ(master_.nmtState(3), canopen::NmtState::kStopped);
+}
 
 TEST(BusConfig, TheLwa4pBusIsSixJointsOnNodes3To8) {
   const BusConfig c = loadBusConfig(kConfigPath);
@@ -137,6 +316,10 @@ TEST(BusConfig, BadConfigurationsNameTheField) {
                 .find("reserved"),
             std::string::npos);
   EXPECT_NE(configError(base + "drives: [{name: a, node_id: three}]").find("node_id"),
+            std::string::npos);
+  EXPECT_NE(configError(base + "drives: [{name: a, node_id: 3, tpdo: [{number: 1, cob_id: "
+                               "0x40000183, mapping: [{index: 0x6041, bits: 16}]}]}]")
+                .find("cob_id"),
             std::string::npos);
   EXPECT_THROW(loadBusConfig("/nonexistent.yaml"), ConfigError);
 }
@@ -204,7 +387,9 @@ TEST_F(ArmTest, JointFaultMidTrajectoryAbortsWithTheCauseAndQuickStopsTheOthers)
   sims_.find("arm_3_joint")->injectFault(0x8611);
   ASSERT_EQ(waitDone(), Phase::kAborted);
   const TrajectoryStatus status = executor_.status();
-  EXPECT_EQ(status.error, TrajectoryError::kHardwareFault);
+  EXPECT_EQ(status.error, TrajectoryError::kPathToleranceViolated);
+  EXPECT_TRUE(status.hardware_fault);
+  EXPECT_EQ(status.message.rfind(kHardwareFaultPrefix, 0), 0u) << status.message;
   EXPECT_NE(status.message.find("arm_3_joint"), std::string::npos) << status.message;
   EXPECT_NE(status.message.find("0x8611"), std::string::npos) << status.message;
   EXPECT_NE(status.message.find("following error"), std::string::npos) << status.message;
@@ -441,7 +626,7 @@ TEST(Replay, RecordedLogReplaysToTheSameJointStates) {
 // own, and the driver sees why once it is back.
 TEST_F(ArmTest, JointsStopWhenTheMastersHeartbeatStops) {
   chain_.init();
-  EXPECT_EQ(master_.uploadUnsigned(3, 0x1016, 1), (127u << 16) | 200u) << "127, 10 x 20 ms";
+  EXPECT_EQ(master_.uploadUnsigned(3, 0x1016, 1), (127u << 16) | 500u) << "127, 25 x 20 ms";
   std::this_thread::sleep_for(milliseconds(100));
   for (size_t i = 0; i < 6; ++i) EXPECT_EQ(sims_.at(i).state(), State::kOperationEnabled);
   master_.setHeartbeatProducer(127, milliseconds(0));  // the driver hangs
