@@ -16,7 +16,7 @@ SHELL := /bin/bash
 .SHELLFLAGS := -e -o pipefail -c
 .DEFAULT_GOAL := help
 .NOTPARALLEL:
-.PHONY: help demo plan-demo test deps apt venv workspace build lint format run-tests clean distclean
+.PHONY: help demo plan-demo test test-missions deps apt venv workspace build lint format run-tests clean distclean
 
 ROOT := $(abspath $(dir $(lastword $(MAKEFILE_LIST))))
 VENV := $(ROOT)/.venv
@@ -75,6 +75,18 @@ plan-demo: build
 	  rosrun shoring_task_planner plan $(DEMO_PROBLEM) --opt length,toggle,action --verifier thesis
 
 test: build lint run-tests
+
+# Every mission rostest of shoring_tests (the four environments and the three faults), one after
+# the other; `make test` runs only environment 4 and the block slip. Slow: minutes per mission.
+MISSION_TESTS ?= env1 env2 env3 env4 block_slip obstacle arm_goal_fails
+test-missions: build
+	@. $(DEVEL_SETUP) && failed=""; \
+	for t in $(MISSION_TESTS); do \
+	  echo "== rostest shoring_tests mission_$$t.test"; \
+	  rostest --text shoring_tests mission_$$t.test || failed="$$failed $$t"; \
+	done; \
+	if [ -n "$$failed" ]; then echo "missions failed:$$failed"; exit 1; fi; \
+	echo "missions: all of $(MISSION_TESTS) passed"
 
 # ---------------------------------------------------------------------------------------------
 deps: apt venv

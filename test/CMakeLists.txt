@@ -17,14 +17,10 @@ if(CATKIN_ENABLE_TESTING)
   # results dir and are counted by `make test`. Example:
   add_rostest(system/plan_grounds_to_frames.test)
   add_rostest(sim/sim_world_tf.test)
-  # The whole mission in simulation (sim.launch): the four environments of thesis 6.2 and the
-  # three faults. Each runs a mission of a few simulated minutes.
-  add_rostest(mission/mission_env1.test)
-  add_rostest(mission/mission_env2.test)
-  add_rostest(mission/mission_env3.test)
+  # The whole mission in simulation (sim.launch): environment 4 of thesis 6.2 (the one
+  # `make demo` runs) and the block-slip fault, each a mission of a few simulated minutes. The
+  # other environments and faults run with `make test-missions` (see test/README.md).
   add_rostest(mission/mission_env4.test)
   add_rostest(mission/mission_block_slip.test)
-  add_rostest(mission/mission_obstacle.test)
-  add_rostest(mission/mission_arm_goal_fails.test)
   # --- end of rostest system tests ------------------------------------------------------
 endif()
