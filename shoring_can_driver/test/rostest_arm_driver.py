@@ -108,7 +108,9 @@ class ArmDriverTest(unittest.TestCase):
         self.assertTrue(result.error_string.startswith("hardware fault: "), result.error_string)
         self.assertIn("arm_3_joint", result.error_string)
         self.assertIn("0x8611", result.error_string)
-        # The arm stopped part way.
+        # The arm stopped part way. The abort can reach the client before the Quick stop
+        # that the next SYNC carries has acted: let it act, then the arm stands still.
+        rospy.sleep(0.3)
         stopped = self.positions()["arm_1_joint"]
         rospy.sleep(0.5)
         self.assertAlmostEqual(self.positions()["arm_1_joint"], stopped, delta=1e-6)
@@ -168,7 +170,8 @@ class ArmDriverTest(unittest.TestCase):
         # Found from the boot-up message, not from a heartbeat that stopped coming.
         self.assertIn("boot-up", result.error_string)
         self.assertNotIn("lost", result.error_string)
-        # The other joints stand still.
+        # The other joints stand still (once the Quick stop of the next SYNC has acted).
+        rospy.sleep(0.3)
         stopped = self.positions()["arm_1_joint"]
         rospy.sleep(0.5)
         self.assertAlmostEqual(self.positions()["arm_1_joint"], stopped, delta=1e-6)
