@@ -32,8 +32,6 @@
       <param name="max_force_n" value="60.0" />
       <param name="open_width_mm" value="110.0" />
       <param name="closed_width_mm" value="50.0" />
-      <!-- one finger's travel, the URDF's left finger (the right one mimics it) -->
-      <param name="joint_name" value="gripper_finger_left_joint" />
       <param name="publish_rate_hz" value="50.0" />
       <param name="sim_part_width_mm" value="100.0" />
     </node>
