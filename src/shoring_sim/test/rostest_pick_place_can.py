@@ -8,6 +8,7 @@ import rospy
 import rostest
 from arm_poses import tool_down
 from geometry_msgs.msg import Point, Pose
+from sensor_msgs.msg import JointState
 from sim_client import BLOCK_HEIGHT_M, TIMEOUT_S, SimClient, block_positions
 
 from shoring_msgs.msg import BlockStates
@@ -29,8 +30,17 @@ class PickPlaceCanTest(SimClient, unittest.TestCase):
         self.assertTrue(response.success, response.message)
         self.assertIn("holding a part", response.message)
         # gripper_driver publishes the new width only after its grasp command returned (its
-        # poll skips while a command runs); Bullet's fingers follow that joint state
-        rospy.sleep(0.5)
+        # poll skips while a command runs); Bullet's fingers follow that joint state, so lift
+        # only once the fingers are closed on the block (half its 0.10 m width, 2 mm play).
+        deadline = rospy.Time.now() + rospy.Duration(TIMEOUT_S)
+        while rospy.Time.now() < deadline:
+            js = rospy.wait_for_message("joint_states", JointState, TIMEOUT_S)
+            if "gripper_finger_left_joint" in js.name:
+                if js.position[js.name.index("gripper_finger_left_joint")] <= 0.052:
+                    break
+        else:
+            self.fail("the fingers never closed on the block in joint_states")
+        rospy.sleep(0.5)  # Bullet's fingers reach the drivers' width and press the block
         high = 0.35
         result = self.execute(self.line(grasp_at, (here[0], here[1], high), 2.0, steps=5))
         self.assertEqual(result.error_code, 0, result.error_string)
