@@ -24,6 +24,7 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>shoring_common</exec_depend>
   <exec_depend>shoring_msgs</exec_depend>
   <exec_depend>shoring_task_planner</exec_depend>
   <exec_depend>std_msgs</exec_depend>

@@ -15,6 +15,7 @@
   <exec_depend>actionlib</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>rospy</exec_depend>
+  <exec_depend>shoring_common</exec_depend>
   <exec_depend>shoring_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
 

@@ -10,6 +10,8 @@ import numpy as np
 import rospy
 import rostest
 import tf2_ros
+from shoring_common.ros.conversions import atom_to_msg, msg_to_atoms
+from shoring_common.terms import parse_atom
 from visualization_msgs.msg import MarkerArray
 
 from shoring_grounding.grounding import Grounding
@@ -17,8 +19,6 @@ from shoring_grounding.transforms import matrix_of
 from shoring_grounding.world import load_world
 from shoring_msgs.msg import AbstractState
 from shoring_msgs.srv import GetAbstractState, SetAbstractState
-from shoring_task_planner.ros.conversions import atom_to_msg, msg_to_atoms
-from shoring_task_planner.terms import parse_atom
 
 TOLERANCE_M = 1e-6
 TIMEOUT_S = 20.0

@@ -11,6 +11,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from shoring_common.terms import parse_atom
 
 from shoring_grounding import execution as ex
 from shoring_grounding.grounding import Grounding
@@ -18,7 +19,6 @@ from shoring_grounding.transforms import transform
 from shoring_grounding.world import load_world_text
 from shoring_task_planner.domains import shoring
 from shoring_task_planner.search import SearchOptions, Verdict, depth_first
-from shoring_task_planner.terms import parse_atom
 
 WORLD = """
 frame: map

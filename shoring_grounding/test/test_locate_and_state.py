@@ -4,6 +4,7 @@ import math
 
 import pytest
 from conftest import config_path
+from shoring_common.terms import parse_atom
 
 from shoring_grounding.grounding import Grounding, GroundingError
 from shoring_grounding.transforms import transform
@@ -11,7 +12,6 @@ from shoring_grounding.world import load_world
 from shoring_task_planner.domains import shoring
 from shoring_task_planner.search import SearchOptions, depth_first
 from shoring_task_planner.strips import apply_effects
-from shoring_task_planner.terms import parse_atom
 
 
 @pytest.fixture(scope="module")

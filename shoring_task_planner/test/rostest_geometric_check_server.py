@@ -10,13 +10,13 @@ Sets ~checked (int), the number of goals answered so far.
 
 import actionlib
 import rospy
+from shoring_common.ros.conversions import msg_to_action, msg_to_atoms
+from shoring_common.terms import format_term, parse_pattern
 
 from shoring_msgs.msg import GeometricCheckAction, GeometricCheckResult
 from shoring_task_planner.domains import shoring
 from shoring_task_planner.matching import reference_bindings
-from shoring_task_planner.ros.conversions import msg_to_action, msg_to_atoms
 from shoring_task_planner.strips import State
-from shoring_task_planner.terms import format_term, parse_pattern
 
 
 class RejectingServer:

@@ -14,10 +14,11 @@ import rostest
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "src"))
 
+from shoring_common.ros.conversions import msg_to_action, state_to_msg  # noqa: E402
+
 from shoring_msgs.msg import AbstractState, Atom, Plan  # noqa: E402
 from shoring_msgs.srv import PlanFromState  # noqa: E402
 from shoring_task_planner.problem_io import load_problem  # noqa: E402
-from shoring_task_planner.ros.conversions import msg_to_action, state_to_msg  # noqa: E402
 from shoring_task_planner.search import CompiledProblem  # noqa: E402
 from shoring_task_planner.strips import State, apply_effects  # noqa: E402
 

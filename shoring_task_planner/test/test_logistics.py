@@ -3,10 +3,10 @@
 import pytest
 from conftest import problem_path
 from plan_checks import reaches_goal
+from shoring_common.terms import format_term
 
 from shoring_task_planner.problem_io import load_problem
 from shoring_task_planner.search import SearchOptions, depth_first, iterative_deepening
-from shoring_task_planner.terms import format_term
 
 TABLE_6_3 = {
     1: (132_834, 76_860, 14_868),

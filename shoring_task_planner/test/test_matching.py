@@ -3,6 +3,7 @@
 import random
 
 import pytest
+from shoring_common.terms import parse_pattern
 
 from shoring_task_planner.domains import logistics, shoring
 from shoring_task_planner.matching import (
@@ -12,7 +13,6 @@ from shoring_task_planner.matching import (
     substitute,
 )
 from shoring_task_planner.strips import Operator, State
-from shoring_task_planner.terms import parse_pattern
 
 
 def _reference(op, atoms):

@@ -5,11 +5,11 @@ import threading
 import pytest
 from conftest import problem_path
 from plan_checks import reaches_goal
+from shoring_common.terms import parse_atom
 
 from shoring_task_planner.domains import shoring
 from shoring_task_planner.problem_io import load_problem
 from shoring_task_planner.search import SEARCHES, SearchLimits, SearchOptions, Verdict
-from shoring_task_planner.terms import parse_atom
 
 PROBLEMS = [
     "shoring_table6_1_variant2.yaml",

@@ -3,11 +3,11 @@
 import pytest
 from conftest import problem_path
 from plan_checks import reaches_goal
+from shoring_common.terms import format_term, parse_atom
 
 from shoring_task_planner.domains import shoring
 from shoring_task_planner.problem_io import load_problem
 from shoring_task_planner.search import SearchLimits, SearchOptions, depth_first
-from shoring_task_planner.terms import format_term, parse_atom
 
 ALL = SearchOptions.parse("length,toggle,action")
 RULE = shoring.ThesisPlacementRule()

@@ -8,6 +8,9 @@ add_compile_options(-Wall -Wextra)
 find_package(catkin REQUIRED)
 find_package(Threads REQUIRED)
 
+# The Python package shoring_common (src/shoring_common/, see setup.py).
+catkin_python_setup()
+
 # No CATKIN_DEPENDS: the library links no ROS. include/shoring_common/rosout_log.h is
 # header-only and compiles in the node that includes it (which depends on roscpp itself).
 catkin_package(
@@ -37,4 +40,7 @@ if(CATKIN_ENABLE_TESTING)
     target_include_directories(test_rosout_log PRIVATE ${rosconsole_INCLUDE_DIRS})
     target_link_libraries(test_rosout_log shoring_common ${rosconsole_LIBRARIES} gtest_main)
   endif()
+  # pytest unit tests of the Python package (test/test_*.py), see ../../cmake/shoring_pytest.cmake
+  include("${CMAKE_CURRENT_SOURCE_DIR}/../../cmake/shoring_pytest.cmake")
+  shoring_add_pytest()
 endif()

@@ -8,8 +8,8 @@ import json
 import math
 import sys
 
-from shoring_task_planner.terms import TermSyntaxError, parse_atom
-from shoring_task_planner.yamldoc import YamlDocument, YamlFileError, read_text
+from shoring_common.terms import TermSyntaxError, parse_atom
+from shoring_common.yamldoc import YamlDocument, YamlFileError, read_text
 
 from .grounding import Grounding, GroundingError
 from .world import WorldFileError, load_world

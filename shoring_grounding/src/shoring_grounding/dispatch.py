@@ -15,7 +15,7 @@ A state or action that cannot be grounded raises :class:`DispatchError` with the
 import math
 from dataclasses import dataclass
 
-from shoring_task_planner.terms import format_term
+from shoring_common.terms import format_term
 
 from .grounding import HERE, GroundingError
 from .transforms import Pose, inverse, transform

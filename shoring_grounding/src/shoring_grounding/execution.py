@@ -18,10 +18,10 @@ import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np
+from shoring_common.terms import format_term
 
 from shoring_task_planner.search import CompiledProblem
 from shoring_task_planner.strips import State, apply_effects
-from shoring_task_planner.terms import format_term
 
 from .grounding import HERE
 from .transforms import transform

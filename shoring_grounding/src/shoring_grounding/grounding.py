@@ -27,8 +27,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-
-from shoring_task_planner.terms import TermSyntaxError, format_term, parse_atom
+from shoring_common.terms import TermSyntaxError, format_term, parse_atom
 
 from .transforms import Pose, compose, inverse, normalize_angle, rotation_x, transform, yaw_of
 

@@ -32,7 +32,7 @@ Schema (``config/thesis_example.yaml`` is a complete example)::
 import math
 from dataclasses import dataclass
 
-from shoring_task_planner.yamldoc import YamlDocument, YamlFileError, read_text
+from shoring_common.yamldoc import YamlDocument, YamlFileError, read_text
 
 from .transforms import transform
 

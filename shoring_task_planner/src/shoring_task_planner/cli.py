@@ -10,9 +10,10 @@ import math
 import os
 import sys
 
+from shoring_common.terms import format_term
+
 from .problem_io import ProblemFileError, load_problem
 from .search import SEARCHES, SearchLimits, SearchOptions
-from .terms import format_term
 from .verifiers import VERIFIERS, CachingVerifier, make_verifier
 
 EXIT_FOUND, EXIT_NO_PLAN, EXIT_BAD_INPUT = 0, 1, 2

@@ -10,7 +10,7 @@ per-predicate table, which is what makes the thesis's 10^8-step searches
 feasible in Python. A test checks the two against each other.
 """
 
-from .terms import Succ, Var
+from shoring_common.terms import Succ, Var
 
 
 def _unwrap(arg):

@@ -21,10 +21,11 @@ Schema (docs in ../../README.md, examples in ../../problems/)::
 
 import os
 
+from shoring_common.terms import TermSyntaxError, format_term, parse_atom
+from shoring_common.yamldoc import YamlDocument, YamlFileError, read_text
+
 from .domains import logistics, shoring
 from .strips import DomainError, Problem
-from .terms import TermSyntaxError, format_term, parse_atom
-from .yamldoc import YamlDocument, YamlFileError, read_text
 
 
 class ProblemFileError(YamlFileError):

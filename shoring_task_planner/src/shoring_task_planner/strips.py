@@ -15,7 +15,7 @@ skipped) and puts the add list in front: ``append(Add, Remainder, NewState)``.
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
-from .terms import Var, format_term, is_ground, parse_pattern, variables_of
+from shoring_common.terms import Var, format_term, is_ground, parse_pattern, variables_of
 
 
 class DomainError(ValueError):

@@ -20,6 +20,9 @@ from geometry_msgs.msg import PoseStamped, Vector3
 from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 from nav_msgs.srv import GetPlan
 from sensor_msgs.msg import JointState
+from shoring_common.ros.action_client import wait_until_connected
+from shoring_common.ros.conversions import msg_to_action, msg_to_atoms
+from shoring_common.terms import format_term
 from visualization_msgs.msg import Marker, MarkerArray
 
 from shoring_msgs.msg import (
@@ -32,9 +35,6 @@ from shoring_msgs.msg import (
     PlanPickPlaceAction,
     PlanPickPlaceGoal,
 )
-from shoring_task_planner.ros.action_client import wait_until_connected
-from shoring_task_planner.ros.conversions import msg_to_action, msg_to_atoms
-from shoring_task_planner.terms import format_term
 
 from ..dispatch import (
     PICK,

@@ -18,6 +18,13 @@ import rospy
 import tf2_ros
 from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import Pose as PoseMsg
+from shoring_common.ros.action_client import wait_until_connected
+from shoring_common.ros.conversions import (
+    action_to_msg,
+    msg_to_action,
+    state_to_msg,
+)
+from shoring_common.terms import format_term
 from visualization_msgs.msg import Marker
 
 from shoring_msgs.msg import (
@@ -29,17 +36,10 @@ from shoring_msgs.msg import (
 )
 from shoring_msgs.srv import CheckTower, CheckTowerRequest, PlanFromState
 from shoring_task_planner.problem_io import ProblemFileError
-from shoring_task_planner.ros.action_client import wait_until_connected
-from shoring_task_planner.ros.conversions import (
-    action_to_msg,
-    msg_to_action,
-    state_to_msg,
-)
 from shoring_task_planner.ros.planner_node import (
     PlannerConfigError,
     load_problem_from_parameters,
 )
-from shoring_task_planner.terms import format_term
 
 from .. import execution as ex
 from ..grounding import Grounding

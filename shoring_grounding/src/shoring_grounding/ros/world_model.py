@@ -14,6 +14,9 @@ import threading
 
 import rospy
 import tf2_ros
+from shoring_common.ros.conversions import atom_to_msg, msg_to_atoms
+from shoring_common.terms import TermSyntaxError, format_term, parse_atom
+from shoring_common.yamldoc import load_from_parameters
 from visualization_msgs.msg import MarkerArray
 
 from shoring_msgs.msg import AbstractState
@@ -23,9 +26,6 @@ from shoring_msgs.srv import (
     SetAbstractState,
     SetAbstractStateResponse,
 )
-from shoring_task_planner.ros.conversions import atom_to_msg, msg_to_atoms
-from shoring_task_planner.terms import TermSyntaxError, format_term, parse_atom
-from shoring_task_planner.yamldoc import load_from_parameters
 
 from ..grounding import Grounding, GroundingError
 from ..world import WorldFileError, load_world, load_world_text

@@ -8,9 +8,10 @@ putParallel, finishLevel, moveTo. Levels are integers (``succ(0)`` is 1).
 
 from dataclasses import dataclass
 
+from shoring_common.terms import format_term, parse_atom
+
 from ..search.common import Verdict
 from ..strips import Domain, Operator, Problem
-from ..terms import format_term, parse_atom
 
 PREDICATES = {
     "position": 3,  # position(Area, Block or n, Id): where the robot is

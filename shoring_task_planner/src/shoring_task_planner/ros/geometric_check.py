@@ -5,13 +5,13 @@ import threading
 import actionlib
 import rospy
 from actionlib_msgs.msg import GoalStatus
+from shoring_common.ros.action_client import wait_until_connected
+from shoring_common.ros.conversions import action_to_msg, state_to_msg
+from shoring_common.terms import format_term
 
 from shoring_msgs.msg import GeometricCheckAction, GeometricCheckGoal
 
 from ..search import Verdict
-from ..terms import format_term
-from .action_client import wait_until_connected
-from .conversions import action_to_msg, state_to_msg
 
 _STATUS_NAMES = {
     value: name

@@ -22,6 +22,9 @@ import dataclasses
 import threading
 
 import rospy
+from shoring_common.ros.conversions import msg_to_atoms
+from shoring_common.terms import format_term
+from shoring_common.yamldoc import load_from_parameters
 from std_srvs.srv import Trigger, TriggerResponse
 
 from shoring_msgs.msg import Plan
@@ -30,11 +33,9 @@ from shoring_msgs.srv import PlanFromState, PlanFromStateResponse
 from ..problem_io import ProblemFileError, load_problem, load_problem_text
 from ..search import SEARCHES, SearchLimits, SearchOptions
 from ..strips import DomainError
-from ..terms import format_term
 from ..verifiers import CachingVerifier, make_verifier
-from ..yamldoc import load_from_parameters
-from .conversions import msg_to_atoms, result_to_plan_msg
 from .geometric_check import GeometricCheckUnavailable, GeometricCheckVerifier
+from .plan_message import result_to_plan_msg
 
 
 class PlannerConfigError(ValueError):

@@ -26,9 +26,10 @@ import math
 import os
 from dataclasses import dataclass, field
 
+from shoring_common.yamldoc import YamlDocument, YamlFileError, read_text
+
 from shoring_grounding.grounding import GroundingError, direction_id
 from shoring_grounding.world import WorldFileError, load_world
-from shoring_task_planner.yamldoc import YamlDocument, YamlFileError, read_text
 
 from .occupancy import MapFileError, load_map
 

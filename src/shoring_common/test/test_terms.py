@@ -1,6 +1,5 @@
 import pytest
-
-from shoring_task_planner.terms import (
+from shoring_common.terms import (
     ANONYMOUS,
     Succ,
     TermSyntaxError,

@@ -4,8 +4,7 @@ import pytest
 import yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
-
-from shoring_task_planner.yamldoc import (
+from shoring_common.yamldoc import (
     MAX_DEPTH,
     MAX_NODES,
     YamlDocument,

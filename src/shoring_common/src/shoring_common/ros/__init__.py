@@ -1,0 +1,1 @@
+"""The ROS part of shoring_common: message conversions and an action-client helper."""

@@ -1,0 +1,8 @@
+"""Tests import the library from the source tree, so they run with or without a catkin build."""
+
+import os
+import sys
+
+SRC = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "src")
+if SRC not in sys.path:
+    sys.path.insert(0, SRC)
