@@ -13,6 +13,7 @@ find_package(catkin REQUIRED COMPONENTS
   roscpp
   roslib
   sensor_msgs
+  shoring_common
   shoring_msgs
   std_msgs
   std_srvs
@@ -32,6 +33,7 @@ find_package(yaml-cpp REQUIRED)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES shoring_arm_core
+  CATKIN_DEPENDS shoring_common
   DEPENDS EIGEN3 OMPL OCTOMAP orocos_kdl urdfdom
 )
 
@@ -42,7 +44,6 @@ add_library(shoring_arm_core
   src/arm_planner.cpp
   src/collision_world.cpp
   src/kinematics.cpp
-  src/log.cpp
   src/motion_planner.cpp
   src/pick_place.cpp
   src/plan_queries.cpp
@@ -52,12 +53,12 @@ add_library(shoring_arm_core
   src/trajectory.cpp
   src/types.cpp
 )
-target_include_directories(shoring_arm_core PUBLIC include)
+target_include_directories(shoring_arm_core PUBLIC include ${shoring_common_INCLUDE_DIRS})
 target_include_directories(shoring_arm_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS}
   ${OMPL_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS} ${orocos_kdl_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(shoring_arm_core
   ${OMPL_LIBRARIES} fcl ${OCTOMAP_LIBRARIES} ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES}
-  yaml-cpp)
+  yaml-cpp ${shoring_common_LIBRARIES})
 
 # Command line: rosrun shoring_arm plan_query --pick|--place X Y Z YAW ... (the mains find the
 # packages' files with roslib).

@@ -24,6 +24,7 @@
   <depend>roscpp</depend>
   <depend>roslib</depend>
   <depend>sensor_msgs</depend>
+  <depend>shoring_common</depend>
   <depend>shoring_description</depend>
   <depend>shoring_msgs</depend>
   <depend>tf2_geometry_msgs</depend>

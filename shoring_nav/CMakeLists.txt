@@ -21,6 +21,7 @@ find_package(catkin REQUIRED COMPONENTS
   tf2_geometry_msgs
   visualization_msgs
   std_msgs
+  shoring_common
 )
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(YAML_CPP REQUIRED yaml-cpp)
@@ -28,14 +29,13 @@ pkg_check_modules(YAML_CPP REQUIRED yaml-cpp)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}
-  CATKIN_DEPENDS geometry_msgs move_base_msgs nav_msgs sensor_msgs
+  CATKIN_DEPENDS geometry_msgs move_base_msgs nav_msgs sensor_msgs shoring_common
 )
 
 include_directories(include ${catkin_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIRS})
 
 # --- ROS-free library ---------------------------------------------------------------------
 add_library(${PROJECT_NAME}
-  src/log.cpp
   src/map.cpp
   src/geometry.cpp
   src/costmap.cpp
@@ -46,7 +46,8 @@ add_library(${PROJECT_NAME}
   src/diff_drive_sim.cpp
   src/particle_filter.cpp
 )
-target_link_libraries(${PROJECT_NAME} ${YAML_CPP_LIBRARIES})
+# The library links no ROS: only yaml-cpp and shoring_common's ROS-free log facade.
+target_link_libraries(${PROJECT_NAME} ${YAML_CPP_LIBRARIES} ${shoring_common_LIBRARIES})
 
 # --- command-line tools and nodes -----------------------------------------------------------
 add_executable(plan_path src/nodes/plan_path.cpp)
@@ -83,6 +84,8 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_move_base_config test/test_move_base_config.cpp)
   target_link_libraries(test_move_base_config ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
   target_compile_definitions(test_move_base_config PRIVATE TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
+  catkin_add_gtest(test_nav_log test/test_log.cpp)
+  target_link_libraries(test_nav_log ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
   catkin_add_gtest(test_particle_filter test/test_particle_filter.cpp)
   target_link_libraries(test_particle_filter ${PROJECT_NAME} ${GTEST_MAIN_LIBRARIES})
 

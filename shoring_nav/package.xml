@@ -26,6 +26,7 @@
   <depend>visualization_msgs</depend>
   <depend>std_msgs</depend>
   <depend>yaml-cpp</depend>
+  <depend>shoring_common</depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>rospy</test_depend>

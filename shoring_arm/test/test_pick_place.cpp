@@ -1,6 +1,9 @@
 // Pick and place: successful plans and every named failure for a case that causes it.
 #include <set>
+#include <string>
+#include <vector>
 
+#include "shoring_common/log.h"
 #include "test_support.h"
 
 namespace shoring_arm::test {
@@ -150,6 +153,20 @@ TEST_F(PickPlace, MalformedBlockIsInvalidInput) {
   EXPECT_EQ(planner.planPick(world(), home(), flat).failure, Failure::kInvalidInput);
   EXPECT_EQ(planner.planPick(world(), {0, 0, 3.0, 0, 0, 0}, block("a", 0.8, 0, 0.05)).failure,
             Failure::kInvalidInput);
+}
+
+TEST_F(PickPlace, AFailureIsLoggedThroughTheSharedFacadeAsShoringArm) {
+  std::vector<std::string> lines;
+  shoring_common::setLogSink([&](shoring_common::LogLevel level, const std::string& component,
+                                 const std::string& message) {
+    if (level == shoring_common::LogLevel::kInfo) lines.push_back(component + ": " + message);
+  });
+  Box flat = block("flat", 0.8, 0, 0.05);
+  flat.size_m.z() = 0.0;
+  planner.planPick(world(), home(), flat);
+  shoring_common::setLogSink({});
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_EQ(lines[0].rfind("shoring_arm: pick failed (invalid_input)", 0), 0u) << lines[0];
 }
 
 TEST_F(PickPlace, MovesToANamedConfiguration) {

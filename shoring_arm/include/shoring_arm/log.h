@@ -1,18 +1,20 @@
-// Logging hook of the shoring_arm library: the library never calls ROS; a node installs a
-// handler that forwards to rosout, a CLI one that writes to stderr.
+// Logging of the shoring_arm library through shoring_common's facade (component
+// "shoring_arm"): the library never calls ROS; the arm_planner node installs
+// shoring_common::bridgeLogToRosout(), a CLI or a test keeps the default sink (warnings and
+// errors to stderr) or installs its own with shoring_common::setLogSink.
 #pragma once
 
-#include <functional>
 #include <string>
+
+#include "shoring_common/log.h"
 
 namespace shoring_arm {
 
-enum class LogLevel { kDebug, kInfo, kWarn, kError };
+using shoring_common::LogLevel;
+constexpr const char* kLogComponent = "shoring_arm";
 
-using LogHandler = std::function<void(LogLevel, const std::string&)>;
-
-// Installs the handler for all later messages (nullptr: drop them). Default: drop.
-void setLogHandler(LogHandler handler);
-void log(LogLevel level, const std::string& message);
+inline void log(LogLevel level, const std::string& message) {
+  shoring_common::log(level, kLogComponent, message);
+}
 
 }  // namespace shoring_arm

@@ -14,6 +14,7 @@
 #include "shoring_arm/log.h"
 #include "shoring_arm/ros/conversions.h"
 #include "shoring_arm/ros/parameters.h"
+#include "shoring_common/rosout_log.h"
 
 namespace shoring_arm {
 
@@ -26,22 +27,7 @@ using ros_parameters::text;
 
 ArmPlannerNode::ArmPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
     : nh_(nh), private_nh_(private_nh), tf_listener_(tf_buffer_) {
-  setLogHandler([](LogLevel level, const std::string& message) {
-    switch (level) {
-      case LogLevel::kDebug:
-        ROS_DEBUG_STREAM_NAMED("shoring_arm", message);
-        break;
-      case LogLevel::kInfo:
-        ROS_INFO_STREAM_NAMED("shoring_arm", message);
-        break;
-      case LogLevel::kWarn:
-        ROS_WARN_STREAM_NAMED("shoring_arm", message);
-        break;
-      case LogLevel::kError:
-        ROS_ERROR_STREAM_NAMED("shoring_arm", message);
-        break;
-    }
-  });
+  shoring_common::bridgeLogToRosout();
   const ros::NodeHandle& p = private_nh_;
   Arm arm = loadArm(ros_parameters::robotDescription(nh_, private_nh_),
                     number(p, "acceleration_limit_rad_s2", 1.5, 1e-3, 100.0));

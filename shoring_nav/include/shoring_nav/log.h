@@ -1,18 +1,20 @@
-// Logging hook of the library: the library never talks to rosout itself; a node installs a
-// sink that forwards to ROS_* macros, tests and the CLI keep the default (stderr, warn and up).
+// Logging of the library through shoring_common's facade (component "shoring_nav"): the
+// library never talks to rosout itself; a node installs shoring_common::bridgeLogToRosout(),
+// tests and the CLI keep the default sink (stderr, warnings and errors) or install their own
+// with shoring_common::setLogSink.
 #pragma once
 
-#include <functional>
 #include <string>
+
+#include "shoring_common/log.h"
 
 namespace shoring_nav {
 
-enum class LogLevel { kDebug = 0, kInfo = 1, kWarn = 2, kError = 3 };
+using shoring_common::LogLevel;
+constexpr const char* kLogComponent = "shoring_nav";
 
-using LogSink = std::function<void(LogLevel, const std::string&)>;
-
-// Installs a sink (thread-safe); an empty function restores the default stderr sink.
-void setLogSink(LogSink sink);
-void log(LogLevel level, const std::string& message);
+inline void log(LogLevel level, const std::string& message) {
+  shoring_common::log(level, kLogComponent, message);
+}
 
 }  // namespace shoring_nav

@@ -4,12 +4,13 @@
 
 #include <stdexcept>
 
+#include "shoring_common/rosout_log.h"
 #include "shoring_nav/ros/localization_node.h"
 #include "shoring_nav/ros/ros_glue.h"
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "localization");
-  shoring_nav::bridgeLogToRosout();
+  shoring_common::bridgeLogToRosout();
   try {
     shoring_nav::LocalizationNode node;
     ros::spin();

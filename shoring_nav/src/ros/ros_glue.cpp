@@ -1,6 +1,5 @@
 #include "shoring_nav/ros/ros_glue.h"
 
-#include <ros/console.h>
 #include <tf2/utils.h>
 
 #include <cmath>
@@ -8,28 +7,7 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "shoring_nav/log.h"
-
 namespace shoring_nav {
-
-void bridgeLogToRosout() {
-  setLogSink([](LogLevel level, const std::string& message) {
-    switch (level) {
-      case LogLevel::kDebug:
-        ROS_DEBUG_STREAM(message);
-        break;
-      case LogLevel::kInfo:
-        ROS_INFO_STREAM(message);
-        break;
-      case LogLevel::kWarn:
-        ROS_WARN_STREAM(message);
-        break;
-      case LogLevel::kError:
-        ROS_ERROR_STREAM(message);
-        break;
-    }
-  });
-}
 
 Pose2D toPose2D(const geometry_msgs::Pose& pose) {
   return {pose.position.x, pose.position.y, tf2::getYaw(pose.orientation)};

@@ -17,9 +17,6 @@
 
 namespace shoring_nav {
 
-// Sends the library's log messages (shoring_nav/log.h) to rosout at the same level.
-void bridgeLogToRosout();
-
 Pose2D toPose2D(const geometry_msgs::Pose& pose);
 Pose2D toPose2D(const geometry_msgs::Transform& t);
 geometry_msgs::Pose toPoseMsg(const Pose2D& pose);
