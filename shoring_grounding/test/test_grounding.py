@@ -143,9 +143,16 @@ def test_heap_positions_face_their_block(grounding):
             assert pose.position == pytest.approx((0.8, 0.0, 0.05), abs=1e-9)
 
 
-def test_every_frame_reaches_the_world(grounding):
-    for frame in grounding.frames:
-        assert grounding.world_matrix(frame).shape == (4, 4)
+def test_every_frame_reaches_the_world_as_a_rigid_transform(grounding):
+    for frame, (parent, local) in grounding.frames.items():
+        world = grounding.world_matrix(frame)
+        rotation = world[:3, :3]
+        assert rotation @ rotation.T == pytest.approx(np.eye(3), abs=1e-9), frame
+        assert np.linalg.det(rotation) == pytest.approx(1.0, abs=1e-9), frame
+        assert list(world[3]) == [0.0, 0.0, 0.0, 1.0], frame
+        # A frame's world pose is its parent's world pose times its local transform.
+        above = np.eye(4) if parent == grounding.world.frame else grounding.world_matrix(parent)
+        assert world == pytest.approx(above @ local, abs=1e-12), frame
 
 
 def test_unknown_atoms_are_named(grounding):
