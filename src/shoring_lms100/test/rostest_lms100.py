@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """rostest: lms100 against lms100_simulator on loopback: scans at the configured rate with the
 right angles and +inf for no return; reconnect after the simulator drops the connection; a
 malformed telegram skipped with a warning, the node still publishing."""
@@ -28,7 +28,7 @@ class Lms100NodeTest(unittest.TestCase):
         cls.warnings = []
         rospy.Subscriber("scan", LaserScan, cls._on_scan, queue_size=100)
         rospy.Subscriber("/diagnostics", DiagnosticArray, cls._on_diagnostics, queue_size=10)
-        rospy.Subscriber("/rosout_agg", Log, cls._on_log, queue_size=100)
+        rospy.Subscriber("/rosout", Log, cls._on_log, queue_size=100)
 
     @classmethod
     def _on_scan(cls, msg):

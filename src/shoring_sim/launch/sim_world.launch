@@ -14,6 +14,25 @@
   <arg name="publish_map_odom" default="false" />
   <param name="/use_sim_time" value="$(arg use_sim_time)" />
   <param name="robot_description" textfile="$(find shoring_description)/urdf/shoring_robot.urdf" />
+  <!-- can: the laser goes through the real driver as well. The simulator's ray-cast scan is
+       published on sim/laser_scan, lms100_simulator serves it as CoLa-A telegrams on loopback
+       (one telegram per scan) and shoring_lms100's lms100 driver publishes it on scan. -->
+  <arg name="laser_port" default="2111" doc="can: the simulated LMS100's TCP port on 127.0.0.1" />
+  <group if="$(eval drivers == 'can')">
+    <node pkg="shoring_lms100" type="lms100_simulator" name="lms100_simulator" output="screen" required="true">
+      <param name="source" value="topic" />
+      <param name="port" value="$(arg laser_port)" />
+      <remap from="scan_in" to="sim/laser_scan" />
+    </node>
+    <node pkg="shoring_lms100" type="lms100" name="lms100" output="screen">
+      <param name="host" value="127.0.0.1" />
+      <param name="port" value="$(arg laser_port)" />
+      <param name="frame_id" value="laser_link" />
+      <!-- the Bullet world needs a while to load before its first scan -->
+      <param name="scan_timeout_s" value="5.0" />
+    </node>
+  </group>
+  <remap if="$(eval drivers == 'can')" from="scan" to="sim/laser_scan" />
   <node pkg="shoring_sim" type="sim_node" name="shoring_sim" output="screen" required="true">
     <param name="scenario" value="$(arg scenario)" />
     <param name="real_time_factor" value="$(arg real_time_factor)" />

@@ -36,7 +36,7 @@ class SimulatorNode:
             values = ring_pattern(
                 self.config,
                 _number(rospy, "~pattern_range_m", 2.0, low=0.01, high=65.0),
-                _number(rospy, "~pattern_no_return_deg", 10.0, low=0.0, high=270.0),
+                _number(rospy, "~pattern_no_return_deg", 10.0, low=0.0, high=360.0),
             )
             self.scanner = SimulatedScanner(lambda: values, self.config, bind, port)
         elif source == "topic":
