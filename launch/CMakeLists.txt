@@ -17,3 +17,11 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/geometric_planning_launch.test)
   add_rostest(test/sim_launch.test)
 endif()
+
+# The real robot (robot.launch, record.launch, check_robot) and its rostest against simulated
+# devices (device_simulator on udp: buses, the simulated LMS100 on loopback).
+install(FILES robot.launch record.launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+catkin_install_python(PROGRAMS scripts/check_robot DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+if(CATKIN_ENABLE_TESTING)
+  add_rostest(test/robot_launch.test)
+endif()

@@ -21,4 +21,15 @@
   <exec_depend>rosbag</exec_depend>
   <exec_depend>rviz</exec_depend>
   <test_depend>rostest</test_depend>
+  <!-- robot.launch, record.launch, check_robot -->
+  <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>robot_state_publisher</exec_depend>
+  <exec_depend>rospkg</exec_depend>
+  <exec_depend>shoring_can_driver</exec_depend>
+  <exec_depend>shoring_lms100</exec_depend>
+  <test_depend>actionlib</test_depend>
+  <test_depend>move_base_msgs</test_depend>
+  <test_depend>shoring_msgs</test_depend>
+  <test_depend>tf2_ros</test_depend>
 </package>

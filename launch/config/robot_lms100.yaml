@@ -1,0 +1,12 @@
+# Parameters of the LMS100 driver (shoring_lms100's lms100 node) in robot.launch; the address
+# comes from robot.launch's laser_host argument. See src/shoring_lms100/README.md.
+port: 2111
+frame_id: laser_link           # shoring_description's laser
+range_min_m: 0.05              # the LMS100's data sheet: 0.5 m nominal, readings from a few cm
+range_max_m: 20.0              # 20 m at 18 % remission; beyond: +inf (REP 117)
+echo: first
+reconnect_delay_s: 1.0
+connect_timeout_s: 3.0
+reply_timeout_s: 2.0
+scan_timeout_s: 1.0            # 25 scans at 25 Hz: no scan for this long ends the session
+ready_timeout_s: 10.0
