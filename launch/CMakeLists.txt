@@ -24,4 +24,5 @@ install(FILES robot.launch record.launch DESTINATION ${CATKIN_PACKAGE_SHARE_DEST
 catkin_install_python(PROGRAMS scripts/check_robot DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   add_rostest(test/robot_launch.test)
+  add_rostest(test/robot_sim_laser.test)
 endif()
