@@ -65,6 +65,7 @@ void DriverOptions::check() const {
 Lms100Driver::Lms100Driver(Transport& transport, DriverOptions options)
     : transport_(transport), options_(std::move(options)) {
   options_.check();
+  port_ = options_.port;
 }
 
 DriverStatus Lms100Driver::status() const {
@@ -80,7 +81,7 @@ void Lms100Driver::setState(DriverState state) {
 }
 
 void Lms100Driver::fail(SessionError error, const std::string& message) {
-  throw SessionFailure(error, options_.host + ":" + std::to_string(options_.port) + ": " + message);
+  throw SessionFailure(error, options_.host + ":" + std::to_string(port_) + ": " + message);
 }
 
 bool Lms100Driver::nextTelegram(std::string& body, double timeout_s) {
@@ -134,8 +135,16 @@ std::string Lms100Driver::request(const std::string& body, const std::string& an
 void Lms100Driver::start() {
   setState(DriverState::kConnecting);
   reader_.clear();
+  if (port_provider_) {
+    try {
+      port_ = port_provider_();
+    } catch (const std::exception& e) {
+      fail(SessionError::kConnectFailed, std::string("no port: ") + e.what());
+    }
+    if (port_ == 0) fail(SessionError::kConnectFailed, "no port: the provider gave 0");
+  }
   try {
-    transport_.connect(options_.host, options_.port, options_.connect_timeout_s);
+    transport_.connect(options_.host, port_, options_.connect_timeout_s);
   } catch (const TransportError& e) {
     fail(SessionError::kConnectFailed, e.what());
   }
@@ -169,8 +178,8 @@ void Lms100Driver::start() {
     status_.state = DriverState::kStreaming;
     ++status_.counters.sessions;
   }
-  LMS_INFO("LMS100 at " << options_.host << ":" << options_.port << " streaming: "
-                        << config.frequencyHz() << " Hz, " << config.resolutionDeg() << " deg from "
+  LMS_INFO("LMS100 at " << options_.host << ":" << port_ << " streaming: " << config.frequencyHz()
+                        << " Hz, " << config.resolutionDeg() << " deg from "
                         << config.startAngleDeg() << " to " << config.stopAngleDeg() << " deg");
 }
 

@@ -47,9 +47,10 @@ class FakeScanner : public Transport {
     };
   }
 
-  void connect(const std::string&, uint16_t, double) override {
+  void connect(const std::string&, uint16_t port, double) override {
     std::lock_guard<std::mutex> lock(mutex_);
     ++connects_;
+    last_port_ = port;
     if (refuse) throw TransportError("127.0.0.1:2111: connect: Connection refused");
     open_ = true;
     peer_closed_ = false;
@@ -105,6 +106,10 @@ class FakeScanner : public Transport {
     std::lock_guard<std::mutex> lock(mutex_);
     return connects_;
   }
+  uint16_t lastPort() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return last_port_;
+  }
 
   Handler handler;
   int status_answers = 0;  // STlms answers 3 (not ready) this many times first
@@ -119,6 +124,7 @@ class FakeScanner : public Transport {
   bool open_ = false;
   bool peer_closed_ = false;
   int connects_ = 0;
+  uint16_t last_port_ = 0;
 };
 
 DriverOptions fastOptions() {
@@ -352,6 +358,29 @@ TEST(Run, KeepsTryingWhileTheScannerRefuses) {
   EXPECT_EQ(driver.status().last_error, SessionError::kConnectFailed);
   driver.stop();
   runner.join();  // stop() ends the reconnect wait at once
+}
+
+TEST(Run, AsksThePortProviderBeforeEveryConnect) {
+  QuietLog quiet;
+  FakeScanner scanner;
+  Lms100Driver driver(scanner, fastOptions());
+  std::atomic<int> asked{0};
+  driver.setPortProvider([&]() -> uint16_t {
+    if (++asked < 3) throw std::runtime_error("/lms100_simulator/bound_port is not set");
+    return 21999;
+  });
+  std::atomic<int> scans{0};
+  driver.setScanCallback([&](const ScanTelegram&, const ScanConfig&) { ++scans; });
+  std::thread runner([&] { driver.run(); });
+  EXPECT_TRUE(waitFor([&] { return scans.load() >= 1; }));
+  driver.stop();
+  runner.join();
+  EXPECT_EQ(scanner.lastPort(), 21999);
+  EXPECT_EQ(scanner.connects(), 1);  // no connect without a port
+  const DriverStatus status = driver.status();
+  EXPECT_EQ(status.last_error, SessionError::kConnectFailed);
+  EXPECT_NE(status.last_error_message.find("bound_port is not set"), std::string::npos);
+  EXPECT_EQ(status.counters.failures, 2u);
 }
 
 TEST(Tcp, ConnectRefusedSendAndReceive) {

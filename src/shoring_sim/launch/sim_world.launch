@@ -17,7 +17,7 @@
   <!-- can: the laser goes through the real driver as well. The simulator's ray-cast scan is
        published on sim/laser_scan, lms100_simulator serves it as CoLa-A telegrams on loopback
        (one telegram per scan) and shoring_lms100's lms100 driver publishes it on scan. -->
-  <arg name="laser_port" default="2111" doc="can: the simulated LMS100's TCP port on 127.0.0.1" />
+  <arg name="laser_port" default="0" doc="can: the simulated LMS100's TCP port on 127.0.0.1 (0: a free one, so that simulations side by side never collide)" />
   <group if="$(eval drivers == 'can')">
     <node pkg="shoring_lms100" type="lms100_simulator" name="lms100_simulator" output="screen" required="true">
       <param name="source" value="topic" />
@@ -26,7 +26,8 @@
     </node>
     <node pkg="shoring_lms100" type="lms100" name="lms100" output="screen">
       <param name="host" value="127.0.0.1" />
-      <param name="port" value="$(arg laser_port)" />
+      <!-- the port the simulator bound, read before every connect -->
+      <param name="port_param" value="/lms100_simulator/bound_port" />
       <param name="frame_id" value="laser_link" />
       <!-- the Bullet world needs a while to load before its first scan -->
       <param name="scan_timeout_s" value="5.0" />

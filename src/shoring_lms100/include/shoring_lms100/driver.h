@@ -77,9 +77,13 @@ struct DriverStatus {
 class Lms100Driver {
  public:
   using ScanCallback = std::function<void(const ScanTelegram&, const ScanConfig&)>;
+  // Asked for the port before every connect (instead of options.port); throws
+  // std::runtime_error saying why when there is none yet (the session fails as connect_failed).
+  using PortProvider = std::function<uint16_t()>;
   Lms100Driver(Transport& transport, DriverOptions options);
 
   void setScanCallback(ScanCallback callback) { on_scan_ = std::move(callback); }
+  void setPortProvider(PortProvider provider) { port_provider_ = std::move(provider); }
 
   // One session: connect and start (throws SessionFailure), then stream until stop() or an
   // error (throws SessionFailure; returns normally after stop(), having sent sEN LMDscandata 0).
@@ -102,6 +106,8 @@ class Lms100Driver {
   Transport& transport_;
   DriverOptions options_;
   ScanCallback on_scan_;
+  PortProvider port_provider_;
+  uint16_t port_ = 0;  // the port of the current session
   TelegramReader reader_;
   std::atomic<bool> stop_{false};
   std::mutex wait_mutex_;

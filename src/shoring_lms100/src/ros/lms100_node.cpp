@@ -40,6 +40,8 @@ Lms100Node::Lms100Node(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
                                 ": give 1..65535");
   }
   options_.port = static_cast<uint16_t>(port);
+  // a parameter that holds the port, read before every connect (the simulator's bound_port)
+  port_param_ = pnh.param<std::string>("port_param", "");
   frame_id_ = pnh.param<std::string>("frame_id", "laser_link");
   if (frame_id_.empty()) throw std::invalid_argument(pnh.resolveName("frame_id") + " is empty");
   limits_.range_min_m = number(pnh, "range_min_m", 0.05, 0.0, 100.0);
@@ -62,13 +64,25 @@ Lms100Node::Lms100Node(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
   scan_pub_ = nh.advertise<sensor_msgs::LaserScan>("scan", 10);
   diagnostics_pub_ = nh.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 5);
   driver_ = std::make_unique<Lms100Driver>(transport_, options_);
+  if (!port_param_.empty()) {
+    const std::string name = nh.resolveName(port_param_);
+    driver_->setPortProvider([name]() -> uint16_t {
+      int value = 0;
+      if (!ros::param::get(name, value)) throw std::runtime_error(name + " is not set yet");
+      if (value < 1 || value > 65535) {
+        throw std::runtime_error(name + " is " + std::to_string(value) + ", not 1..65535");
+      }
+      return static_cast<uint16_t>(value);
+    });
+  }
   driver_->setScanCallback([this](const ScanTelegram& telegram, const ScanConfig& config) {
     publishScan(telegram, config);
   });
   diagnostics_timer_ = nh.createTimer(ros::Duration(1.0), &Lms100Node::publishDiagnostics, this);
-  ROS_INFO("%s: LMS100 at %s:%d, frame %s, ranges %.2f-%.2f m", ros::this_node::getName().c_str(),
-           options_.host.c_str(), port, frame_id_.c_str(), limits_.range_min_m,
-           limits_.range_max_m);
+  ROS_INFO("%s: LMS100 at %s:%s, frame %s, ranges %.2f-%.2f m", ros::this_node::getName().c_str(),
+           options_.host.c_str(),
+           port_param_.empty() ? std::to_string(port).c_str() : ("$" + port_param_).c_str(),
+           frame_id_.c_str(), limits_.range_min_m, limits_.range_max_m);
   thread_ = std::thread([this] { driver_->run(); });
 }
 

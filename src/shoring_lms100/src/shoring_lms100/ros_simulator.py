@@ -48,6 +48,8 @@ class SimulatorNode:
             raise ValueError(
                 f"{rospy.resolve_name('~source')} is {source!r}: give 'pattern' or 'topic'"
             )
+        # the port really bound (~port 0: any free one), for lms100's ~port_param
+        rospy.set_param("~bound_port", self.scanner.port)
         self._services = [
             rospy.Service("~drop_connection", trigger_type, self._drop),
             rospy.Service("~send_malformed", trigger_type, self._malformed),

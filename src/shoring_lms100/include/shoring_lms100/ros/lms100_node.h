@@ -24,6 +24,7 @@ class Lms100Node {
   void publishDiagnostics(const ros::TimerEvent&);
 
   std::string frame_id_;
+  std::string port_param_;
   ScanLimits limits_;
   DriverOptions options_;
   ros::Publisher scan_pub_;
