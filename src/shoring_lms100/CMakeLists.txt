@@ -29,6 +29,10 @@ add_library(shoring_lms100
 target_include_directories(shoring_lms100 PUBLIC include ${shoring_common_INCLUDE_DIRS})
 target_link_libraries(shoring_lms100 ${shoring_common_LIBRARIES} Threads::Threads)
 
+# Benchmark of the parser (prints a table): rosrun shoring_lms100 lms100_bench [repeats].
+add_executable(lms100_bench bench/parse_bench.cpp)
+target_link_libraries(lms100_bench shoring_lms100)
+
 # --- ROS glue and node ---------------------------------------------------------------------
 add_library(shoring_lms100_ros src/ros/lms100_node.cpp)
 target_include_directories(shoring_lms100_ros PUBLIC include ${catkin_INCLUDE_DIRS})
@@ -40,7 +44,7 @@ target_link_libraries(lms100 shoring_lms100_ros)
 
 catkin_install_python(PROGRAMS scripts/lms100_simulator
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(TARGETS shoring_lms100 shoring_lms100_ros lms100
+install(TARGETS shoring_lms100 shoring_lms100_ros lms100 lms100_bench
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
