@@ -25,4 +25,5 @@ catkin_install_python(PROGRAMS scripts/check_robot DESTINATION ${CATKIN_PACKAGE_
 if(CATKIN_ENABLE_TESTING)
   add_rostest(test/robot_launch.test)
   add_rostest(test/robot_sim_laser.test)
+  add_rostest(test/robot_record.test)
 endif()

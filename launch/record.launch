@@ -6,7 +6,7 @@
 
          roslaunch shoring_bringup record.launch [bag_prefix:=PATH] [split_size_mb:=1024] -->
 <launch>
-  <arg name="bag_prefix" default="$(optenv ROS_HOME /tmp)/mission" doc="files PATH_<date>_<n>.bag" />
+  <arg name="bag_prefix" default="$(optenv ROS_HOME /tmp)/mission" doc="files PATH_DATE-TIME_N.bag" />
   <arg name="split_size_mb" default="1024" />
   <arg name="max_splits" default="0" doc="0: keep every split file" />
   <arg name="machine" default="" doc="the machine tag to record on (robot.launch: planning_machine)" />

@@ -70,9 +70,7 @@ Lms100Driver::Lms100Driver(Transport& transport, DriverOptions options)
 
 DriverStatus Lms100Driver::status() const {
   std::lock_guard<std::mutex> lock(status_mutex_);
-  DriverStatus copy = status_;
-  copy.counters.discarded_bytes = reader_.discardedBytes();
-  return copy;
+  return status_;
 }
 
 void Lms100Driver::setState(DriverState state) {
@@ -94,9 +92,12 @@ bool Lms100Driver::nextTelegram(std::string& body, double timeout_s) {
     std::string bytes;
     // short slices so that stop() is noticed
     switch (transport_.receive(bytes, std::min(left, 0.1))) {
-      case Transport::Receive::kData:
+      case Transport::Receive::kData: {
         reader_.feed(bytes);
+        std::lock_guard<std::mutex> lock(status_mutex_);
+        status_.counters.discarded_bytes = reader_.discardedBytes();
         break;
+      }
       case Transport::Receive::kTimeout:
         break;
       case Transport::Receive::kClosed:
