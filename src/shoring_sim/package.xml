@@ -27,6 +27,7 @@
   <exec_depend>shoring_description</exec_depend>
   <exec_depend>shoring_grounding</exec_depend>
   <exec_depend>shoring_common</exec_depend>
+  <exec_depend>shoring_lms100</exec_depend>
   <exec_depend>shoring_msgs</exec_depend>
   <exec_depend>shoring_task_planner</exec_depend>
   <exec_depend>std_srvs</exec_depend>
