@@ -32,5 +32,6 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/navigation_localization.test)
   add_rostest(test/faults.test)
   add_rostest(test/pick_place_can.test)
+  add_rostest(test/bad_parameters.test)
   # --- end of rostest lines -------------------------------------------------------------
 endif()

@@ -8,6 +8,7 @@ ROOT = os.path.join(HERE, "..", "..", "..")
 for src in (
     HERE,
     os.path.join(HERE, "..", "src"),
+    os.path.join(ROOT, "src", "shoring_common", "src"),
     os.path.join(ROOT, "shoring_grounding", "src"),
     os.path.join(ROOT, "shoring_task_planner", "src"),
 ):

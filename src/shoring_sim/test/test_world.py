@@ -133,6 +133,8 @@ def test_grasp_needs_a_block_between_both_fingers(room_world):
     a0 = w.block_matrix("a")[:3, 3]
     move_tool(w, (0.8, 0.0, 0.25), (0.8, 0.0, 0.25), 3.0, steps=1)
     move_tool(w, (0.8, 0.0, 0.25), (0.8, 0.0, 0.05), 2.0)
+    # the blocks the fingers do not touch have rested for more than Bullet's 2 s: asleep
+    assert [s for n, s in zip(w.blocks, block_speeds(w)) if n != "a"] == [0.0] * 3
     command = gripper(w, "grasp")
     assert command.success and "holding a part" in command.message
     assert w.held[0] == "a"
@@ -171,6 +173,12 @@ def test_render_and_png_round_trip(room_world):
 def test_world_parameters_are_checked():
     with pytest.raises(ValueError, match="time_step_s"):
         WorldParams(time_step_s=math.nan).check()
+    for bad in (0, 1001, 2.5, True):
+        with pytest.raises(ValueError, match="solver_iterations"):
+            WorldParams(solver_iterations=bad).check()
+    for bad in (math.nan, -0.001, 0.006, math.inf):  # at most the settle check's 5 mm/s
+        with pytest.raises(ValueError, match="block_sleep_threshold_m_s"):
+            WorldParams(block_sleep_threshold_m_s=bad).check()
     with pytest.raises(ValueError, match="wheel_radius_m"):
         BaseLimits(wheel_radius_m=-1.0).check()
 
@@ -197,3 +205,78 @@ def test_footprint_grid_check_matches_a_cell_by_cell_reference():
         answers.append(footprint_hits_grid(pose, 0.8, 0.5, grid))
         assert answers[-1] == reference(pose), pose
     assert 0 < sum(answers) < len(answers)  # both answers occur
+
+
+def block_speeds(world):
+    return [
+        max(map(abs, v + omega))
+        for v, omega in (world.client.getBaseVelocity(b) for b in world.blocks.values())
+    ]
+
+
+@pytest.mark.parametrize("threshold", [0.0, 0.005])
+def test_resting_blocks_sleep_unless_the_threshold_is_0(threshold):
+    world = SimWorld(
+        load_scenario(package_path("scenarios", "test_room.yaml")),
+        URDF,
+        WorldParams(block_sleep_threshold_m_s=threshold),
+    )
+    before = {n: world.block_matrix(n)[:3, 3] for n in world.blocks}
+    for _ in range(int(3.0 / world.params.time_step_s)):  # Bullet sleeps after 2 s at rest
+        world.step()
+    speeds = block_speeds(world)
+    assert max(speeds) < 1e-4 and world.blocks_at_rest()
+    if threshold > 0:
+        assert max(speeds) == 0.0  # asleep: not even the solver's jitter
+    else:
+        assert max(speeds) > 0.0  # awake, jittering in the micrometre range
+    for name, position in before.items():  # at rest where they were put, asleep or not
+        np.testing.assert_allclose(world.block_matrix(name)[:3, 3], position, atol=1e-3)
+    world.close()
+
+
+def same_ranges(a, b):
+    return np.array_equal(np.isinf(a), np.isinf(b)) and np.allclose(
+        a[np.isfinite(a)], b[np.isfinite(b)], rtol=0.0, atol=1e-9
+    )
+
+
+def test_a_standing_laser_casts_only_the_rays_a_moving_body_can_change():
+    from shoring_sim.scenario import Obstacle
+
+    w = SimWorld(load_scenario(package_path("scenarios", "test_room.yaml")), URDF)
+    for _ in range(20):
+        w.step()
+    empty = w.scan_all_rays()
+    assert same_ranges(w.scan(), empty)
+    cast = w.scan_rays_cast
+    assert same_ranges(w.scan(), empty)
+    assert w.scan_rays_cast == cast  # arm up, blocks below the laser: no ray cast again
+    # the tool goes down through the laser's plane 0.37 m ahead of it, and back up
+    points = [
+        TrajectoryPoint(tool_down(0.8, 0.0, z), [], 3.0 + 1.0 * k)
+        for k, z in enumerate((0.35, 0.25, 0.15, 0.08, 0.15, 0.25, 0.35))
+    ]
+    run = w.start_trajectory(TrajectoryGoal(list(w.arm_limits), points))
+    scans = seen = 0
+    cast = w.scan_rays_cast
+    while run.phase == run.ACTIVE:
+        for _ in range(8):  # 25 Hz
+            w.step()
+        ranges = w.scan()
+        scans += 1
+        assert same_ranges(ranges, w.scan_all_rays()), f"scan {scans} at {w.time_s:.2f} s"
+        seen += not same_ranges(ranges, empty)
+    assert run.phase == run.SUCCEEDED, run.message
+    assert seen >= 3  # the arm was in the scan ...
+    assert ranges[270] == pytest.approx(empty[270])  # ... and is gone again
+    assert w.scan_rays_cast - cast < 541 * scans / 4  # far fewer rays than full scans
+    # an obstacle appearing 1.5 m ahead of the laser changes the static ranges
+    x, y, yaw = w.base.pose
+    laser_x = w.laser_matrix()[:3, 3]
+    ahead = laser_x[:2] + 1.6 * np.array([math.cos(yaw), math.sin(yaw)])
+    w.add_obstacle(Obstacle("box", float(ahead[0]), float(ahead[1]), yaw, (0.2, 0.4, 0.5)))
+    ranges = w.scan()
+    assert same_ranges(ranges, w.scan_all_rays())
+    assert ranges[270] == pytest.approx(1.5, abs=1e-3)
+    w.close()

@@ -40,6 +40,7 @@ from .base import (
     rectangles_overlap,
 )
 from .bullet import bullet_client, pybullet
+from .laser import rays_meeting_boxes
 from .occupancy import wall_boxes
 
 LOG = logging.getLogger("shoring_sim")
@@ -98,6 +99,9 @@ class WorldParams:
     arm_start_rad: tuple = (0.0,) * 6
     rest_linear_m_s: float = 0.005
     rest_angular_rad_s: float = 0.05
+    # a block slower than this (m/s and rad/s) for Bullet's 2 s deactivation time sleeps until
+    # something touches it; 0 keeps every block awake
+    block_sleep_threshold_m_s: float = 0.005
     seed: int = 0
     laser: LaserParams = field(default_factory=LaserParams)
     base: BaseLimits = field(default_factory=BaseLimits)
@@ -108,6 +112,21 @@ class WorldParams:
     def check(self):
         if not (math.isfinite(self.time_step_s) and 0 < self.time_step_s <= 0.05):
             raise ValueError(f"time_step_s must be in (0, 0.05], got {self.time_step_s!r}")
+        iterations = self.solver_iterations
+        if (
+            isinstance(iterations, bool)
+            or not isinstance(iterations, int)
+            or not 1 <= iterations <= 1000
+        ):
+            raise ValueError(
+                f"solver_iterations must be an integer in [1, 1000], got {iterations!r}"
+            )
+        sleep = self.block_sleep_threshold_m_s
+        if not (math.isfinite(sleep) and 0 <= sleep <= self.rest_linear_m_s):
+            raise ValueError(
+                "block_sleep_threshold_m_s must be in [0, rest_linear_m_s = "
+                f"{self.rest_linear_m_s}], got {sleep!r}"
+            )
         for name in ("wall_height_m", "block_mass_kg", "block_friction", "arm_position_gain"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
@@ -196,6 +215,7 @@ class SimWorld:
         self.wall_boxes = wall_boxes(scenario.grid)
         self.wall_body = self._build_walls()
         self.obstacles = {}  # name -> (body, scenario Obstacle)
+        self._static_version = 0  # counts obstacles added: the laser's static ranges change
         for obstacle in scenario.obstacles:
             self.add_obstacle(obstacle)
         self.blocks = {}  # name -> body id
@@ -217,6 +237,18 @@ class SimWorld:
         self._apply_finger_target()
         self._joint_cache = None
         self.part = None  # follow mode: the block between the fingers (name) or None
+        # the laser: bodies that move while the base stands (the arm's links, the blocks)
+        arm_links = [
+            j
+            for j in range(self.client.getNumJoints(self.robot))
+            if self.client.getJointInfo(self.robot, j)[12].decode() not in BASE_LINKS
+        ]
+        self._moving_parts = [(self.robot, j) for j in arm_links]
+        self._moving_parts += [(body, -1) for body in self.blocks.values()]
+        self._moving_bodies = np.array([self.robot, *self.blocks.values()])
+        self._scan_key = None
+        self._static_ranges = None
+        self.scan_rays_cast = 0  # rays handed to Bullet (for the benchmark)
 
     # -- building ------------------------------------------------------------------------
 
@@ -264,6 +296,7 @@ class SimWorld:
         position, orientation = _pose_of(m)
         body = c.createMultiBody(0, col, vis, position, orientation)
         self.obstacles[obstacle.name] = (body, obstacle)
+        self._static_version += 1  # the laser's cached wall and obstacle ranges are stale
         LOG.info("obstacle %s at (%.2f, %.2f)", obstacle.name, obstacle.x_m, obstacle.y_m)
         return body
 
@@ -296,7 +329,25 @@ class SimWorld:
                 spinningFriction=0.001,
             )
             self.blocks[name] = body
+            self._let_sleep(body, True)
         self.block_of_body = {body: name for name, body in self.blocks.items()}
+
+    def _let_sleep(self, body, allowed):
+        """A block at rest costs no solver time: it may sleep (``allowed``) until a contact (the
+        fingers, a block put on it) wakes it and its stack; a held block never sleeps."""
+        if self.params.block_sleep_threshold_m_s <= 0:
+            return
+        if allowed:
+            self.client.changeDynamics(
+                body,
+                -1,
+                activationState=pybullet.ACTIVATION_STATE_ENABLE_SLEEPING,
+                sleepThreshold=self.params.block_sleep_threshold_m_s,
+            )
+        else:
+            self.client.changeDynamics(
+                body, -1, activationState=pybullet.ACTIVATION_STATE_DISABLE_SLEEPING
+            )
 
     def _load_robot(self, urdf_path):
         c = self.client
@@ -341,6 +392,11 @@ class SimWorld:
             [0, 0, 0],
         )
         c.changeConstraint(gear, gearRatio=GEAR_RATIO, maxForce=1000, erp=0.8)
+        # the wheels turn in the base model, not in Bullet: no default motor holding them
+        wheels = [self.joint_index[n] for n in WHEEL_JOINTS]
+        c.setJointMotorControlArray(
+            self.robot, wheels, pybullet.VELOCITY_CONTROL, forces=[0.0] * len(wheels)
+        )
         for link in BASE_LINKS:
             c.setCollisionFilterGroupMask(self.robot, self.link_index[link], BASE_GROUP, 0)
         c.setCollisionFilterPair(self.robot, self.floor_body, -1, -1, 0)
@@ -552,6 +608,7 @@ class SimWorld:
     def _release(self):
         if self.held is not None:
             self.client.removeConstraint(self.held[1])
+            self._let_sleep(self.blocks[self.held[0]], True)
             LOG.info("released block %s", self.held[0])
             self.held = None
         for name in self.slipped:
@@ -597,6 +654,7 @@ class SimWorld:
             parentFrameOrientation=rel_quat,
         )
         c.changeConstraint(constraint, maxForce=5000)
+        self._let_sleep(body, False)
         self.held = (name, constraint, self.time_s)
         LOG.info("holding block %s", name)
         return name
@@ -650,6 +708,7 @@ class SimWorld:
                 self.slip_faults.remove(fault)
                 LOG.warning("fault: block %s slips out of the gripper", name)
                 self.client.removeConstraint(self.held[1])
+                self._let_sleep(self.blocks[name], True)
                 self.held = None
                 for j in self.finger_indices:
                     self.client.setCollisionFilterPair(self.robot, self.blocks[name], j, -1, 0)
@@ -737,22 +796,86 @@ class SimWorld:
         return transform(x, y, 0.0, yaw) @ self.laser_offset
 
     def scan(self):
-        """Ranges of one scan (inf: no return within range_max_m), one rayTestBatch."""
+        """Ranges of one scan (inf: no return within range_max_m).
+
+        While the laser stands still, only the rays that can meet a moving body (a ray that
+        met the arm or a block last time, or passes the bounding box of one at the laser's
+        height) are cast again; the others keep their wall and obstacle ranges. The result is
+        the same as :meth:`scan_all_rays`.
+        """
         laser = self.params.laser
         m = self.laser_matrix()
         directions = self._laser_local @ m[:3, :3].T
         origin = m[:3, 3]
-        starts = origin + directions * laser.range_min_m
-        ends = origin + directions * laser.range_max_m
-        hits = self.client.rayTestBatch(starts.tolist(), ends.tolist(), numThreads=1)
-        fraction = np.fromiter((h[2] for h in hits), float, len(hits))
-        fraction[np.fromiter((h[0] for h in hits), int, len(hits)) < 0] = np.inf
-        ranges = laser.range_min_m + fraction * (laser.range_max_m - laser.range_min_m)
+        key = (self.base.pose, self._static_version)
+        level = bool(np.all(np.abs(directions[:, 2]) < 1e-9))
+        if key != self._scan_key or not level or self._static_ranges is None:
+            ranges, bodies = self._cast(origin, directions, laser.range_min_m, laser.range_max_m)
+            moving = np.isin(bodies, self._moving_bodies)
+            self._static_ranges = np.where(moving, np.nan, ranges)  # nan: a moving body hid it
+            self._scan_key = key if level else None
+            self.scan_rays_cast += len(ranges)
+        else:
+            static = self._static_ranges
+            reach = np.where(np.isnan(static), laser.range_max_m, static)
+            reach = np.minimum(reach, laser.range_max_m)
+            again = np.isnan(static) | rays_meeting_boxes(
+                origin[:2],
+                directions[:, :2],
+                laser.range_min_m,
+                reach,
+                self._moving_boxes_at(origin[2]),
+            )
+            ranges = static.copy()
+            rays = np.flatnonzero(again)
+            if rays.size:
+                # a little beyond the known wall, so that the wall itself is not missed
+                ends = np.minimum(reach[rays] + 0.01, laser.range_max_m)
+                hit, bodies = self._cast(origin, directions[rays], laser.range_min_m, ends)
+                moving = np.isin(bodies, self._moving_bodies)
+                known = np.where(np.isnan(static[rays]), hit, np.fmin(hit, static[rays]))
+                ranges[rays] = known
+                # a ray that no longer meets a moving body now knows its static range
+                self._static_ranges[rays] = np.where(
+                    moving, static[rays], np.where(np.isnan(static[rays]), hit, static[rays])
+                )
+                self.scan_rays_cast += rays.size
         if laser.noise_std_m > 0:
             finite = np.isfinite(ranges)
             ranges[finite] += self._rng.normal(0.0, laser.noise_std_m, finite.sum())
             ranges[finite] = np.clip(ranges[finite], laser.range_min_m, laser.range_max_m)
         return ranges
+
+    def scan_all_rays(self):
+        """One scan with every ray cast (no noise): the reference :meth:`scan` agrees with."""
+        laser = self.params.laser
+        m = self.laser_matrix()
+        directions = self._laser_local @ m[:3, :3].T
+        ranges, _ = self._cast(m[:3, 3], directions, laser.range_min_m, laser.range_max_m)
+        return ranges
+
+    def _cast(self, origin, directions, start_m, end_m):
+        """(ranges, body ids) of one rayTestBatch from ``start_m`` to ``end_m`` along each
+        direction (inf and -1 without a hit)."""
+        end_m = np.broadcast_to(np.asarray(end_m, float), (len(directions),))
+        starts = origin + directions * start_m
+        ends = origin + directions * end_m[:, None]
+        hits = self.client.rayTestBatch(starts.tolist(), ends.tolist(), numThreads=1)
+        fraction = np.fromiter((h[2] for h in hits), float, len(hits))
+        bodies = np.fromiter((h[0] for h in hits), int, len(hits))
+        ranges = start_m + fraction * (end_m - start_m)
+        ranges[bodies < 0] = np.inf
+        return ranges, bodies
+
+    def _moving_boxes_at(self, z_m):
+        """(x_min, y_min, x_max, y_max) of the arm's links and the blocks that reach height z."""
+        c = self.client
+        boxes = []
+        for body, link in self._moving_parts:
+            low, high = c.getAABB(body, link)
+            if low[2] - 0.01 <= z_m <= high[2] + 0.01:
+                boxes.append((low[0], low[1], high[0], high[1]))
+        return boxes
 
     # -- blocks ------------------------------------------------------------------------------
 

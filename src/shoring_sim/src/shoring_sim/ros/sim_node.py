@@ -17,6 +17,8 @@ import time
 import actionlib
 import numpy as np
 import rospy
+import rospy.impl.simtime
+import rospy.rostime
 import tf2_ros
 from geometry_msgs.msg import Point, Pose, Quaternion, TransformStamped, Twist
 from nav_msgs.msg import Odometry
@@ -133,8 +135,23 @@ def world_params():
         and all(isinstance(v, (int, float)) and math.isfinite(v) for v in arm_start)
     ):
         raise ParameterError(f"parameter ~arm_start_rad must be 6 finite angles, got {arm_start!r}")
+    iterations = rospy.get_param("~solver_iterations", 50)
+    if (
+        isinstance(iterations, bool)
+        or not isinstance(iterations, int)
+        or not 1 <= iterations <= 1000
+    ):
+        raise ParameterError(
+            f"parameter ~solver_iterations must be an integer in [1, 1000], got {iterations!r}"
+        )
+    rest_linear_m_s = 0.005  # the settle check's linear speed at rest
     return WorldParams(
         time_step_s=_number("~time_step_s", 0.005, 0.0, 0.05, exclusive=True),
+        solver_iterations=iterations,
+        block_sleep_threshold_m_s=_number(
+            "~block_sleep_threshold_m_s", rest_linear_m_s, 0.0, rest_linear_m_s
+        ),
+        rest_linear_m_s=rest_linear_m_s,
         block_mass_kg=_number("~block_mass_kg", 3.0, 0.0, 100.0, exclusive=True),
         block_friction=_number("~block_friction", 0.6, 0.0, 5.0, exclusive=True),
         wall_height_m=_number("~wall_height_m", 1.0, 0.0, 10.0, exclusive=True),
@@ -177,6 +194,7 @@ class SimNode:
             "joints": 1.0 / _number("~joint_states_rate_hz", 50.0, 0.0, rate, exclusive=True),
             "odom": 1.0 / _number("~odom_rate_hz", 50.0, 0.0, rate, exclusive=True),
             "blocks": 1.0 / _number("~blocks_rate_hz", 10.0, 0.0, rate, exclusive=True),
+            "clock": 1.0 / _number("~clock_rate_hz", 100.0, 0.0, rate, exclusive=True),
         }
         self.next_at = dict.fromkeys(self.periods, 0.0)
         self.settle_timeout_s = _number("~settle_timeout_s", 10.0, 0.0, 3600.0, exclusive=True)
@@ -197,6 +215,7 @@ class SimNode:
         self.part_told = None  # drivers:=can: the part the simulated gripper was told about
         self.world.follow_drivers = self.drivers == "can"
         self._wire()
+        self._own_clock()
 
     @staticmethod
     def _urdf_file():
@@ -257,6 +276,22 @@ class SimNode:
             auto_start=False,
         )
         self.server.start()
+
+    def _own_clock(self):
+        """This node makes the simulated time: rospy's own /clock subscriber (every node with
+        /use_sim_time has one) is dropped, and the node's ROS time is set from the world at each
+        step instead of from its own /clock messages coming back over TCP."""
+        self.set_time = None
+        if not self.use_sim_time:
+            return
+        sub = getattr(rospy.impl.simtime, "_clock_sub", None)
+        setter = getattr(rospy.rostime, "_set_rostime", None)
+        if sub is None or setter is None:
+            return  # another rospy: keep listening to our own clock
+        sub.unregister()
+        rospy.impl.simtime._clock_sub = None
+        self.set_time = setter
+        setter(rospy.Time.from_sec(self.world.time_s))
 
     def stamp(self):
         if self.use_sim_time:
@@ -570,6 +605,8 @@ class SimNode:
         with self.lock:
             self.world.step()
             now = self.world.time_s
+            if self.set_time is not None:
+                self.set_time(rospy.Time.from_sec(now))
             stamp = self.stamp()
             for wait in list(self.waits):
                 result = wait.check()
@@ -580,6 +617,10 @@ class SimNode:
             due = {name: self._due(name, now) for name in self.periods}
             if self.active_goal is not None:
                 self._update_goal(stamp, due["joints"])
+            # what nobody listens to is neither computed nor sent
+            due["joints"] &= self.joints_pub.get_num_connections() > 0
+            due["scan"] &= self.scan_pub.get_num_connections() > 0
+            due["blocks"] &= self.blocks_pub.get_num_connections() > 0
             base = self.world.base
             truth, odom, wheels = base.pose, base.odom, base.twist()
             joints = self.world.joint_state(arm=self.drivers == "direct") if due["joints"] else None
@@ -589,7 +630,7 @@ class SimNode:
         if self.drivers == "can" and part != self.part_told:
             self.part_told = part
             self._tell_gripper(part)
-        if self.publish_clock:
+        if self.publish_clock and due["clock"]:
             self.clock_pub.publish(Clock(clock=rospy.Time.from_sec(now)))
         if due["odom"]:
             self._publish_odom(stamp, truth, odom, wheels)
@@ -612,6 +653,8 @@ class SimNode:
             (odom, self.frames["odom"], self.odom_pub),
             (truth, self.frames["map"], self.truth_pub),
         ):
+            if pub.get_num_connections() == 0:
+                continue
             msg = Odometry()
             msg.header.stamp = stamp
             msg.header.frame_id = frame
@@ -624,6 +667,8 @@ class SimNode:
             for i in (14, 21, 28):
                 msg.pose.covariance[i] = msg.twist.covariance[i] = 1e6
             pub.publish(msg)
+        if self.tf.pub_tf.get_num_connections() == 0:
+            return
         transforms = [self._transform(stamp, self.frames["odom"], self.frames["base"], odom)]
         if self.publish_map_odom:
             map_odom = transform(truth[0], truth[1], 0.0, truth[2]) @ np.linalg.inv(
