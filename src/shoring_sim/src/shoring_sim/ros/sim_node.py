@@ -57,6 +57,7 @@ from shoring_sim.trajectory import (
 from shoring_sim.world import LaserParams, SimWorld, WorldParams
 
 EXIT_BAD_INPUT = 2
+SLEEP_MIN_S = 0.004  # with a real-time factor, the stepping loop sleeps once this far ahead
 WAIT_WALL_S = 120.0  # a service gives up waiting for the stepping thread after this long
 
 
@@ -605,8 +606,6 @@ class SimNode:
         with self.lock:
             self.world.step()
             now = self.world.time_s
-            if self.set_time is not None:
-                self.set_time(rospy.Time.from_sec(now))
             stamp = self.stamp()
             for wait in list(self.waits):
                 result = wait.check()
@@ -615,6 +614,10 @@ class SimNode:
                     self.waits.remove(wait)
                     wait.event.set()
             due = {name: self._due(name, now) for name in self.periods}
+            if due["clock"] and self.set_time is not None:
+                # the node's own ROS time ticks with the /clock it publishes (setting it wakes
+                # every thread sleeping on ROS time, so not at every step)
+                self.set_time(rospy.Time.from_sec(now))
             if self.active_goal is not None:
                 self._update_goal(stamp, due["joints"])
             # what nobody listens to is neither computed nor sent
@@ -723,7 +726,7 @@ class SimNode:
             now = self.step_once()
             if self.rtf > 0:
                 ahead = (now - sim_start) / self.rtf - (time.monotonic() - wall_start)
-                if ahead > 0:
+                if ahead > SLEEP_MIN_S:  # a few steps ahead: one sleep, not one per step
                     time.sleep(ahead)
                 elif ahead < -1.0:  # fell behind by more than a second: do not rush to catch up
                     wall_start, sim_start = time.monotonic(), now
