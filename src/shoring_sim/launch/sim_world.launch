@@ -13,7 +13,7 @@
   <arg name="use_sim_time" default="true" />
   <arg name="publish_map_odom" default="false" />
   <!-- /clock messages per simulated second (at most one per physics step, 200 Hz) -->
-  <arg name="clock_rate_hz" default="100.0" />
+  <arg name="clock_rate_hz" default="50.0" />
   <param name="/use_sim_time" value="$(arg use_sim_time)" />
   <param name="robot_description" textfile="$(find shoring_description)/urdf/shoring_robot.urdf" />
   <node pkg="shoring_sim" type="sim_node" name="shoring_sim" output="screen" required="true">

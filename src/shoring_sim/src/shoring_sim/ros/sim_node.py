@@ -26,7 +26,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState, LaserScan
 from std_srvs.srv import Trigger, TriggerResponse
 
-from shoring_grounding.transforms import matrix_of, quaternion_of, transform
+from shoring_grounding.transforms import matrix_of, quaternion_of
 from shoring_msgs.msg import (
     BlockCheck,
     BlockStates,
@@ -87,6 +87,20 @@ def _number(name, default, minimum=None, maximum=None, exclusive=False):
             f"parameter {name} must be in {relation}{minimum}, {maximum}], got {value!r}"
         )
     return float(value)
+
+
+def next_multiple(now_s, period_s):
+    """The first multiple of ``period_s`` after ``now_s`` (computed afresh, not summed up)."""
+    return (math.floor((now_s + 1e-9) / period_s) + 1) * period_s
+
+
+def map_to_odom(truth, odom):
+    """(x, y, yaw) of odom in map, from the base's true pose in map and its pose in odom."""
+    yaw = truth[2] - odom[2]
+    c, s = math.cos(yaw), math.sin(yaw)
+    x = truth[0] - (c * odom[0] - s * odom[1])
+    y = truth[1] - (s * odom[0] + c * odom[1])
+    return x, y, math.atan2(math.sin(yaw), math.cos(yaw))
 
 
 def _pose_msg(matrix):
@@ -195,7 +209,7 @@ class SimNode:
             "joints": 1.0 / _number("~joint_states_rate_hz", 50.0, 0.0, rate, exclusive=True),
             "odom": 1.0 / _number("~odom_rate_hz", 50.0, 0.0, rate, exclusive=True),
             "blocks": 1.0 / _number("~blocks_rate_hz", 10.0, 0.0, rate, exclusive=True),
-            "clock": 1.0 / _number("~clock_rate_hz", 100.0, 0.0, rate, exclusive=True),
+            "clock": 1.0 / _number("~clock_rate_hz", 50.0, 0.0, rate, exclusive=True),
         }
         self.next_at = dict.fromkeys(self.periods, 0.0)
         self.settle_timeout_s = _number("~settle_timeout_s", 10.0, 0.0, 3600.0, exclusive=True)
@@ -597,9 +611,11 @@ class SimNode:
         self.active_goal = None
 
     def _due(self, name, now):
+        """True at the first step at or after each multiple of the topic's period, so that
+        topics with related rates (odom and tf at 50 Hz, scan at 25 Hz) share their stamps."""
         if now + 1e-9 < self.next_at[name]:
             return False
-        self.next_at[name] = max(self.next_at[name] + self.periods[name], now)
+        self.next_at[name] = next_multiple(now, self.periods[name])
         return True
 
     def step_once(self):
@@ -674,16 +690,9 @@ class SimNode:
             return
         transforms = [self._transform(stamp, self.frames["odom"], self.frames["base"], odom)]
         if self.publish_map_odom:
-            map_odom = transform(truth[0], truth[1], 0.0, truth[2]) @ np.linalg.inv(
-                transform(odom[0], odom[1], 0.0, odom[2])
-            )
-            yaw = math.atan2(map_odom[1, 0], map_odom[0, 0])
             transforms.append(
                 self._transform(
-                    stamp,
-                    self.frames["map"],
-                    self.frames["odom"],
-                    (map_odom[0, 3], map_odom[1, 3], yaw),
+                    stamp, self.frames["map"], self.frames["odom"], map_to_odom(truth, odom)
                 )
             )
         self.tf.sendTransform(transforms)
