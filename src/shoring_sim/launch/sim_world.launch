@@ -12,8 +12,9 @@
   <arg name="drivers" default="direct" />
   <arg name="use_sim_time" default="true" />
   <arg name="publish_map_odom" default="false" />
-  <!-- /clock messages per simulated second (at most one per physics step, 200 Hz) -->
-  <arg name="clock_rate_hz" default="50.0" />
+  <!-- /clock messages per simulated second (at most one per physics step, 200 Hz); empty: the
+       node's default, 50 Hz, and every step with drivers:=can (their timers run on ROS time) -->
+  <arg name="clock_rate_hz" default="" />
   <param name="/use_sim_time" value="$(arg use_sim_time)" />
   <param name="robot_description" textfile="$(find shoring_description)/urdf/shoring_robot.urdf" />
   <node pkg="shoring_sim" type="sim_node" name="shoring_sim" output="screen" required="true">
@@ -21,7 +22,7 @@
     <param name="real_time_factor" value="$(arg real_time_factor)" />
     <param name="drivers" value="$(arg drivers)" />
     <param name="publish_map_odom" value="$(arg publish_map_odom)" />
-    <param name="clock_rate_hz" value="$(arg clock_rate_hz)" />
+    <param if="$(eval clock_rate_hz != '')" name="clock_rate_hz" value="$(arg clock_rate_hz)" />
   </node>
   <group if="$(eval drivers == 'can')">
     <node pkg="shoring_can_driver" type="arm_driver" name="arm_driver" output="screen">

@@ -860,7 +860,10 @@ class SimWorld:
         end_m = np.broadcast_to(np.asarray(end_m, float), (len(directions),))
         starts = origin + directions * start_m
         ends = origin + directions * end_m[:, None]
-        hits = self.client.rayTestBatch(starts.tolist(), ends.tolist(), numThreads=1)
+        # numpy arrays go to Bullet without a Python list per ray (the same hits, faster)
+        hits = self.client.rayTestBatch(
+            np.ascontiguousarray(starts), np.ascontiguousarray(ends), numThreads=1
+        )
         fraction = np.fromiter((h[2] for h in hits), float, len(hits))
         bodies = np.fromiter((h[0] for h in hits), int, len(hits))
         ranges = start_m + fraction * (end_m - start_m)

@@ -209,7 +209,11 @@ class SimNode:
             "joints": 1.0 / _number("~joint_states_rate_hz", 50.0, 0.0, rate, exclusive=True),
             "odom": 1.0 / _number("~odom_rate_hz", 50.0, 0.0, rate, exclusive=True),
             "blocks": 1.0 / _number("~blocks_rate_hz", 10.0, 0.0, rate, exclusive=True),
-            "clock": 1.0 / _number("~clock_rate_hz", 50.0, 0.0, rate, exclusive=True),
+            # the CAN drivers' update timers run on ROS time: with them, /clock at every step
+            "clock": 1.0
+            / _number(
+                "~clock_rate_hz", rate if self.drivers == "can" else 50.0, 0.0, rate, exclusive=True
+            ),
         }
         self.next_at = dict.fromkeys(self.periods, 0.0)
         self.settle_timeout_s = _number("~settle_timeout_s", 10.0, 0.0, 3600.0, exclusive=True)
