@@ -301,8 +301,8 @@ class SimNode:
         /use_sim_time has one) is dropped, and the node's ROS time is set from the world at each
         step instead of from its own /clock messages coming back over TCP."""
         self.set_time = None
-        if not self.use_sim_time:
-            return
+        if not (self.use_sim_time and self.publish_clock):
+            return  # wall time, or another node's /clock
         sub = getattr(rospy.impl.simtime, "_clock_sub", None)
         setter = getattr(rospy.rostime, "_set_rostime", None)
         if sub is None or setter is None:
