@@ -12,6 +12,9 @@
   <arg name="drivers" default="direct" />
   <arg name="use_sim_time" default="true" />
   <arg name="publish_map_odom" default="false" />
+  <!-- /clock messages per simulated second (at most one per physics step, 200 Hz); empty: the
+       node's default, 50 Hz, and every step with drivers:=can (their timers run on ROS time) -->
+  <arg name="clock_rate_hz" default="" />
   <param name="/use_sim_time" value="$(arg use_sim_time)" />
   <param name="robot_description" textfile="$(find shoring_description)/urdf/shoring_robot.urdf" />
   <!-- can: the laser goes through the real driver as well. The simulator's ray-cast scan is
@@ -39,6 +42,7 @@
     <param name="real_time_factor" value="$(arg real_time_factor)" />
     <param name="drivers" value="$(arg drivers)" />
     <param name="publish_map_odom" value="$(arg publish_map_odom)" />
+    <param if="$(eval clock_rate_hz != '')" name="clock_rate_hz" value="$(arg clock_rate_hz)" />
   </node>
   <group if="$(eval drivers == 'can')">
     <node pkg="shoring_can_driver" type="arm_driver" name="arm_driver" output="screen">

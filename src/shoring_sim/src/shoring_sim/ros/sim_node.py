@@ -17,6 +17,8 @@ import time
 import actionlib
 import numpy as np
 import rospy
+import rospy.impl.simtime
+import rospy.rostime
 import tf2_ros
 from geometry_msgs.msg import Point, Pose, Quaternion, TransformStamped, Twist
 from nav_msgs.msg import Odometry
@@ -24,7 +26,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState, LaserScan
 from std_srvs.srv import Trigger, TriggerResponse
 
-from shoring_grounding.transforms import matrix_of, quaternion_of, transform
+from shoring_grounding.transforms import matrix_of, quaternion_of
 from shoring_msgs.msg import (
     BlockCheck,
     BlockStates,
@@ -55,6 +57,7 @@ from shoring_sim.trajectory import (
 from shoring_sim.world import LaserParams, SimWorld, WorldParams
 
 EXIT_BAD_INPUT = 2
+SLEEP_MIN_S = 0.004  # with a real-time factor, the stepping loop sleeps once this far ahead
 WAIT_WALL_S = 120.0  # a service gives up waiting for the stepping thread after this long
 
 
@@ -84,6 +87,20 @@ def _number(name, default, minimum=None, maximum=None, exclusive=False):
             f"parameter {name} must be in {relation}{minimum}, {maximum}], got {value!r}"
         )
     return float(value)
+
+
+def next_multiple(now_s, period_s):
+    """The first multiple of ``period_s`` after ``now_s`` (computed afresh, not summed up)."""
+    return (math.floor((now_s + 1e-9) / period_s) + 1) * period_s
+
+
+def map_to_odom(truth, odom):
+    """(x, y, yaw) of odom in map, from the base's true pose in map and its pose in odom."""
+    yaw = truth[2] - odom[2]
+    c, s = math.cos(yaw), math.sin(yaw)
+    x = truth[0] - (c * odom[0] - s * odom[1])
+    y = truth[1] - (s * odom[0] + c * odom[1])
+    return x, y, math.atan2(math.sin(yaw), math.cos(yaw))
 
 
 def _pose_msg(matrix):
@@ -133,8 +150,23 @@ def world_params():
         and all(isinstance(v, (int, float)) and math.isfinite(v) for v in arm_start)
     ):
         raise ParameterError(f"parameter ~arm_start_rad must be 6 finite angles, got {arm_start!r}")
+    iterations = rospy.get_param("~solver_iterations", 50)
+    if (
+        isinstance(iterations, bool)
+        or not isinstance(iterations, int)
+        or not 1 <= iterations <= 1000
+    ):
+        raise ParameterError(
+            f"parameter ~solver_iterations must be an integer in [1, 1000], got {iterations!r}"
+        )
+    rest_linear_m_s = 0.005  # the settle check's linear speed at rest
     return WorldParams(
         time_step_s=_number("~time_step_s", 0.005, 0.0, 0.05, exclusive=True),
+        solver_iterations=iterations,
+        block_sleep_threshold_m_s=_number(
+            "~block_sleep_threshold_m_s", rest_linear_m_s, 0.0, rest_linear_m_s
+        ),
+        rest_linear_m_s=rest_linear_m_s,
         block_mass_kg=_number("~block_mass_kg", 3.0, 0.0, 100.0, exclusive=True),
         block_friction=_number("~block_friction", 0.6, 0.0, 5.0, exclusive=True),
         wall_height_m=_number("~wall_height_m", 1.0, 0.0, 10.0, exclusive=True),
@@ -177,6 +209,11 @@ class SimNode:
             "joints": 1.0 / _number("~joint_states_rate_hz", 50.0, 0.0, rate, exclusive=True),
             "odom": 1.0 / _number("~odom_rate_hz", 50.0, 0.0, rate, exclusive=True),
             "blocks": 1.0 / _number("~blocks_rate_hz", 10.0, 0.0, rate, exclusive=True),
+            # the CAN drivers' update timers run on ROS time: with them, /clock at every step
+            "clock": 1.0
+            / _number(
+                "~clock_rate_hz", rate if self.drivers == "can" else 50.0, 0.0, rate, exclusive=True
+            ),
         }
         self.next_at = dict.fromkeys(self.periods, 0.0)
         self.settle_timeout_s = _number("~settle_timeout_s", 10.0, 0.0, 3600.0, exclusive=True)
@@ -197,6 +234,7 @@ class SimNode:
         self.part_told = None  # drivers:=can: the part the simulated gripper was told about
         self.world.follow_drivers = self.drivers == "can"
         self._wire()
+        self._own_clock()
 
     @staticmethod
     def _urdf_file():
@@ -257,6 +295,22 @@ class SimNode:
             auto_start=False,
         )
         self.server.start()
+
+    def _own_clock(self):
+        """This node makes the simulated time: rospy's own /clock subscriber (every node with
+        /use_sim_time has one) is dropped, and the node's ROS time is set from the world at each
+        step instead of from its own /clock messages coming back over TCP."""
+        self.set_time = None
+        if not (self.use_sim_time and self.publish_clock):
+            return  # wall time, or another node's /clock
+        sub = getattr(rospy.impl.simtime, "_clock_sub", None)
+        setter = getattr(rospy.rostime, "_set_rostime", None)
+        if sub is None or setter is None:
+            return  # another rospy: keep listening to our own clock
+        sub.unregister()
+        rospy.impl.simtime._clock_sub = None
+        self.set_time = setter
+        setter(rospy.Time.from_sec(self.world.time_s))
 
     def stamp(self):
         if self.use_sim_time:
@@ -561,9 +615,11 @@ class SimNode:
         self.active_goal = None
 
     def _due(self, name, now):
+        """True at the first step at or after each multiple of the topic's period, so that
+        topics with related rates (odom and tf at 50 Hz, scan at 25 Hz) share their stamps."""
         if now + 1e-9 < self.next_at[name]:
             return False
-        self.next_at[name] = max(self.next_at[name] + self.periods[name], now)
+        self.next_at[name] = next_multiple(now, self.periods[name])
         return True
 
     def step_once(self):
@@ -578,8 +634,16 @@ class SimNode:
                     self.waits.remove(wait)
                     wait.event.set()
             due = {name: self._due(name, now) for name in self.periods}
+            if due["clock"] and self.set_time is not None:
+                # the node's own ROS time ticks with the /clock it publishes (setting it wakes
+                # every thread sleeping on ROS time, so not at every step)
+                self.set_time(rospy.Time.from_sec(now))
             if self.active_goal is not None:
                 self._update_goal(stamp, due["joints"])
+            # what nobody listens to is neither computed nor sent
+            due["joints"] &= self.joints_pub.get_num_connections() > 0
+            due["scan"] &= self.scan_pub.get_num_connections() > 0
+            due["blocks"] &= self.blocks_pub.get_num_connections() > 0
             base = self.world.base
             truth, odom, wheels = base.pose, base.odom, base.twist()
             joints = self.world.joint_state(arm=self.drivers == "direct") if due["joints"] else None
@@ -589,7 +653,7 @@ class SimNode:
         if self.drivers == "can" and part != self.part_told:
             self.part_told = part
             self._tell_gripper(part)
-        if self.publish_clock:
+        if self.publish_clock and due["clock"]:
             self.clock_pub.publish(Clock(clock=rospy.Time.from_sec(now)))
         if due["odom"]:
             self._publish_odom(stamp, truth, odom, wheels)
@@ -612,6 +676,8 @@ class SimNode:
             (odom, self.frames["odom"], self.odom_pub),
             (truth, self.frames["map"], self.truth_pub),
         ):
+            if pub.get_num_connections() == 0:
+                continue
             msg = Odometry()
             msg.header.stamp = stamp
             msg.header.frame_id = frame
@@ -624,18 +690,13 @@ class SimNode:
             for i in (14, 21, 28):
                 msg.pose.covariance[i] = msg.twist.covariance[i] = 1e6
             pub.publish(msg)
+        if self.tf.pub_tf.get_num_connections() == 0:
+            return
         transforms = [self._transform(stamp, self.frames["odom"], self.frames["base"], odom)]
         if self.publish_map_odom:
-            map_odom = transform(truth[0], truth[1], 0.0, truth[2]) @ np.linalg.inv(
-                transform(odom[0], odom[1], 0.0, odom[2])
-            )
-            yaw = math.atan2(map_odom[1, 0], map_odom[0, 0])
             transforms.append(
                 self._transform(
-                    stamp,
-                    self.frames["map"],
-                    self.frames["odom"],
-                    (map_odom[0, 3], map_odom[1, 3], yaw),
+                    stamp, self.frames["map"], self.frames["odom"], map_to_odom(truth, odom)
                 )
             )
         self.tf.sendTransform(transforms)
@@ -678,7 +739,7 @@ class SimNode:
             now = self.step_once()
             if self.rtf > 0:
                 ahead = (now - sim_start) / self.rtf - (time.monotonic() - wall_start)
-                if ahead > 0:
+                if ahead > SLEEP_MIN_S:  # a few steps ahead: one sleep, not one per step
                     time.sleep(ahead)
                 elif ahead < -1.0:  # fell behind by more than a second: do not rush to catch up
                     wall_start, sim_start = time.monotonic(), now
