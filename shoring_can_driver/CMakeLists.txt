@@ -22,6 +22,7 @@ find_package(catkin REQUIRED COMPONENTS
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(YAML_CPP REQUIRED yaml-cpp)
+find_package(urdfdom REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -43,6 +44,7 @@ add_library(shoring_can_driver
   src/cia402.cpp
   src/sim_cia402_drive.cpp
   src/bus_config.cpp
+  src/joint_limits.cpp
   src/drive_chain.cpp
   src/trajectory_executor.cpp
   src/wsg.cpp
@@ -51,9 +53,9 @@ add_library(shoring_can_driver
 )
 # shoring_common (logging facade, bus URI) is ROS-free: only its own include and library.
 target_include_directories(shoring_can_driver PUBLIC include ${shoring_common_INCLUDE_DIRS}
-  ${YAML_CPP_INCLUDE_DIRS})
+  ${YAML_CPP_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(shoring_can_driver ${shoring_common_LIBRARIES} ${YAML_CPP_LIBRARIES}
-  Threads::Threads)
+  ${urdfdom_LIBRARIES} Threads::Threads)
 
 # Benchmark (run through bench/can_master at the repository root).
 add_executable(can_master_bench bench/can_master_bench.cpp)
@@ -103,6 +105,9 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_golden_frames shoring_can_driver gtest_main)
   catkin_add_gtest(test_drive_chain test/test_drive_chain.cpp)
   target_link_libraries(test_drive_chain shoring_can_driver gtest_main)
+  catkin_add_gtest(test_bad_input test/test_bad_input.cpp)
+  target_link_libraries(test_bad_input shoring_can_driver gtest_main)
+  target_compile_definitions(test_bad_input PRIVATE PACKAGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   catkin_add_gtest(test_wsg test/test_wsg.cpp)
   target_link_libraries(test_wsg shoring_can_driver gtest_main)
   catkin_add_gtest(test_diff_drive test/test_diff_drive.cpp)

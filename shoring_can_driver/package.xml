@@ -28,6 +28,8 @@
   <depend>tf2_ros</depend>
   <depend>trajectory_msgs</depend>
   <depend>yaml-cpp</depend>
+  <depend>urdfdom</depend>
+  <exec_depend>shoring_description</exec_depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>roslaunch</test_depend>

@@ -1,7 +1,9 @@
 #include "shoring_can_driver/candump_log.h"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <stdexcept>
 #include <thread>
 
@@ -15,6 +17,7 @@ namespace {
 
 uint32_t parseHex(const std::string& text, const std::string& what) {
   if (text.empty()) throw std::invalid_argument("empty " + what);
+  if (text.size() > 8) throw std::invalid_argument(what + " '" + text + "' is longer than 32 bits");
   for (char c : text) {
     if (!isxdigit(static_cast<unsigned char>(c))) {
       throw std::invalid_argument(what + " '" + text + "' is not hexadecimal");
@@ -38,9 +41,17 @@ LoggedFrame parseCandumpLine(const std::string& line) {
   const size_t close = line.find(')');
   if (close == std::string::npos) throw std::invalid_argument("no ')' after the time stamp");
   try {
-    logged.time_s = std::stod(line.substr(1, close - 1));
+    size_t used = 0;
+    logged.time_s = std::stod(line.substr(1, close - 1), &used);
+    if (used != close - 1) throw std::invalid_argument("trailing characters");
   } catch (const std::exception&) {
     throw std::invalid_argument("bad time stamp '" + line.substr(1, close - 1) + "'");
+  }
+  // Seconds since the epoch (candump) or since the start; NaN, infinities, negative or
+  // far-future stamps would break the pacing.
+  if (!std::isfinite(logged.time_s) || logged.time_s < 0 || logged.time_s > kMaxLogTimeS) {
+    throw std::invalid_argument("time stamp '" + line.substr(1, close - 1) +
+                                "' is not a finite number of seconds in [0, 1e10]");
   }
   const size_t if_start = line.find_first_not_of(' ', close + 1);
   const size_t if_end = line.find(' ', if_start);
@@ -117,6 +128,14 @@ std::string formatCandumpLine(const LoggedFrame& logged) {
 }
 
 std::vector<LoggedFrame> readCandumpLog(const std::string& path) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) {
+    throw CanError("candump log '" + path + "' does not exist");
+  }
+  if (!std::filesystem::is_regular_file(status)) {
+    throw CanError("candump log '" + path + "' is not a regular file");
+  }
   std::ifstream in(path);
   if (!in) throw CanError("candump log '" + path + "' cannot be opened");
   std::vector<LoggedFrame> frames;
@@ -124,6 +143,10 @@ std::vector<LoggedFrame> readCandumpLog(const std::string& path) {
   int number = 0;
   while (std::getline(in, line)) {
     ++number;
+    if (line.size() > 256) {
+      throw CanError("candump log " + path + ":" + std::to_string(number) + ": a line of " +
+                     std::to_string(line.size()) + " characters is no candump line");
+    }
     if (line.empty() || line[0] == '#') continue;
     try {
       frames.push_back(parseCandumpLine(line));
@@ -131,6 +154,7 @@ std::vector<LoggedFrame> readCandumpLog(const std::string& path) {
       throw CanError("candump log " + path + ":" + std::to_string(number) + ": " + e.what());
     }
   }
+  if (frames.empty()) throw CanError("candump log '" + path + "' holds no frames");
   return frames;
 }
 
@@ -159,7 +183,19 @@ ReplayTransport::ReplayTransport(const std::string& path, double speed)
     : ReplayTransport(readCandumpLog(path), speed, path) {}
 
 ReplayTransport::ReplayTransport(std::vector<LoggedFrame> frames, double speed, std::string source)
-    : frames_(std::move(frames)), speed_(speed), source_(std::move(source)) {}
+    : frames_(std::move(frames)), speed_(speed), source_(std::move(source)) {
+  if (!std::isfinite(speed) || speed < 0 || (speed > 0 && speed < kMinReplaySpeed) ||
+      speed > kMaxReplaySpeed) {
+    throw CanError("replay of " + source_ + ": speed " + std::to_string(speed) +
+                   " is not 0 (as fast as possible) or a finite factor in [0.001, 1000000]");
+  }
+  for (const auto& f : frames_) {
+    if (!std::isfinite(f.time_s) || f.time_s < 0 || f.time_s > kMaxLogTimeS) {
+      throw CanError("replay of " + source_ + ": a frame's time stamp is " +
+                     std::to_string(f.time_s) + " s (not finite in [0, 1e10])");
+    }
+  }
+}
 
 void ReplayTransport::open() {
   std::lock_guard<std::mutex> lock(mutex_);

@@ -1,5 +1,6 @@
 #include "shoring_can_driver/drive_chain.h"
 
+#include <algorithm>
 #include <cmath>
 #include <thread>
 
@@ -55,6 +56,7 @@ void Cia402Drive::configure(std::chrono::milliseconds heartbeat, std::chrono::mi
                           uint32_t(config_.units.toCounts(config_.max_velocity_rad_s)), 4);
   }
   std::lock_guard<std::mutex> lock(mutex_);
+  cycle_s_ = std::chrono::duration<double>(cycle).count();
   have_feedback_ = false;
   target_set_ = false;
   requested_ = State::kUnknown;
@@ -150,13 +152,37 @@ void Cia402Drive::quickStop() {
 
 void Cia402Drive::setTarget(double value) {
   std::lock_guard<std::mutex> lock(mutex_);
+  // The last line of defence, whatever the goal said: a non-finite set-point is refused (the
+  // drive keeps its last target, and stands still in profile velocity mode), any other is
+  // clamped to the configured limits before it can go on the bus.
+  if (!std::isfinite(value)) {
+    if (!refused_logged_) {
+      SCD_ERROR(nodeName(config_) << ": non-finite set-point refused; holding the last target");
+      refused_logged_ = true;
+    }
+    refused_setpoints_++;
+    if (config_.mode == cia402::Mode::kProfileVelocity) target_counts_ = 0;
+    return;
+  }
+  refused_logged_ = false;
+  const auto now = std::chrono::steady_clock::now();
   if (config_.mode != cia402::Mode::kProfileVelocity) {
     value = std::clamp(value, config_.min_position_rad, config_.max_position_rad);
+    // No faster than the speed limit (with a margin for late SYNCs) from the last set-point.
+    if (cycle_s_ > 0 && target_set_) {
+      const double elapsed_s = std::clamp(
+          std::chrono::duration<double>(now - last_setpoint_time_).count(), cycle_s_, 3 * cycle_s_);
+      const double step_rad = 1.25 * config_.max_velocity_rad_s * elapsed_s;
+      const double last_rad = config_.units.toSi(target_counts_);
+      value = std::clamp(value, last_rad - step_rad, last_rad + step_rad);
+      value = std::clamp(value, config_.min_position_rad, config_.max_position_rad);
+    }
   } else {
     value = std::clamp(value, -config_.max_velocity_rad_s, config_.max_velocity_rad_s);
   }
   target_counts_ = config_.units.toCounts(value);
   target_set_ = true;
+  last_setpoint_time_ = now;
 }
 
 void Cia402Drive::holdPosition() {
@@ -164,6 +190,11 @@ void Cia402Drive::holdPosition() {
   target_counts_ = config_.mode == cia402::Mode::kProfileVelocity
                        ? 0
                        : int32_t(mirrored(obj::kPositionActual, 0));
+}
+
+uint64_t Cia402Drive::refusedSetpoints() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return refused_setpoints_;
 }
 
 double Cia402Drive::targetRad() const {

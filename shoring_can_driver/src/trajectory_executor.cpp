@@ -45,6 +45,18 @@ bool TrajectoryExecutor::validate(const TrajectoryGoal& goal, TrajectoryError* e
     }
   }
   if (goal.points.empty()) return fail(TrajectoryError::kInvalidGoal, "trajectory has no points");
+  if (!std::isfinite(goal.goal_time_tolerance_s)) {
+    return fail(TrajectoryError::kInvalidGoal, "goal_time_tolerance is not finite");
+  }
+  for (const auto* tolerances : {&goal.path_tolerance_rad, &goal.goal_tolerance_rad}) {
+    for (const auto& [name, value] : *tolerances) {
+      if (!std::isfinite(value)) {
+        return fail(TrajectoryError::kInvalidGoal,
+                    std::string(tolerances == &goal.path_tolerance_rad ? "path" : "goal") +
+                        " tolerance of '" + name + "' is not finite");
+      }
+    }
+  }
   const size_t n = goal.joint_names.size();
   double previous_t = -1.0;
   for (size_t i = 0; i < goal.points.size(); ++i) {
@@ -77,7 +89,7 @@ bool TrajectoryExecutor::validate(const TrajectoryGoal& goal, TrajectoryError* e
              << c.min_position_rad << ", " << c.max_position_rad << "]";
         return fail(TrajectoryError::kInvalidGoal, text.str());
       }
-      if (!p.velocities.empty() && std::fabs(p.velocities[j]) > c.max_velocity_rad_s * 1.001) {
+      if (!p.velocities.empty() && !(std::fabs(p.velocities[j]) <= c.max_velocity_rad_s * 1.001)) {
         std::ostringstream text;
         text << at << ": " << c.name << " velocity " << p.velocities[j]
              << " rad/s exceeds its limit " << c.max_velocity_rad_s << " rad/s";
@@ -109,7 +121,7 @@ uint64_t TrajectoryExecutor::start(const TrajectoryGoal& goal, TrajectoryError* 
     for (size_t j = 0; j < index.size(); ++j) {
       const auto& c = chain_.drive(size_t(index[j])).config();
       const double v = std::fabs(points[i].positions[j] - points[i - 1].positions[j]) / dt;
-      if (v > c.max_velocity_rad_s * 1.001) {
+      if (!(v <= c.max_velocity_rad_s * 1.001)) {
         std::ostringstream text;
         text << "segment to point " << (goal.points.front().time_from_start_s > 0 ? i - 1 : i)
              << " needs " << v << " rad/s on " << c.name << " (limit " << c.max_velocity_rad_s

@@ -22,11 +22,19 @@ struct LoggedFrame {
   char direction = 0;  // 'R' received, 'T' transmitted, 0: not logged
 };
 
-// Parses one log line; throws std::invalid_argument naming what is wrong.
+// Time stamps are seconds in [0, kMaxLogTimeS] (candump's are since the epoch).
+constexpr double kMaxLogTimeS = 1e10;
+// A replay runs at 0 (as fast as possible) or a speed factor in [kMinReplaySpeed, kMaxReplaySpeed].
+constexpr double kMinReplaySpeed = 1e-3;
+constexpr double kMaxReplaySpeed = 1e6;
+
+// Parses one log line; throws std::invalid_argument naming what is wrong (a time stamp that is
+// not finite, negative or beyond kMaxLogTimeS included).
 LoggedFrame parseCandumpLine(const std::string& line);
 std::string formatCandumpLine(const LoggedFrame& logged);
 
-// Reads a whole log; errors name the file and line. Empty lines and '#' comments are skipped.
+// Reads a whole log; errors (CanError) name the file and line. Empty lines and '#' comments are
+// skipped; a path that is not a regular file, or a log without a frame, is refused.
 std::vector<LoggedFrame> readCandumpLog(const std::string& path);
 
 class CandumpWriter {
@@ -43,8 +51,9 @@ class CandumpWriter {
   std::string interface_;
 };
 
-// Receives the frames of a log, paced by their time stamps (scaled by 1/speed; speed <= 0
-// means as fast as possible). It cannot transmit: send() drops the frame.
+// Receives the frames of a log, paced by their time stamps (scaled by 1/speed; speed 0 means
+// as fast as possible; another speed outside [kMinReplaySpeed, kMaxReplaySpeed] or a frame
+// with a bad time stamp is refused with CanError). It cannot transmit: send() drops the frame.
 class ReplayTransport : public CanTransport {
  public:
   explicit ReplayTransport(const std::string& path, double speed = 1.0);

@@ -44,8 +44,11 @@ class Cia402Drive {
   // Target state reached by stepping through the 402 table, one command per SYNC.
   void requestState(cia402::State target);
   void quickStop();
-  // Position (rad) or, in profile velocity mode, velocity (rad/s) set-point.
+  // Position (rad) or, in profile velocity mode, velocity (rad/s) set-point, clamped to the
+  // configured limits (a position also to 1.25 x the speed limit from the last set-point);
+  // a non-finite one is refused (counted, logged once).
   void setTarget(double value);
+  uint64_t refusedSetpoints() const;
   void holdPosition();
   double targetRad() const;
 
@@ -72,6 +75,10 @@ class Cia402Drive {
   uint16_t last_controlword_ = 0;
   int32_t target_counts_ = 0;
   bool target_set_ = false;
+  uint64_t refused_setpoints_ = 0;
+  double cycle_s_ = 0.0;  // SYNC period once configured (0: no speed clamp yet)
+  std::chrono::steady_clock::time_point last_setpoint_time_{};
+  bool refused_logged_ = false;
 };
 
 enum class ChainState { kUninitialized, kBooting, kReady, kHalted, kFault, kShutdown, kListening };

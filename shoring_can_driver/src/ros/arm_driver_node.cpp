@@ -15,17 +15,28 @@ std::map<std::string, double> tolerances(const std::vector<shoring_msgs::JointTo
 }  // namespace
 
 ArmDriverNode::ArmDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh) {
-  const std::string config_path = pnh_.param<std::string>(
-      "bus_config", ros::package::getPath("shoring_can_driver") + "/config/lwa4p_bus.yaml");
-  config_ = loadBusConfig(config_path);
+  config_ = ros_glue::busConfigParameter(pnh_, "lwa4p_bus.yaml");
   ros_glue::applyBusOverrides(pnh_, config_);
+  // Limits are a safety matter: never wider than the URDF's (the set-points are clamped to them).
+  ros_glue::checkUrdfLimits(nh_, pnh_, config_, sameNameJoints(config_));
+  const double sim_speed_factor =
+      ros_glue::numberParameter(pnh_, "sim_speed_factor", 1.5, 0.1, 100);
+  TrajectoryDefaults defaults;
+  // < 0: no check (control_msgs' JointTolerance)
+  defaults.goal_tolerance_rad =
+      ros_glue::numberParameter(pnh_, "goal_tolerance_rad", defaults.goal_tolerance_rad, -1, 10);
+  defaults.goal_time_tolerance_s = ros_glue::numberParameter(
+      pnh_, "goal_time_tolerance_s", defaults.goal_time_tolerance_s, -1, 3600);
+  defaults.path_tolerance_rad =
+      ros_glue::numberParameter(pnh_, "path_tolerance_rad", defaults.path_tolerance_rad, -1, 10);
+  const double rate = ros_glue::numberParameter(
+      pnh_, "publish_rate_hz", 1000.0 / double(config_.sync_period.count()), 0.1, 1000);
   const shoring_common::BusUri bus = ros_glue::busParameter(pnh_, "virtual:arm");
   if (pnh_.param("simulate", false)) {
     if (!bus.isVirtual()) {
       throw CanError("~simulate needs a virtual bus, ~bus is '" + bus.str() + "'");
     }
-    sims_ = std::make_unique<SimulatedChain>(VirtualBus::get(bus.name), config_,
-                                             pnh_.param("sim_speed_factor", 1.5));
+    sims_ = std::make_unique<SimulatedChain>(VirtualBus::get(bus.name), config_, sim_speed_factor);
     sims_->powerOn();
     sim_services_ = std::make_unique<ros_glue::SimulationServices>(pnh_, *sims_, config_);
     ROS_INFO("arm_driver: %zu simulated joints on %s", sims_->size(), bus.str().c_str());
@@ -33,11 +44,6 @@ ArmDriverNode::ArmDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh
   transport_ = ros_glue::openBus(pnh_, bus);
   master_ = std::make_unique<CanopenMaster>(*transport_);
   chain_ = std::make_unique<DriveChain>(*master_, config_);
-  TrajectoryDefaults defaults;
-  defaults.goal_tolerance_rad = pnh_.param("goal_tolerance_rad", defaults.goal_tolerance_rad);
-  defaults.goal_time_tolerance_s =
-      pnh_.param("goal_time_tolerance_s", defaults.goal_time_tolerance_s);
-  defaults.path_tolerance_rad = pnh_.param("path_tolerance_rad", defaults.path_tolerance_rad);
   executor_ = std::make_unique<TrajectoryExecutor>(*chain_, defaults);
   master_->start();
   if (!transport_->canTransmit()) {
@@ -54,7 +60,6 @@ ArmDriverNode::ArmDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh
       pnh_, "follow_joint_trajectory", [this](GoalHandle g) { onGoal(g); },
       [this](GoalHandle g) { onCancel(g); }, false);
   server_->start();
-  const double rate = pnh_.param("publish_rate_hz", 1000.0 / double(config_.sync_period.count()));
   update_timer_ = nh_.createTimer(ros::Duration(1.0 / rate), &ArmDriverNode::update, this);
   diagnostics_timer_ =
       nh_.createTimer(ros::Duration(1.0), &ArmDriverNode::publishDiagnostics, this);

@@ -9,19 +9,16 @@
 namespace shoring_can_driver {
 
 BaseDriverNode::BaseDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh) {
-  config_ = loadBusConfig(pnh_.param<std::string>(
-      "bus_config", ros::package::getPath("shoring_can_driver") + "/config/forbot_bus.yaml"));
+  config_ = ros_glue::busConfigParameter(pnh_, "forbot_bus.yaml");
   ros_glue::applyBusOverrides(pnh_, config_);
   const std::string left = pnh_.param<std::string>("left_drive", "left_wheels");
   const std::string right = pnh_.param<std::string>("right_drive", "right_wheels");
-  DiffDriveGeometry geometry;
-  geometry.wheel_radius_m = pnh_.param("wheel_radius_m", geometry.wheel_radius_m);
-  geometry.track_width_m = pnh_.param("track_width_m", geometry.track_width_m);
-  const DriveConfig* left_config = config_.find(left);
-  geometry.max_wheel_speed_rad_s =
-      pnh_.param("max_wheel_speed_rad_s", left_config ? left_config->max_velocity_rad_s : 10.0);
-  if (!(geometry.wheel_radius_m > 0) || !(geometry.track_width_m > 0)) {
-    throw std::invalid_argument("~wheel_radius_m and ~track_width_m must be > 0");
+  for (const auto& [param, name] :
+       {std::pair{"left_drive", left}, std::pair{"right_drive", right}}) {
+    if (!config_.find(name)) {
+      throw CanError(pnh_.resolveName(param) + ": the bus configuration has no drive '" + name +
+                     "'");
+    }
   }
   // The URDF's six wheels: the three of a side turn with that side's drive.
   left_wheel_joints_ = pnh_.param<std::vector<std::string>>(
@@ -30,6 +27,21 @@ BaseDriverNode::BaseDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(
   right_wheel_joints_ = pnh_.param<std::vector<std::string>>(
       "right_wheel_joints",
       {"wheel_front_right_joint", "wheel_middle_right_joint", "wheel_rear_right_joint"});
+  // Limits are a safety matter: never wider than the URDF's (the set-points are clamped to them).
+  ros_glue::checkUrdfLimits(nh_, pnh_, config_,
+                            {{left, left_wheel_joints_}, {right, right_wheel_joints_}});
+  DiffDriveGeometry geometry;
+  geometry.wheel_radius_m =
+      ros_glue::numberParameter(pnh_, "wheel_radius_m", geometry.wheel_radius_m, 0.01, 2.0);
+  geometry.track_width_m =
+      ros_glue::numberParameter(pnh_, "track_width_m", geometry.track_width_m, 0.05, 10.0);
+  const double drive_max_rad_s =
+      std::min(config_.find(left)->max_velocity_rad_s, config_.find(right)->max_velocity_rad_s);
+  geometry.max_wheel_speed_rad_s = ros_glue::numberParameter(
+      pnh_, "max_wheel_speed_rad_s", drive_max_rad_s, 1e-3, drive_max_rad_s);
+  const double cmd_timeout_s = ros_glue::numberParameter(pnh_, "cmd_timeout_s", 0.5, 0.01, 60.0);
+  const double publish_rate_hz =
+      ros_glue::numberParameter(pnh_, "publish_rate_hz", 50.0, 0.1, 1000.0);
   odom_frame_ = pnh_.param<std::string>("odom_frame", "odom");
   base_frame_ = pnh_.param<std::string>("base_frame", "base_link");
   publish_tf_ = pnh_.param("publish_tf", true);
@@ -45,8 +57,7 @@ BaseDriverNode::BaseDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(
   master_ = std::make_unique<CanopenMaster>(*transport_);
   chain_ = std::make_unique<DriveChain>(*master_, config_);
   base_ = std::make_unique<BaseController>(
-      *chain_, geometry, left, right,
-      std::chrono::milliseconds(int(1000 * pnh_.param("cmd_timeout_s", 0.5))));
+      *chain_, geometry, left, right, std::chrono::milliseconds(int64_t(1000 * cmd_timeout_s)));
   master_->start();
   if (!transport_->canTransmit()) {
     chain_->listen();
@@ -60,8 +71,8 @@ BaseDriverNode::BaseDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(
   joint_states_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
   diagnostics_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
   cmd_vel_ = nh_.subscribe("cmd_vel", 10, &BaseDriverNode::onCmdVel, this);
-  publish_timer_ = nh_.createTimer(ros::Duration(1.0 / pnh_.param("publish_rate_hz", 50.0)),
-                                   &BaseDriverNode::publish, this);
+  publish_timer_ =
+      nh_.createTimer(ros::Duration(1.0 / publish_rate_hz), &BaseDriverNode::publish, this);
   diagnostics_timer_ =
       nh_.createTimer(ros::Duration(1.0), &BaseDriverNode::publishDiagnostics, this);
 }

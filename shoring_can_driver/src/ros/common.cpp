@@ -1,6 +1,10 @@
 #include "shoring_can_driver/ros/common.h"
 
+#include <ros/package.h>
+
 #include <cmath>
+#include <fstream>
+#include <sstream>
 
 #include "shoring_can_driver/candump_log.h"
 #include "shoring_can_driver/logging.h"
@@ -42,6 +46,54 @@ void applyBusOverrides(ros::NodeHandle& pnh, BusConfig& config) {
                    ": give a finite factor in 1..1000");
   }
   config.heartbeat_timeout_factor = factor;
+}
+
+double numberParameter(const ros::NodeHandle& pnh, const std::string& name, double fallback,
+                       double low, double high) {
+  double value = fallback;
+  if (pnh.hasParam(name) && !pnh.getParam(name, value)) {
+    throw CanError(pnh.resolveName(name) + " must be a number");
+  }
+  if (!std::isfinite(value) || value < low || value > high) {
+    std::ostringstream text;
+    text << pnh.resolveName(name) << " is " << value << ", not a finite number in [" << low << ", "
+         << high << "]";
+    throw CanError(text.str());
+  }
+  return value;
+}
+
+BusConfig busConfigParameter(ros::NodeHandle& pnh, const std::string& default_file) {
+  const std::string path = pnh.param<std::string>(
+      "bus_config", ros::package::getPath("shoring_can_driver") + "/config/" + default_file);
+  try {
+    return loadBusConfig(path);
+  } catch (const ConfigError& e) {
+    throw CanError(pnh.resolveName("bus_config") + ": " + e.what());
+  }
+}
+
+void checkUrdfLimits(ros::NodeHandle& nh, ros::NodeHandle& pnh, const BusConfig& config,
+                     const DriveJoints& drive_joints) {
+  std::string urdf, source = "robot_description";
+  if (!nh.getParam("robot_description", urdf) || urdf.empty()) {
+    const std::string package = ros::package::getPath("shoring_description");
+    source = pnh.param<std::string>("urdf_path",
+                                    package.empty() ? "" : package + "/urdf/shoring_robot.urdf");
+    std::ifstream file(source);
+    if (source.empty() || !file) {
+      throw CanError("no robot_description parameter and " + pnh.resolveName("urdf_path") + " '" +
+                     source + "' cannot be read: the joint limits cannot be checked");
+    }
+    std::stringstream text;
+    text << file.rdbuf();
+    urdf = text.str();
+  }
+  try {
+    checkLimitsAgainstUrdf(config, drive_joints, urdf, source);
+  } catch (const ConfigError& e) {
+    throw CanError(pnh.resolveName("bus_config") + ": " + e.what());
+  }
 }
 
 ChainServices::ChainServices(ros::NodeHandle& nh, DriveChain& chain) : chain_(chain) {

@@ -71,8 +71,14 @@ int main(int argc, char** argv) {
   const std::string command = args[1];
   const uint8_t node = uint8_t(number(args[2].c_str(), 127, "NODE"));
   if (node == 0 && command != "nmt") usage("NODE must be 1..127");
+  shoring_common::BusUri bus;
   try {
-    auto transport = makeTransport(args[0]);
+    bus = shoring_common::BusUri::parse(args[0]);
+  } catch (const shoring_common::BusUriError& e) {
+    usage(std::string("BUS: ") + e.what());
+  }
+  try {
+    auto transport = makeTransport(bus);
     CanopenMaster master(*transport);
     master.setSdoTimeout(std::chrono::milliseconds(timeout_ms));
     master.start();

@@ -11,6 +11,7 @@
 
 #include "shoring_can_driver/canopen_master.h"
 #include "shoring_can_driver/drive_chain.h"
+#include "shoring_can_driver/joint_limits.h"
 #include "shoring_can_driver/simulated_chain.h"
 #include "shoring_can_driver/transport.h"
 #include "shoring_common/bus_uri.h"
@@ -34,6 +35,21 @@ std::unique_ptr<CanTransport> openBus(ros::NodeHandle& private_nh,
 // CanError naming the parameter otherwise): how many producer periods without a heartbeat
 // make a drive lost, and how long the drives wait for the master's.
 void applyBusOverrides(ros::NodeHandle& private_nh, BusConfig& config);
+
+// ~name as a finite number in [low, high] (`fallback` when unset); CanError naming the
+// parameter and the range otherwise.
+double numberParameter(const ros::NodeHandle& private_nh, const std::string& name, double fallback,
+                       double low, double high);
+
+// The bus configuration of ~bus_config (default: config/<default_file> of this package);
+// CanError naming the parameter and the file's fault.
+BusConfig busConfigParameter(ros::NodeHandle& private_nh, const std::string& default_file);
+
+// Refuses (CanError) a configuration whose joint limits are wider than the URDF's: the URDF
+// is the robot_description parameter, or else the file ~urdf_path (default:
+// shoring_description's urdf/shoring_robot.urdf).
+void checkUrdfLimits(ros::NodeHandle& nh, ros::NodeHandle& private_nh, const BusConfig& config,
+                     const DriveJoints& drive_joints);
 
 // init / recover / halt / shutdown (std_srvs/Trigger) of a chain, advertised under `nh`.
 class ChainServices {
