@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 namespace shoring_nav {
@@ -73,10 +74,57 @@ int8_t costToOccupancy(uint8_t cost) {
   return static_cast<int8_t>(1 + (97 * (cost - 1)) / 251);
 }
 
+void validateCostmapParams(const CostmapParams& p) {
+  auto check = [](const char* name, double value, double low, double high) {
+    if (!(value >= low && value <= high)) {
+      std::ostringstream text;
+      text << "costmap: " << name << " is " << value << ": must be a finite number in [" << low
+           << ", " << high << "]";
+      throw std::invalid_argument(text.str());
+    }
+  };
+  check("resolution_m", p.resolution_m, kMinResolutionM, kMaxResolutionM);
+  if (p.rolling_window) {
+    check("width_m", p.width_m, p.resolution_m, 1e4);
+    check("height_m", p.height_m, p.resolution_m, 1e4);
+    const double cells =
+        std::round(p.width_m / p.resolution_m) * std::round(p.height_m / p.resolution_m);
+    if (cells > double(kMaxMapCells)) {
+      std::ostringstream text;
+      text << "costmap: a rolling window of " << p.width_m << " x " << p.height_m << " m at "
+           << p.resolution_m << " m is " << cells << " cells, more than " << kMaxMapCells;
+      throw std::invalid_argument(text.str());
+    }
+  }
+  check("obstacle_range_m", p.obstacle_range_m, 0.0, 1000.0);
+  check("raytrace_range_m", p.raytrace_range_m, 0.0, 1000.0);
+  check("inflation_radius_m", p.inflation_radius_m, 0.0, 100.0);
+  if (p.inflation_radius_m / p.resolution_m > 1000.0) {
+    std::ostringstream text;
+    text << "costmap: inflation_radius_m " << p.inflation_radius_m << " is "
+         << std::ceil(p.inflation_radius_m / p.resolution_m) << " cells of " << p.resolution_m
+         << " m, more than 1000";
+    throw std::invalid_argument(text.str());
+  }
+  check("cost_scaling_factor", p.cost_scaling_factor, 0.0, 1e4);
+  check("lethal_threshold", p.lethal_threshold, 1, 255);
+  if (p.footprint.size() < 3) {
+    throw std::invalid_argument("costmap: footprint has " + std::to_string(p.footprint.size()) +
+                                " points (at least 3)");
+  }
+  for (std::size_t i = 0; i < p.footprint.size(); ++i) {
+    const Point2& q = p.footprint[i];
+    if (!(std::abs(q.x) <= 50.0 && std::abs(q.y) <= 50.0)) {
+      std::ostringstream text;
+      text << "costmap: footprint point " << i << " (" << q.x << ", " << q.y
+           << ") is not finite within 50 m of the robot's centre";
+      throw std::invalid_argument(text.str());
+    }
+  }
+}
+
 LayeredCostmap::LayeredCostmap(const CostmapParams& params) : params_(params) {
-  if (params_.footprint.size() < 3)
-    throw std::invalid_argument("costmap: footprint has < 3 points");
-  if (!(params_.resolution_m > 0.0)) throw std::invalid_argument("costmap: resolution must be > 0");
+  validateCostmapParams(params_);
   inscribed_radius_ = shoring_nav::inscribedRadius(params_.footprint);
   circumscribed_radius_ = shoring_nav::circumscribedRadius(params_.footprint);
   if (params_.inflation_radius_m < inscribed_radius_) {
@@ -116,6 +164,7 @@ uint8_t LayeredCostmap::interpretMapValue(int8_t value) const {
 }
 
 void LayeredCostmap::setStaticMap(const OccupancyMap& map) {
+  checkMap(map);
   static_map_ = map;
   has_static_ = true;
   static_costs_ = Costmap2D(map.width, map.height, map.resolution_m, map.origin_x_m, map.origin_y_m,

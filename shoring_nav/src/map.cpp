@@ -2,9 +2,14 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <limits>
+#include <map>
+#include <set>
 #include <sstream>
 
 namespace shoring_nav {
@@ -41,9 +46,55 @@ double readThreshold(const YAML::Node& doc, const std::string& file, const char*
   return value;
 }
 
+// A path that must be an existing regular file of at most max_bytes; returns its size.
+std::uintmax_t checkedFileSize(const std::string& path, std::uintmax_t max_bytes,
+                               const char* what) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) {
+    throw MapError(path, "", std::string("cannot open the ") + what + ": it does not exist");
+  }
+  if (!std::filesystem::is_regular_file(status)) {
+    throw MapError(path, "", std::string("cannot open the ") + what + ": it is not a regular file");
+  }
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) throw MapError(path, "", std::string("cannot read the size of the ") + what);
+  if (size > max_bytes) {
+    throw MapError(path, "",
+                   std::string("the ") + what + " has " + std::to_string(size) +
+                       " bytes, more than " + std::to_string(max_bytes));
+  }
+  return size;
+}
+
+// Every key of the map description known, each once.
+void checkMapKeys(const YAML::Node& doc, const std::string& file) {
+  static const std::set<std::string> known = {"image",           "resolution",  "origin", "negate",
+                                              "occupied_thresh", "free_thresh", "mode"};
+  std::map<std::string, int> seen;
+  for (auto it = doc.begin(); it != doc.end(); ++it) {
+    if (!it->first.IsScalar()) throw MapError(file, "", "a key is not a plain name");
+    const std::string key = it->first.Scalar();
+    const int line = it->first.Mark().line + 1;
+    const auto [previous, fresh] = seen.emplace(key, line);
+    if (!fresh) {
+      throw MapError(file, key,
+                     "given twice (lines " + std::to_string(previous->second) + " and " +
+                         std::to_string(line) + ")");
+    }
+    if (!known.count(key)) {
+      throw MapError(file, key,
+                     "unknown (line " + std::to_string(line) +
+                         "; known: image, resolution, origin, negate, occupied_thresh, "
+                         "free_thresh, mode)");
+    }
+  }
+}
+
 }  // namespace
 
 MapMetadata loadMapMetadata(const std::string& yaml_path) {
+  checkedFileSize(yaml_path, kMaxMapYamlBytes, "map description");
   YAML::Node doc;
   try {
     doc = YAML::LoadFile(yaml_path);
@@ -53,6 +104,7 @@ MapMetadata loadMapMetadata(const std::string& yaml_path) {
     throw MapError(yaml_path, "", std::string("not valid YAML: ") + e.what());
   }
   if (!doc.IsMap()) throw MapError(yaml_path, "", "not a YAML mapping");
+  checkMapKeys(doc, yaml_path);
 
   MapMetadata meta;
   std::string image;
@@ -65,15 +117,31 @@ MapMetadata loadMapMetadata(const std::string& yaml_path) {
   meta.image_path = image[0] == '/' ? image : directoryOf(yaml_path) + "/" + image;
 
   meta.resolution_m = readDouble(requireKey(doc, yaml_path, "resolution"), yaml_path, "resolution");
-  if (!(meta.resolution_m > 0.0) || !std::isfinite(meta.resolution_m)) {
-    throw MapError(yaml_path, "resolution", "must be a positive number of metres per pixel");
+  if (!(meta.resolution_m >= kMinResolutionM && meta.resolution_m <= kMaxResolutionM)) {
+    std::ostringstream text;
+    text << "is " << meta.resolution_m
+         << ": must be a positive, finite number of metres per pixel in [" << kMinResolutionM
+         << ", " << kMaxResolutionM << "]";
+    throw MapError(yaml_path, "resolution", text.str());
   }
 
   const YAML::Node origin = requireKey(doc, yaml_path, "origin");
   if (!origin.IsSequence() || origin.size() != 3) {
     throw MapError(yaml_path, "origin", "must be a list [x, y, yaw]");
   }
-  for (std::size_t i = 0; i < 3; ++i) meta.origin[i] = readDouble(origin[i], yaml_path, "origin");
+  for (std::size_t i = 0; i < 3; ++i) {
+    meta.origin[i] = readDouble(origin[i], yaml_path, "origin");
+    const double limit = i < 2 ? kMaxOriginM : 100.0;
+    if (!(std::abs(meta.origin[i]) <= limit)) {
+      std::ostringstream text;
+      text << (i == 0   ? "x"
+               : i == 1 ? "y"
+                        : "yaw")
+           << " is " << meta.origin[i] << ": must be finite, at most " << limit
+           << (i < 2 ? " m" : " rad") << " in size";
+      throw MapError(yaml_path, "origin", text.str());
+    }
+  }
 
   const YAML::Node negate = requireKey(doc, yaml_path, "negate");
   try {
@@ -151,6 +219,8 @@ unsigned parseHeaderNumber(std::istream& in, const std::string& path, const char
 }  // namespace
 
 GrayImage readPgm(const std::string& path) {
+  const std::uintmax_t file_bytes =
+      checkedFileSize(path, std::numeric_limits<std::uintmax_t>::max(), "image");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw MapError(path, "", "cannot open the image");
   const std::string magic = nextToken(in);
@@ -165,6 +235,24 @@ GrayImage readPgm(const std::string& path) {
   const unsigned maxval = parseHeaderNumber(in, path, "maxval");
   if (maxval > 65535) throw MapError(path, "", "bad PGM header: maxval above 65535");
   const std::size_t count = static_cast<std::size_t>(image.width) * image.height;
+  // The header is checked against the cell limit and the file's size before any allocation.
+  if (count > kMaxMapCells) {
+    std::ostringstream msg;
+    msg << "PGM header claims " << image.width << " x " << image.height << " = " << count
+        << " pixels, more than the limit of " << kMaxMapCells;
+    throw MapError(path, "", msg.str());
+  }
+  const std::streamoff header_end = in.tellg();
+  const std::uintmax_t data_bytes =
+      header_end < 0 ? 0 : file_bytes - std::min<std::uintmax_t>(file_bytes, header_end);
+  const std::uintmax_t needed = magic == "P5" ? count * (maxval > 255 ? 2 : 1) : 2 * count - 1;
+  if (data_bytes < needed) {
+    std::ostringstream msg;
+    msg << "truncated " << magic << " PGM: the header claims " << image.width << " x "
+        << image.height << " pixels (" << needed << " bytes at least), the file holds "
+        << data_bytes << " bytes after it";
+    throw MapError(path, "", msg.str());
+  }
   image.pixels.resize(count);
   auto scale = [maxval](unsigned v) {
     return static_cast<uint8_t>(std::lround(255.0 * std::min(v, maxval) / maxval));
@@ -239,8 +327,43 @@ OccupancyMap loadMap(const std::string& yaml_path) {
   return imageToMap(image, meta);
 }
 
+void checkMap(const OccupancyMap& map) {
+  std::ostringstream text;
+  const std::size_t cells = static_cast<std::size_t>(map.width) * map.height;
+  if (map.width == 0 || map.height == 0 || cells > kMaxMapCells) {
+    text << "map of " << map.width << " x " << map.height << " cells (1 to " << kMaxMapCells
+         << " cells)";
+  } else if (map.data.size() != cells) {
+    text << "map of " << map.width << " x " << map.height << " cells has " << map.data.size()
+         << " values";
+  } else if (!(map.resolution_m >= kMinResolutionM && map.resolution_m <= kMaxResolutionM)) {
+    text << "map resolution " << map.resolution_m << " m is not in [" << kMinResolutionM << ", "
+         << kMaxResolutionM << "]";
+  } else if (!(std::abs(map.origin_x_m) <= kMaxOriginM && std::abs(map.origin_y_m) <= kMaxOriginM &&
+               std::isfinite(map.origin_yaw_rad))) {
+    text << "map origin (" << map.origin_x_m << ", " << map.origin_y_m << ", " << map.origin_yaw_rad
+         << ") is not finite within " << kMaxOriginM << " m";
+  } else {
+    return;
+  }
+  throw std::invalid_argument(text.str());
+}
+
 OccupancyMap resampleMap(const OccupancyMap& map, double resolution_m) {
-  if (!(resolution_m > 0.0)) throw std::invalid_argument("resampleMap: resolution must be > 0");
+  if (!(resolution_m >= kMinResolutionM && resolution_m <= kMaxResolutionM)) {
+    std::ostringstream text;
+    text << "resolution " << resolution_m << " m is not a finite number in [" << kMinResolutionM
+         << ", " << kMaxResolutionM << "]";
+    throw std::invalid_argument(text.str());
+  }
+  const double cells = std::round(map.width * map.resolution_m / resolution_m) *
+                       std::round(map.height * map.resolution_m / resolution_m);
+  if (!(cells <= double(kMaxMapCells))) {
+    std::ostringstream text;
+    text << "resolution " << resolution_m << " m would make " << cells
+         << " cells of this map, more than the limit of " << kMaxMapCells;
+    throw std::invalid_argument(text.str());
+  }
   OccupancyMap out;
   out.resolution_m = resolution_m;
   out.origin_x_m = map.origin_x_m;

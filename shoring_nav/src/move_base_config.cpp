@@ -410,6 +410,7 @@ void readNavigator(ParamReader& r, MoveBaseConfig& c) {
   n.oscillation_distance = r.number("oscillation_distance", 0.5, 0.0, 1e3);
   n.recovery_behavior_enabled = r.flag("recovery_behavior_enabled", true);
   n.clearing_rotation_allowed = r.flag("clearing_rotation_allowed", true);
+  n.recovery_time_limit_s = r.number("recovery_time_limit_s", n.recovery_time_limit_s, 0.1, 3600.0);
   n.conservative_reset_dist = r.number("conservative_reset_dist", 3.0, 0.0, 1e4);
   n.controller_period = 1.0 / c.controller_frequency_hz;
 }

@@ -237,6 +237,16 @@ NavOutput Navigator::runRecovery(double now_s, const Pose2D& pose, const Pose2D&
     rotating_ = true;
     rotated_rad_ = 0.0;
     last_yaw_ = pose.yaw;
+    recovery_started_s_ = now_s;
+  }
+  if (now_s - recovery_started_s_ > params_.recovery_time_limit_s) {
+    std::ostringstream text;
+    text << "navigator: recovery " << recoveryName(behavior) << " stopped after "
+         << params_.recovery_time_limit_s << " s (recovery_time_limit_s), " << rotated_rad_
+         << " rad turned";
+    log(LogLevel::kWarn, text.str());
+    finish();
+    return out;
   }
   rotated_rad_ += std::abs(normalizeAngle(pose.yaw - last_yaw_));
   last_yaw_ = pose.yaw;

@@ -122,8 +122,16 @@ struct CostmapParams {
   Polygon footprint = circleFootprint(0.3);
 };
 
+// std::invalid_argument naming the field ("costmap: inflation_radius_m is nan: ...") unless
+// every number is finite and in range: resolution in [1e-3, 100] m, a rolling window of at
+// most kMaxMapCells cells, ranges in [0, 1000] m, inflation radius in [0, 100] m and at most
+// 1000 cells, cost scaling factor in [0, 1e4], lethal threshold 1..255, a footprint of at least
+// 3 finite points within 50 m of the centre.
+void validateCostmapParams(const CostmapParams& params);
+
 class LayeredCostmap {
  public:
+  // Validates the parameters first (validateCostmapParams).
   explicit LayeredCostmap(const CostmapParams& params);
 
   const CostmapParams& params() const { return params_; }

@@ -2,6 +2,7 @@
 // occupied_thresh, free_thresh, mode) and a PGM image (P5 binary or P2 ASCII, 8 or 16 bit).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -22,6 +23,14 @@ class MapError : public std::runtime_error {
 };
 
 enum class MapMode { kTrinary, kScale, kRaw };
+
+// Limits checked before anything is allocated: the cells of one grid (a PGM header, a
+// resampled map, a costmap), the map description's size, resolution and origin.
+constexpr std::size_t kMaxMapCells = 25'000'000;  // 5000 x 5000
+constexpr std::uintmax_t kMaxMapYamlBytes = 1 << 20;
+constexpr double kMinResolutionM = 1e-3;
+constexpr double kMaxResolutionM = 100.0;
+constexpr double kMaxOriginM = 1e6;
 
 // The map in nav_msgs/OccupancyGrid's convention: row 0 is the bottom row (lowest y), values
 // 0..100 occupancy probability in percent, -1 unknown (raw mode: the pixel value 0..255 stored
@@ -55,15 +64,23 @@ struct GrayImage {
   std::vector<uint8_t> pixels;
 };
 
-// Parses the YAML description; throws MapError naming the file and the key.
+// Parses the YAML description; throws MapError naming the file and the key (unknown and
+// duplicate keys with their line; a resolution or origin that is not finite or out of range;
+// a path that is not a regular file).
 MapMetadata loadMapMetadata(const std::string& yaml_path);
-// Reads a PGM (P5 or P2); throws MapError naming the file.
+// Reads a PGM (P5 or P2); throws MapError naming the file (its header is checked against
+// kMaxMapCells and the file's size before the pixels are allocated).
 GrayImage readPgm(const std::string& path);
 // Converts an image to an occupancy map with map_server's thresholds and modes.
 OccupancyMap imageToMap(const GrayImage& image, const MapMetadata& meta);
 // loadMapMetadata + readPgm + imageToMap.
 OccupancyMap loadMap(const std::string& yaml_path);
-// Nearest-neighbour resampling to another resolution (e.g. 0.1 m -> 0.05 m), same extent.
+// A grid from elsewhere (a map topic): std::invalid_argument naming the fault when its
+// data does not hold width x height cells, it has more than kMaxMapCells, or its resolution
+// or origin is not finite and in range.
+void checkMap(const OccupancyMap& map);
+// Nearest-neighbour resampling to another resolution (e.g. 0.1 m -> 0.05 m), same extent;
+// std::invalid_argument for a resolution out of range or a grid over kMaxMapCells.
 OccupancyMap resampleMap(const OccupancyMap& map, double resolution_m);
 
 }  // namespace shoring_nav

@@ -77,7 +77,10 @@ struct NavigatorParams {
   double conservative_reset_dist = 3.0;  // m
   double aggressive_reset_dist = -1.0;   // m; < 0: 4 * circumscribed radius, as move_base
   double rotate_speed = 1.0;             // rad/s of the rotate recovery
-  double controller_period = 0.05;       // s
+  // Every recovery ends within this time (s), done or not (a rotation blocked by a wall, or
+  // one the base does not carry out): the next one follows, after the last the goal aborts.
+  double recovery_time_limit_s = 30.0;
+  double controller_period = 0.05;  // s
 };
 
 enum class NavStatus { kIdle, kActive, kSucceeded, kAborted };
@@ -136,6 +139,7 @@ class Navigator {
   std::size_t recovery_index_ = 0;
   bool rotating_ = false;
   double rotated_rad_ = 0.0;
+  double recovery_started_s_ = 0.0;
   double last_yaw_ = 0.0;
   std::string last_failure_;
 };

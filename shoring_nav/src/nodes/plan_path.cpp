@@ -1,6 +1,7 @@
 // plan_path MAP.yaml SX SY SYAW GX GY GYAW [options]: loads a map, inflates it, plans once and
 // prints the result. Exit status: 0 path found, 1 no path, 2 bad input.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -22,6 +23,8 @@ const char* kUsage =
     "[--print-path]\n"
     "Plans on the inflated map (costmap_2d costs, navfn-style cell costs). Exit status: 0 path "
     "found, 1 no path, 2 bad input.\n";
+
+const char* const kPoseNames[6] = {"SX", "SY", "SYAW", "GX", "GY", "GYAW"};
 
 std::string jsonEscape(const std::string& s) {
   std::string out;
@@ -69,9 +72,16 @@ int main(int argc, char** argv) {
   for (const auto& a : args) json = json || a == "--json";
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
-    auto value = [&](double& out) {
+    // The option's number, finite and within [low, high], or bad input naming the option.
+    auto value = [&](double& out, double low, double high) {
       if (i + 1 >= args.size() || !parseNumber(args[i + 1], out)) {
         throw std::invalid_argument(a + " needs a number");
+      }
+      if (!(out >= low && out <= high)) {
+        std::ostringstream text;
+        text << a << " is " << args[i + 1] << ": give a finite number in [" << low << ", " << high
+             << "]";
+        throw std::invalid_argument(text.str());
       }
       ++i;
     };
@@ -87,20 +97,25 @@ int main(int argc, char** argv) {
       } else if (a == "--no-smooth") {
         planner_params.smooth_path = false;
       } else if (a == "--footprint-radius") {
-        value(v);
-        if (!(v > 0.0)) throw std::invalid_argument("--footprint-radius must be > 0");
+        value(v, 1e-3, 50.0);
         costmap_params.footprint = shoring_nav::circleFootprint(v);
       } else if (a == "--footprint") {
         if (i + 1 >= args.size()) throw std::invalid_argument("--footprint needs a polygon");
         costmap_params.footprint = shoring_nav::parseFootprint(args[++i]);
+        for (const auto& q : costmap_params.footprint) {
+          if (!(std::abs(q.x) <= 50.0 && std::abs(q.y) <= 50.0)) {
+            throw std::invalid_argument("--footprint '" + args[i] +
+                                        "': every point must be finite within 50 m");
+          }
+        }
       } else if (a == "--inflation-radius") {
-        value(costmap_params.inflation_radius_m);
+        value(costmap_params.inflation_radius_m, 0.0, 100.0);
       } else if (a == "--cost-scaling-factor") {
-        value(costmap_params.cost_scaling_factor);
+        value(costmap_params.cost_scaling_factor, 0.0, 1e4);
       } else if (a == "--resolution") {
-        value(resolution);
+        value(resolution, shoring_nav::kMinResolutionM, shoring_nav::kMaxResolutionM);
       } else if (a == "--tolerance") {
-        value(tolerance);
+        value(tolerance, 0.0, 100.0);
       } else if (a == "-h" || a == "--help") {
         std::cout << kUsage;
         return 0;
@@ -125,6 +140,11 @@ int main(int argc, char** argv) {
   for (int k = 0; k < 6; ++k) {
     if (!parseNumber(positional[k + 1], pose[k])) {
       return badInput("not a number: '" + positional[k + 1] + "'", json);
+    }
+    if (!(std::abs(pose[k]) <= (k % 3 == 2 ? 100.0 : shoring_nav::kMaxOriginM))) {
+      return badInput(std::string(kPoseNames[k]) + " is " + positional[k + 1] +
+                          ": give a finite number" + (k % 3 == 2 ? " of radians" : " of metres"),
+                      json);
     }
   }
   try {
@@ -175,5 +195,7 @@ int main(int argc, char** argv) {
     return badInput(e.what(), json);
   } catch (const std::invalid_argument& e) {
     return badInput(e.what(), json);
+  } catch (const std::bad_alloc&) {
+    return badInput("out of memory for this map and these parameters", json);
   }
 }

@@ -149,6 +149,12 @@ void MoveBaseNode::applyKnownObjects(const Pose2D& local_from_global) {
 void MoveBaseNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
   std::lock_guard<std::mutex> lock(mutex_);
   const OccupancyMap map = fromGridMsg(*msg);
+  try {
+    checkMap(map);
+  } catch (const std::invalid_argument& e) {
+    ROS_ERROR("move_base: map on %s ignored: %s", map_sub_.getTopic().c_str(), e.what());
+    return;
+  }
   global_->setStaticMap(map);
   local_->setStaticMap(map);  // for its resolution; drawn only when both frames agree
   global_->update();
@@ -255,8 +261,18 @@ bool MoveBaseNode::goalInGlobalFrame(const geometry_msgs::PoseStamped& in, Pose2
     }
   }
   const auto& q = in.pose.orientation;
-  if (std::abs(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w - 1.0) > 1e-2) {
+  const auto& p = in.pose.position;
+  if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+    error = "the goal's position is not finite";
+    return false;
+  }
+  // Also false for NaN components.
+  if (!(std::abs(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w - 1.0) <= 1e-2)) {
     error = "the goal's orientation is not a unit quaternion";
+    return false;
+  }
+  if (!std::isfinite(out.x) || !std::isfinite(out.y) || !std::isfinite(out.yaw)) {
+    error = "the goal is not finite in " + global_frame_;
     return false;
   }
   return true;
@@ -332,6 +348,11 @@ nav_msgs::Path MoveBaseNode::toPath(const std::vector<Pose2D>& poses) const {
   return path;
 }
 
+namespace {
+// A make_plan tolerance beyond this is no tolerance but a request for any free cell.
+constexpr double kMaxPlanToleranceM = 100.0;
+}  // namespace
+
 bool MoveBaseNode::onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPlan::Response& res) {
   Pose2D start, goal;
   std::string error;
@@ -348,6 +369,11 @@ bool MoveBaseNode::onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPlan
     if (!robotPose(start)) return true;
   } else if (!goalInGlobalFrame(req.start, start, error)) {
     ROS_ERROR("move_base: make_plan: start: %s", error.c_str());
+    return true;
+  }
+  if (!std::isfinite(req.tolerance) || req.tolerance > kMaxPlanToleranceM) {
+    ROS_ERROR("move_base: make_plan: tolerance %g m is not finite or above %g (< 0: default)",
+              double(req.tolerance), kMaxPlanToleranceM);
     return true;
   }
   global_->update();
