@@ -18,6 +18,8 @@
   <test_depend>shoring_grounding</test_depend>
   <test_depend>shoring_msgs</test_depend>
   <test_depend>shoring_sim</test_depend>
+  <test_depend>shoring_nav</test_depend>
+  <test_depend>shoring_arm</test_depend>
   <test_depend>tf2_ros</test_depend>
   <test_depend>shoring_task_planner</test_depend>
   <test_depend>shoring_sim</test_depend>

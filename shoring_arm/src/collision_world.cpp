@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <sstream>
 
 namespace shoring_arm {
 namespace {
@@ -33,10 +34,27 @@ void checkBox(const Box& box) {
 std::shared_ptr<octomap::OcTree> makeOctree(const std::vector<Box>& boxes,
                                             const std::vector<Eigen::Vector3d>& points_m,
                                             double resolution_m) {
-  if (!(resolution_m > 0.0)) throw InputError("the octree resolution must be > 0");
-  auto tree = std::make_shared<octomap::OcTree>(resolution_m);
+  if (!(resolution_m >= kMinOctreeResolutionM && resolution_m <= kMaxOctreeResolutionM)) {
+    std::ostringstream text;
+    text << "the octree resolution " << resolution_m << " m is not a finite number in ["
+         << kMinOctreeResolutionM << ", " << kMaxOctreeResolutionM << "]";
+    throw InputError(text.str());
+  }
+  // The cells a box covers are counted (in double: a 1e8 m box overflows an int) before one is
+  // marked, so a huge box is refused instead of filling the tree for hours.
   for (const Box& box : boxes) {
     checkBox(box);
+    const Eigen::Vector3d cells = (box.size_m / resolution_m).array().ceil();
+    if (!(cells.prod() <= kMaxOctreeBoxCells)) {
+      std::ostringstream text;
+      text << "box '" << box.id << "' of " << box.size_m.x() << " x " << box.size_m.y() << " x "
+           << box.size_m.z() << " m covers " << cells.prod() << " octree cells of " << resolution_m
+           << " m, more than " << kMaxOctreeBoxCells;
+      throw InputError(text.str());
+    }
+  }
+  auto tree = std::make_shared<octomap::OcTree>(resolution_m);
+  for (const Box& box : boxes) {
     // Mark every cell whose centre lies in the box, sampling at half the resolution so that no
     // cell the box covers is skipped.
     const double step = 0.5 * resolution_m;

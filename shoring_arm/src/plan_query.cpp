@@ -106,7 +106,9 @@ Query parse(const std::vector<std::string>& args, const std::string& default_urd
       query.planner = args[++i];
     } else if (arg == "--timeout") {
       query.timeout_s = number(args, i, arg);
-      if (!(query.timeout_s > 0.0)) throw ArgError("--timeout must be > 0");
+      if (!(query.timeout_s > 0.0 && query.timeout_s <= 600.0)) {
+        throw ArgError("--timeout must be in (0, 600] s");
+      }
     } else if (arg == "--urdf") {
       if (i + 1 >= args.size()) throw ArgError("--urdf needs a path");
       query.urdf = args[++i];

@@ -32,7 +32,14 @@ class AllowedCollisionMatrix {
   std::set<std::pair<int, int>> pairs_;
 };
 
-// Builds an octree of the given resolution whose occupied cells cover the boxes and the points.
+// Limits of makeOctree: the resolution, and the cells one box may cover (InputError beyond).
+constexpr double kMinOctreeResolutionM = 1e-3;
+constexpr double kMaxOctreeResolutionM = 1.0;
+constexpr double kMaxOctreeBoxCells = 2e6;
+
+// Builds an octree of the given resolution whose occupied cells cover the boxes and the points;
+// InputError for a resolution out of range, a box that is not finite or covers more than
+// kMaxOctreeBoxCells cells.
 std::shared_ptr<octomap::OcTree> makeOctree(const std::vector<Box>& boxes,
                                             const std::vector<Eigen::Vector3d>& points_m,
                                             double resolution_m);

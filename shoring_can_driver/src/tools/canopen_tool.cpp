@@ -6,7 +6,7 @@
 //   options (before BUS): --timeout-ms N (SDO client timeout, default 1000)
 //
 // An upload prints "INDEX/SUB: N bytes: HEX"; errors go to stderr with exit code 1 (the
-// transfer failed: abort code and meaning) or 2 (bad arguments).
+// transfer failed: abort code and meaning) or 2 (bad arguments, a bus that cannot be made).
 #include <cctype>
 #include <cerrno>
 #include <cstdio>
@@ -77,8 +77,16 @@ int main(int argc, char** argv) {
   } catch (const shoring_common::BusUriError& e) {
     usage(std::string("BUS: ") + e.what());
   }
+  // A bus that cannot be made (a replay log that is a directory, empty or malformed) is bad
+  // input too.
+  std::unique_ptr<CanTransport> transport;
   try {
-    auto transport = makeTransport(bus);
+    transport = makeTransport(bus);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "canopen_tool: BUS '%s': %s\n", args[0].c_str(), e.what());
+    return 2;
+  }
+  try {
     CanopenMaster master(*transport);
     master.setSdoTimeout(std::chrono::milliseconds(timeout_ms));
     master.start();

@@ -116,6 +116,8 @@ class DispatcherNode:
         self.move_timeout_s = _positive(params, "move_timeout_s", 300.0)
         self.arm_execute_timeout_s = _positive(params, "arm_execute_timeout_s", 300.0)
         self.tf_timeout_s = _positive(params, "tf_timeout_s", 1.0)
+        # A make_plan call that gets no answer (a frozen move_base) ends after this long.
+        self.make_plan_timeout_s = _positive(params, "make_plan_timeout_s", 30.0)
         for name in ("server_wait_s", "arm_timeout_s"):
             _positive(params, name, 1.0)
         try:
@@ -261,12 +263,12 @@ class DispatcherNode:
                 f"navigation service {self.make_plan_name} is not available "
                 f"(waited {self.server_wait_s:g} s)"
             ) from None
-        try:
-            plan = self.make_plan(start, goal, self.plan_tolerance_m).plan
-        except rospy.ServiceException as error:
-            raise PlannerUnavailable(
-                f"navigation service {self.make_plan_name} failed: {error}"
-            ) from None
+        plan = self._call_with_timeout(
+            lambda: self.make_plan(start, goal, self.plan_tolerance_m).plan,
+            self.make_plan_timeout_s,
+            f"navigation service {self.make_plan_name}",
+            "make_plan_timeout_s",
+        )
         if not plan.poses:
             return GeometricCheckResult(
                 False,
@@ -276,6 +278,28 @@ class DispatcherNode:
             )
         points = [(p.pose.position.x, p.pose.position.y) for p in plan.poses]
         return GeometricCheckResult(True, "", path_length_m(points))
+
+    @staticmethod
+    def _call_with_timeout(call, timeout_s, what, parameter):
+        """``call()``'s value; PlannerUnavailable naming ``what`` when it fails or gives no
+        answer within ``timeout_s`` (rospy cannot cancel a service call: a frozen server keeps
+        one worker thread waiting until it answers or dies)."""
+        outcome = {}
+
+        def work():
+            try:
+                outcome["value"] = call()
+            except (rospy.ServiceException, rospy.ROSException) as error:
+                outcome["error"] = error
+
+        worker = threading.Thread(target=work, daemon=True)
+        worker.start()
+        worker.join(timeout_s)
+        if worker.is_alive():
+            raise PlannerUnavailable(f"{what} gave no answer within {timeout_s:g} s (~{parameter})")
+        if "error" in outcome:
+            raise PlannerUnavailable(f"{what} failed: {outcome['error']}")
+        return outcome["value"]
 
     # -- arm -----------------------------------------------------------------------------
 

@@ -21,7 +21,9 @@ _STATUS_NAMES = {
 
 
 class GeometricCheckUnavailable(RuntimeError):
-    """The GeometricCheck server did not come up or did not answer in time."""
+    """The geometric check could not judge an action: its server did not come up, died, did
+    not answer in time (frozen), or aborted the check (a planner it needs is missing, the action
+    cannot be grounded). Never an infeasible action: planning ends with this cause."""
 
 
 class GeometricCheckVerifier:
@@ -31,9 +33,12 @@ class GeometricCheckVerifier:
     false: the planner only asks whether an action is feasible.
     """
 
-    def __init__(self, action_name, answer_timeout_s=30.0):
+    def __init__(self, action_name, answer_timeout_s=30.0, fault_retry_s=0.0):
+        """``fault_retry_s`` > 0: on a fault, wait for the server and ask again until that long
+        has passed since the first try, then raise; 0: raise at once."""
         self.action_name = action_name
         self.answer_timeout_s = answer_timeout_s
+        self.fault_retry_s = fault_retry_s
         self._client = actionlib.SimpleActionClient(action_name, GeometricCheckAction)
         self._lock = threading.Lock()
 
@@ -45,6 +50,23 @@ class GeometricCheckVerifier:
             )
 
     def __call__(self, state, action):
+        deadline = rospy.get_time() + self.fault_retry_s
+        while True:
+            try:
+                return self._ask(state, action)
+            except GeometricCheckUnavailable as fault:
+                remaining = deadline - rospy.get_time()
+                if remaining <= 0 or rospy.is_shutdown():
+                    raise
+                rospy.logwarn(
+                    "planner: %s; asking again for another %.1f s (~fault_retry_s)",
+                    fault,
+                    remaining,
+                )
+                wait_until_connected(self._client, min(remaining, 1.0))
+                rospy.sleep(min(remaining, 1.0))
+
+    def _ask(self, state, action):
         goal = GeometricCheckGoal(
             state=state_to_msg(state), action=action_to_msg(action), execute=False
         )
@@ -61,9 +83,14 @@ class GeometricCheckVerifier:
         if status == GoalStatus.SUCCEEDED and result is not None:
             return Verdict(result.feasible, result.reason, result.cost)
         if status == GoalStatus.ABORTED:
-            # The server tried and could not plan the action: infeasible, with its reason.
-            reason = (result.reason if result is not None else "") or "aborted by the server"
-            return Verdict(False, reason, 0.0)
+            # A server judges an action infeasible by succeeding with feasible = false; an abort
+            # means it could not judge (a planner it needs is missing, the action cannot be
+            # grounded): a fault, never taken for a geometric "no".
+            reason = (result.reason if result is not None else "") or "no reason given"
+            raise GeometricCheckUnavailable(
+                f"geometric check server {self.action_name} aborted the check of "
+                f"{format_term(action)}: {reason}"
+            )
         raise GeometricCheckUnavailable(
             f"geometric check server {self.action_name} did not judge {format_term(action)}: "
             f"goal {_STATUS_NAMES.get(status, status)} ({self._client.get_goal_status_text()!r})"

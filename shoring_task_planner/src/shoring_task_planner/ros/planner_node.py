@@ -11,6 +11,9 @@ Parameters (private):
   ~offline_verifier (str, "thesis")  verifier without a server: thesis | none
   ~server_wait_s (float, 5.0)    how long to wait for the server to come up
   ~answer_timeout_s (float, 30.0)  how long to wait for one check
+  ~fault_retry_s (float, 0.0)    on a fault of the geometric check (server missing, died, frozen,
+                                 aborted the check): ask again for this long; 0: end the planning
+                                 at once with the cause (never counted as an infeasible action)
   ~cache_checks (bool, true)     ask the server once per distinct (state, action)
   ~plan_on_start (bool, true)
 Topics: ~plan (shoring_msgs/Plan, latched). Services: ~replan (std_srvs/Trigger),
@@ -83,7 +86,9 @@ class PlannerNode:
             # still connecting.
             if self._check_client is None:
                 self._check_client = GeometricCheckVerifier(
-                    action, float(self.params.get("answer_timeout_s", 30.0))
+                    action,
+                    _finite(self.params, "answer_timeout_s", 30.0, 1e-3, 3600.0),
+                    _finite(self.params, "fault_retry_s", 0.0, 0.0, 3600.0),
                 )
             verifier = self._check_client
             verifier.wait_for_server(float(self.params.get("server_wait_s", 5.0)))
@@ -187,6 +192,14 @@ class PlannerNode:
     def _on_replan(self, _request):
         msg = self.plan()
         return TriggerResponse(success=msg.found, message=msg.message or f"{msg.length} actions")
+
+
+def _finite(params, name, default, low, high):
+    """~name as a finite number in [low, high]; ValueError naming the parameter otherwise."""
+    value = params.get(name, default)
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not low <= value <= high:
+        raise ValueError(f"~{name} is {value!r}: give a finite number in [{low:g}, {high:g}]")
+    return float(value)
 
 
 def main():

@@ -1,0 +1,823 @@
+"""The bad-input tier (issue 14): malformed input to every command-line tool and node start-up.
+
+Each case is one row: the tool, its arguments (files made in a temporary directory), the
+exit status it must give and a fragment its message must hold, naming the input. CLIs give
+exit 2; nodes stop at start-up with a non-zero status. Nothing may crash, hang or print a
+traceback. The node cases run against a rosmaster of their own on a free port.
+"""
+
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import time
+import xmlrpc.client
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+TIMEOUT_S = 120  # a hang fails the case; generous for a loaded machine
+
+
+def devel_lib():
+    """The devel space's lib/ (the CMake target passes it; by hand: the sourced workspace)."""
+    given = os.environ.get("SHORING_DEVEL_PREFIX")
+    prefixes = [given] if given else os.environ.get("CMAKE_PREFIX_PATH", "").split(os.pathsep)
+    for prefix in prefixes:
+        if prefix and (Path(prefix) / "lib" / "shoring_nav" / "plan_path").exists():
+            return Path(prefix) / "lib"
+    pytest.skip("no devel space with the tools: source .catkin_ws/devel/setup.bash")
+
+
+def tool(package, name):
+    return str(devel_lib() / package / name)
+
+
+# --- inputs -----------------------------------------------------------------------------------
+
+PROBLEM = REPO / "shoring_task_planner/problems/shoring_table6_1_variant1.yaml"
+WORLD = REPO / "shoring_grounding/config/thesis_example.yaml"
+ROOM_MAP = REPO / "shoring_nav/test/data/room.yaml"
+SCENARIO = REPO / "src/shoring_sim/scenarios/test_faults.yaml"
+LWA4P_BUS = REPO / "shoring_can_driver/config/lwa4p_bus.yaml"
+FORBOT_BUS = REPO / "shoring_can_driver/config/forbot_bus.yaml"
+
+
+def edited(path, old, new):
+    """A function making a copy of `path` in the case's directory with `old` replaced."""
+
+    def make(tmp):
+        text = Path(path).read_text()
+        assert old in text, f"{old!r} not in {path}"
+        out = tmp / Path(path).name
+        out.write_text(text.replace(old, new, 1))
+        return str(out)
+
+    return make
+
+
+def written(name, content):
+    def make(tmp):
+        out = tmp / name
+        out.write_bytes(content if isinstance(content, bytes) else content.encode())
+        return str(out)
+
+    return make
+
+
+def directory(tmp):
+    return str(tmp)
+
+
+def scenario(old, new):
+    """The test scenario with absolute map and world paths, then `old` replaced."""
+
+    def make(tmp):
+        text = SCENARIO.read_text()
+        scenarios = SCENARIO.parent
+        text = text.replace("map: ../maps/", f"map: {scenarios.parent}/maps/")
+        text = text.replace(
+            "world: test_room_world.yaml", f"world: {scenarios}/test_room_world.yaml"
+        )
+        assert old in text, old
+        out = tmp / "scenario.yaml"
+        out.write_text(text.replace(old, new, 1))
+        return str(out)
+
+    return make
+
+
+def map_with_image(yaml_extra, pgm):
+    """A map description of image m.pgm (bytes `pgm`) with `yaml_extra` replacing nothing."""
+
+    def make(tmp):
+        (tmp / "m.pgm").write_bytes(pgm)
+        out = tmp / "m.yaml"
+        out.write_text(
+            "image: m.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
+            "occupied_thresh: 0.65\nfree_thresh: 0.196\n" + yaml_extra
+        )
+        return str(out)
+
+    return make
+
+
+HUGE_PGM = b"P5\n50000 50000\n255\n" + bytes(1000)
+
+
+@dataclass
+class Case:
+    name: str
+    package: str
+    program: str
+    args: list  # strings, or functions of the case's directory returning a string
+    status: int
+    fragment: str
+    params: dict = field(default_factory=dict)  # node cases: private parameters (any type)
+
+
+POSITIONS = ["1", "1", "0", "2", "2", "0"]
+
+CLI_CASES = [
+    # plan: problem files and search bounds
+    Case(
+        "plan NaN height",
+        "shoring_task_planner",
+        "plan",
+        [edited(PROBLEM, "height: 1", "height: .nan")],
+        2,
+        "tower.height",
+    ),
+    Case(
+        "plan 1e8 robot positions",
+        "shoring_task_planner",
+        "plan",
+        [edited(PROBLEM, "robot_positions: 4", "robot_positions: 100000000")],
+        2,
+        "tower.robot_positions",
+    ),
+    Case(
+        "plan domain is a list",
+        "shoring_task_planner",
+        "plan",
+        [edited(PROBLEM, "domain: shoring", "domain: [shoring]")],
+        2,
+        "'domain'",
+    ),
+    Case(
+        "plan duplicate key",
+        "shoring_task_planner",
+        "plan",
+        [edited(PROBLEM, "domain: shoring", "domain: shoring\ndomain: logistics")],
+        2,
+        "twice",
+    ),
+    Case(
+        "plan typo",
+        "shoring_task_planner",
+        "plan",
+        [edited(PROBLEM, "grab_positions: 1", "grab_positionz: 1")],
+        2,
+        "grab_positionz",
+    ),
+    Case(
+        "plan not UTF-8",
+        "shoring_task_planner",
+        "plan",
+        [written("p.yaml", b"name: \xff\n")],
+        2,
+        "not UTF-8",
+    ),
+    Case("plan directory", "shoring_task_planner", "plan", [directory], 2, "directory"),
+    Case(
+        "plan exploding aliases",
+        "shoring_task_planner",
+        "plan",
+        [
+            written(
+                "p.yaml",
+                "a: &a [1, 1]\n"
+                + "".join(
+                    f"{chr(98 + i)}: &{chr(98 + i)} [*{chr(97 + i)}, *{chr(97 + i)}]\n"
+                    for i in range(20)
+                ),
+            )
+        ],
+        2,
+        "p.yaml",
+    ),
+    Case(
+        "plan deep nesting",
+        "shoring_task_planner",
+        "plan",
+        [written("p.yaml", "a: " + "[" * 5000 + "]" * 5000 + "\n")],
+        2,
+        "p.yaml",
+    ),
+    Case(
+        "plan --max-seconds nan",
+        "shoring_task_planner",
+        "plan",
+        [str(PROBLEM), "--max-seconds", "nan"],
+        2,
+        "--max-seconds",
+    ),
+    Case(
+        "plan --max-length abc",
+        "shoring_task_planner",
+        "plan",
+        [str(PROBLEM), "--max-length", "abc"],
+        2,
+        "--max-length",
+    ),
+    # pose: world descriptions
+    Case(
+        "pose frame cycle",
+        "shoring_grounding",
+        "pose",
+        [edited(WORLD, "  name: t1", "  name: tower_area"), "position(tower,n,1)"],
+        2,
+        "tower_area",
+    ),
+    Case(
+        "pose name clash",
+        "shoring_grounding",
+        "pose",
+        [edited(WORLD, "  name: h1", "  name: t1"), "position(tower,n,1)"],
+        2,
+        "heap.name",
+    ),
+    Case(
+        "pose 1e8 levels",
+        "shoring_grounding",
+        "pose",
+        [edited(WORLD, "max_levels: 4", "max_levels: 100000000"), "position(tower,n,1)"],
+        2,
+        "tower.max_levels",
+    ),
+    Case(
+        "pose NaN standoff",
+        "shoring_grounding",
+        "pose",
+        [edited(WORLD, "standoff_m: 0.9", "standoff_m: .nan"), "position(tower,n,1)"],
+        2,
+        "tower.standoff_m",
+    ),
+    Case(
+        "pose infinite grasp offset",
+        "shoring_grounding",
+        "pose",
+        [
+            edited(WORLD, "grasp_height_offset_m: 0.0", "grasp_height_offset_m: .inf"),
+            "position(tower,n,1)",
+        ],
+        2,
+        "gripper.grasp_height_offset_m",
+    ),
+    # plan_path: maps and flags
+    Case(
+        "plan_path map is a directory",
+        "shoring_nav",
+        "plan_path",
+        [directory, *POSITIONS],
+        2,
+        "not a regular file",
+    ),
+    Case(
+        "plan_path PGM header 50000 x 50000 with 1 kB",
+        "shoring_nav",
+        "plan_path",
+        [map_with_image("", HUGE_PGM), *POSITIONS],
+        2,
+        "50000 x 50000",
+    ),
+    Case(
+        "plan_path resolution 1e-300",
+        "shoring_nav",
+        "plan_path",
+        [edited(ROOM_MAP, "resolution: 0.05", "resolution: 1e-300"), *POSITIONS],
+        2,
+        "'resolution'",
+    ),
+    Case(
+        "plan_path NaN origin",
+        "shoring_nav",
+        "plan_path",
+        [edited(ROOM_MAP, "origin: [0.0, 0.0, 0.0]", "origin: [.nan, 0.0, 0.0]"), *POSITIONS],
+        2,
+        "'origin'",
+    ),
+    Case(
+        "plan_path typo in the map",
+        "shoring_nav",
+        "plan_path",
+        [edited(ROOM_MAP, "resolution:", "resolutoin:"), *POSITIONS],
+        2,
+        "'resolutoin'",
+    ),
+    Case(
+        "plan_path --resolution 1e-5",
+        "shoring_nav",
+        "plan_path",
+        [str(ROOM_MAP), *POSITIONS, "--resolution", "1e-5"],
+        2,
+        "--resolution",
+    ),
+    Case(
+        "plan_path --tolerance 1e5",
+        "shoring_nav",
+        "plan_path",
+        [str(ROOM_MAP), *POSITIONS, "--tolerance", "1e5"],
+        2,
+        "--tolerance",
+    ),
+    Case(
+        "plan_path --inflation-radius nan",
+        "shoring_nav",
+        "plan_path",
+        [str(ROOM_MAP), *POSITIONS, "--inflation-radius", "nan"],
+        2,
+        "--inflation-radius",
+    ),
+    Case(
+        "plan_path --inflation-radius 1e4",
+        "shoring_nav",
+        "plan_path",
+        [str(ROOM_MAP), *POSITIONS, "--inflation-radius", "1e4"],
+        2,
+        "--inflation-radius",
+    ),
+    Case(
+        "plan_path --cost-scaling-factor -1",
+        "shoring_nav",
+        "plan_path",
+        [str(ROOM_MAP), *POSITIONS, "--cost-scaling-factor", "-1"],
+        2,
+        "--cost-scaling-factor",
+    ),
+    Case(
+        "plan_path footprint of 1e6 m",
+        "shoring_nav",
+        "plan_path",
+        [str(ROOM_MAP), *POSITIONS, "--footprint", "[[1e6,0],[0,1e6],[-1e6,0]]"],
+        2,
+        "--footprint",
+    ),
+    Case(
+        "plan_path NaN goal yaw",
+        "shoring_nav",
+        "plan_path",
+        [str(ROOM_MAP), "1", "1", "0", "2", "2", "nan"],
+        2,
+        "GYAW",
+    ),
+    # plan_query: arm queries
+    Case(
+        "plan_query obstacle box of 1000 m",
+        "shoring_arm",
+        "plan_query",
+        [
+            "--pick",
+            "0.5",
+            "0",
+            "0.1",
+            "0",
+            "--obstacle-box",
+            "0.5",
+            "0",
+            "0.3",
+            "1000",
+            "1000",
+            "1000",
+        ],
+        2,
+        "octree cells",
+    ),
+    Case(
+        "plan_query obstacle box of 1e8 m",
+        "shoring_arm",
+        "plan_query",
+        ["--pick", "0.5", "0", "0.1", "0", "--obstacle-box", "0.5", "0", "0.3", "1e8", "1", "1"],
+        2,
+        "octree cells",
+    ),
+    Case(
+        "plan_query --timeout nan",
+        "shoring_arm",
+        "plan_query",
+        ["--pick", "0.5", "0", "0.1", "0", "--timeout", "nan"],
+        2,
+        "--timeout",
+    ),
+    Case(
+        "plan_query --timeout 0",
+        "shoring_arm",
+        "plan_query",
+        ["--pick", "0.5", "0", "0.1", "0", "--timeout", "0"],
+        2,
+        "--timeout",
+    ),
+    Case(
+        "plan_query missing URDF",
+        "shoring_arm",
+        "plan_query",
+        ["--pick", "0.5", "0", "0.1", "0", "--urdf", "/nonexistent/robot.urdf"],
+        2,
+        "/nonexistent/robot.urdf",
+    ),
+    # canopen_tool: bus URIs and numbers
+    Case(
+        "canopen_tool unknown bus scheme",
+        "shoring_can_driver",
+        "canopen_tool",
+        ["bogus:x", "upload", "3", "0x1000", "0"],
+        2,
+        "BUS",
+    ),
+    Case(
+        "canopen_tool node 300",
+        "shoring_can_driver",
+        "canopen_tool",
+        ["virtual:x", "upload", "300", "0x1000", "0"],
+        2,
+        "NODE '300'",
+    ),
+    Case(
+        "canopen_tool index 0x16040",
+        "shoring_can_driver",
+        "canopen_tool",
+        ["virtual:x", "upload", "3", "0x16040", "0"],
+        2,
+        "INDEX '0x16040'",
+    ),
+    Case(
+        "canopen_tool odd hex bytes",
+        "shoring_can_driver",
+        "canopen_tool",
+        ["virtual:x", "download", "3", "0x1017", "0", "123"],
+        2,
+        "HEXBYTES",
+    ),
+    Case(
+        "canopen_tool --timeout-ms -1",
+        "shoring_can_driver",
+        "canopen_tool",
+        ["--timeout-ms", "-1", "virtual:x", "upload", "3", "0x1000", "0"],
+        2,
+        "--timeout-ms",
+    ),
+    Case(
+        "canopen_tool replay of a directory",
+        "shoring_can_driver",
+        "canopen_tool",
+        [lambda tmp: "replay:" + str(tmp), "nmt", "3", "start"],
+        2,
+        "not a regular file",
+    ),
+    Case(
+        "canopen_tool replay of an empty log",
+        "shoring_can_driver",
+        "canopen_tool",
+        [lambda tmp: "replay:" + written("empty.log", "")(tmp), "nmt", "3", "start"],
+        2,
+        "holds no frames",
+    ),
+    Case(
+        "canopen_tool replay with NaN stamps",
+        "shoring_can_driver",
+        "canopen_tool",
+        [
+            lambda tmp: "replay:" + written("nan.log", "(nan) can0 123#00\n")(tmp),
+            "nmt",
+            "3",
+            "start",
+        ],
+        2,
+        "time stamp 'nan'",
+    ),
+    # check_scenario: scenario files
+    Case(
+        "check_scenario NaN robot start",
+        "shoring_sim",
+        "check_scenario",
+        [scenario("x: 22.3", "x: .nan")],
+        2,
+        "robot_start",
+    ),
+    Case(
+        "check_scenario typo",
+        "shoring_sim",
+        "check_scenario",
+        [scenario("faults:", "faultz:")],
+        2,
+        "faultz",
+    ),
+    Case("check_scenario directory", "shoring_sim", "check_scenario", [directory], 2, "directory"),
+]
+
+
+def run(argv, env=None):
+    try:
+        proc = subprocess.run(
+            argv, capture_output=True, text=True, errors="replace", timeout=TIMEOUT_S, env=env
+        )
+    except subprocess.TimeoutExpired:
+        pytest.fail(f"{argv[0]} hung (no exit within {TIMEOUT_S} s)")
+    return proc.returncode, proc.stdout + proc.stderr
+
+
+def resolve(args, tmp):
+    return [a(tmp) if callable(a) else a for a in args]
+
+
+@pytest.mark.parametrize("case", CLI_CASES, ids=[c.name for c in CLI_CASES])
+def test_cli_refuses_bad_input(case, tmp_path):
+    status, output = run([tool(case.package, case.program), *resolve(case.args, tmp_path)])
+    assert "Traceback" not in output, output
+    assert status == case.status, f"exit {status}, expected {case.status}: {output}"
+    assert case.fragment in output, f"{case.fragment!r} not in: {output}"
+
+
+# --- node start-up ----------------------------------------------------------------------------
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture(scope="module")
+def master(tmp_path_factory):
+    """A rosmaster of our own; yields the environment for nodes that use it."""
+    if not shutil.which("rosmaster"):
+        pytest.skip("no rosmaster on PATH: source .catkin_ws/devel/setup.bash")
+    port = free_port()
+    env = dict(os.environ)
+    env.update(
+        ROS_MASTER_URI=f"http://127.0.0.1:{port}",
+        ROS_IP="127.0.0.1",
+        ROS_HOME=str(tmp_path_factory.mktemp("ros_home")),
+    )
+    proc = subprocess.Popen(
+        ["rosmaster", "--core", "-p", str(port)],
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
+    proxy = xmlrpc.client.ServerProxy(env["ROS_MASTER_URI"])
+    deadline = time.monotonic() + 60
+    while True:
+        try:
+            proxy.getSystemState("/bad_input")
+            break
+        except OSError:
+            if time.monotonic() > deadline or proc.poll() is not None:
+                proc.kill()
+                pytest.fail("rosmaster did not start")
+            time.sleep(0.2)
+    yield env, proxy
+    os.killpg(proc.pid, signal.SIGTERM)
+    proc.wait(timeout=30)
+
+
+NODE_CASES = [
+    Case(
+        "arm_driver NaN velocity limit",
+        "shoring_can_driver",
+        "arm_driver",
+        [],
+        1,
+        "max_velocity_rad_s",
+        {
+            "simulate": True,
+            "bus_config": edited(LWA4P_BUS, "max_velocity_rad_s: 1.26", "max_velocity_rad_s: .nan"),
+        },
+    ),
+    Case(
+        "arm_driver NaN minimum position",
+        "shoring_can_driver",
+        "arm_driver",
+        [],
+        1,
+        "min_position_rad",
+        {
+            "simulate": True,
+            "bus_config": edited(
+                LWA4P_BUS, "min_position_rad: -2.95, max", "min_position_rad: .nan, max"
+            ),
+        },
+    ),
+    Case(
+        "arm_driver limits wider than the URDF",
+        "shoring_can_driver",
+        "arm_driver",
+        [],
+        1,
+        "wider than",
+        {
+            "simulate": True,
+            "bus_config": edited(
+                LWA4P_BUS, "min_position_rad: -2.95, max", "min_position_rad: -4.0, max"
+            ),
+        },
+    ),
+    Case(
+        "arm_driver speed above the URDF",
+        "shoring_can_driver",
+        "arm_driver",
+        [],
+        1,
+        "is above",
+        {
+            "simulate": True,
+            "bus_config": edited(LWA4P_BUS, "max_velocity_rad_s: 1.26", "max_velocity_rad_s: 12.5"),
+        },
+    ),
+    Case(
+        "arm_driver master id of a drive",
+        "shoring_can_driver",
+        "arm_driver",
+        [],
+        1,
+        "master's",
+        {
+            "simulate": True,
+            "bus_config": edited(LWA4P_BUS, "master_node_id: 127", "master_node_id: 5"),
+        },
+    ),
+    Case(
+        "arm_driver master id 259",
+        "shoring_can_driver",
+        "arm_driver",
+        [],
+        1,
+        "master_node_id",
+        {
+            "simulate": True,
+            "bus_config": edited(LWA4P_BUS, "master_node_id: 127", "master_node_id: 259"),
+        },
+    ),
+    Case(
+        "arm_driver typo in the bus configuration",
+        "shoring_can_driver",
+        "arm_driver",
+        [],
+        1,
+        "sync_periode_ms",
+        {
+            "simulate": True,
+            "bus_config": edited(LWA4P_BUS, "sync_period_ms: 50", "sync_periode_ms: 50"),
+        },
+    ),
+    Case(
+        "arm_driver NaN heartbeat factor parameter",
+        "shoring_can_driver",
+        "arm_driver",
+        [],
+        1,
+        "heartbeat_timeout_factor",
+        {"simulate": True, "heartbeat_timeout_factor": float("nan")},
+    ),
+    Case(
+        "arm_driver NaN goal tolerance parameter",
+        "shoring_can_driver",
+        "arm_driver",
+        [],
+        1,
+        "goal_tolerance_rad",
+        {"simulate": True, "goal_tolerance_rad": float("nan")},
+    ),
+    Case(
+        "arm_driver replay of a directory",
+        "shoring_can_driver",
+        "arm_driver",
+        [],
+        1,
+        "not a regular file",
+        {"bus": lambda tmp: "replay:" + str(tmp)},
+    ),
+    Case(
+        "arm_driver replay of an empty log",
+        "shoring_can_driver",
+        "arm_driver",
+        [],
+        1,
+        "holds no frames",
+        {"bus": lambda tmp: "replay:" + written("e.log", "")(tmp)},
+    ),
+    Case(
+        "arm_driver negative replay speed",
+        "shoring_can_driver",
+        "arm_driver",
+        [],
+        1,
+        "replay_speed",
+        {
+            "bus": lambda tmp: "replay:" + written("o.log", "(1.0) can0 123#00\n")(tmp),
+            "replay_speed": -1.0,
+        },
+    ),
+    Case(
+        "base_driver wheel speed above the drives'",
+        "shoring_can_driver",
+        "base_driver",
+        [],
+        1,
+        "max_wheel_speed_rad_s",
+        {"simulate": True, "max_wheel_speed_rad_s": 1000.0},
+    ),
+    Case(
+        "base_driver negative wheel radius",
+        "shoring_can_driver",
+        "base_driver",
+        [],
+        1,
+        "wheel_radius_m",
+        {"simulate": True, "wheel_radius_m": -0.1},
+    ),
+    Case(
+        "base_driver infinite speed in the bus configuration",
+        "shoring_can_driver",
+        "base_driver",
+        [],
+        1,
+        "max_velocity_rad_s",
+        {
+            "simulate": True,
+            "bus_config": edited(
+                FORBOT_BUS, "max_velocity_rad_s: 12.0", "max_velocity_rad_s: .inf"
+            ),
+        },
+    ),
+    Case(
+        "map_server map is a directory",
+        "shoring_nav",
+        "map_server",
+        [directory],
+        1,
+        "not a regular file",
+    ),
+    Case(
+        "map_server PGM header 50000 x 50000",
+        "shoring_nav",
+        "map_server",
+        [map_with_image("", HUGE_PGM)],
+        1,
+        "50000 x 50000",
+    ),
+    Case(
+        "map_server NaN origin",
+        "shoring_nav",
+        "map_server",
+        [edited(ROOM_MAP, "origin: [0.0, 0.0, 0.0]", "origin: [.nan, 0.0, 0.0]")],
+        1,
+        "'origin'",
+    ),
+    Case(
+        "arm_planner missing URDF path",
+        "shoring_arm",
+        "arm_planner",
+        [],
+        1,
+        "/nonexistent/robot.urdf",
+        {"urdf_path": "/nonexistent/robot.urdf"},
+    ),
+    Case(
+        "arm_planner octree resolution 0",
+        "shoring_arm",
+        "arm_planner",
+        [],
+        1,
+        "octree_resolution_m",
+        {"octree_resolution_m": 0.0},
+    ),
+    Case(
+        "arm_planner NaN octree resolution",
+        "shoring_arm",
+        "arm_planner",
+        [],
+        1,
+        "octree_resolution_m",
+        {"octree_resolution_m": float("nan")},
+    ),
+    Case(
+        "arm_planner planning time 0",
+        "shoring_arm",
+        "arm_planner",
+        [],
+        1,
+        "planning_timeout_s",
+        {"planning_timeout_s": 0.0},
+    ),
+    Case(
+        "arm_planner NaN planning time",
+        "shoring_arm",
+        "arm_planner",
+        [],
+        1,
+        "planning_timeout_s",
+        {"planning_timeout_s": float("nan")},
+    ),
+]
+
+
+@pytest.mark.parametrize("case", NODE_CASES, ids=[c.name for c in NODE_CASES])
+def test_node_stops_at_start_up_naming_the_parameter(case, master, tmp_path):
+    env, proxy = master
+    node = "bad_input_" + "".join(ch if ch.isalnum() else "_" for ch in case.name)
+    proxy.deleteParam("/bad_input", "/" + node)  # nothing left from an earlier case
+    for key, value in case.params.items():
+        value = value(tmp_path) if callable(value) else value
+        code, message, _ = proxy.setParam("/bad_input", f"/{node}/{key}", value)
+        assert code == 1, message
+    argv = [tool(case.package, case.program), *resolve(case.args, tmp_path), f"__name:={node}"]
+    status, output = run(argv, env)
+    assert "Traceback" not in output, output
+    assert status != 0, f"{case.program} kept running or exited 0: {output}"
+    assert status == case.status, f"exit {status}, expected {case.status}: {output}"
+    assert case.fragment in output, f"{case.fragment!r} not in: {output}"
