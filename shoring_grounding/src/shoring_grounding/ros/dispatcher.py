@@ -175,7 +175,7 @@ class DispatcherNode:
         label = format_term(action)
         self.server.publish_feedback(GeometricCheckFeedback(stage="grounding"))
         try:
-            atoms = msg_to_atoms(goal.state)
+            atoms = checked_atoms(msg_to_atoms(goal.state))
             robot_pose = self._robot_pose() if HERE in atoms else None
             query = geometric_query(self.grounding, atoms, action, robot_pose, self.obstacles)
             if goal.execute:
@@ -496,6 +496,39 @@ class DispatcherNode:
         if result.message:
             reason = f"{reason}: {result.message}"
         return GeometricCheckResult(False, reason, 0.0)
+
+
+# The atoms of a shoring state and their arities (the planner's domain); a state with another
+# atom, or one of these with other arguments, is refused like a malformed action.
+STATE_ATOMS = {
+    "position": 3,
+    "possiblePos": 3,
+    "block": 4,
+    "free": 2,
+    "direction": 2,
+    "possibleDir": 1,
+    "constructing": 1,
+    "done": 1,
+}
+
+
+def checked_atoms(atoms):
+    """``atoms``, or DispatchError naming the first that is no atom of a shoring state."""
+    for atom in atoms:
+        name = atom[0]
+        if name not in STATE_ATOMS:
+            raise DispatchError(
+                f"malformed state: unknown atom {format_term(atom)} "
+                f"(known: {', '.join(sorted(STATE_ATOMS))})"
+            )
+        if len(atom) - 1 != STATE_ATOMS[name]:
+            raise DispatchError(
+                f"malformed state: {format_term(atom)}: {name} takes {STATE_ATOMS[name]} "
+                f"arguments, got {len(atom) - 1}"
+            )
+        if any(isinstance(arg, str) and not arg for arg in atom[1:]):
+            raise DispatchError(f"malformed state: {format_term(atom)} has an empty argument")
+    return atoms
 
 
 def _positive(params, name, default):
