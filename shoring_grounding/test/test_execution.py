@@ -62,12 +62,16 @@ GRIPPER = transform(11.0, 9.0, 0.6, 0.0)  # wherever the arm holds a block: abov
 class PoseWorld:
     """Blocks and robot as poses; actions move them; faults as the scenarios give them."""
 
-    def __init__(self, grounding, problem, slip=None, blocked=(), arm_fails_at=None):
+    def __init__(
+        self, grounding, problem, slip=None, blocked=(), arm_fails_at=None, unreachable=()
+    ):
         self.g = grounding
         self.robot = ("position", "tower", "n", 1)
         self.blocks = {b: ("heap",) for b in problem.parameters["tower"].blocks}
         self.slip = slip
         self.blocked = set(blocked)
+        # positions the check finds a path to but move_base never arrives at (oscillating)
+        self.unreachable = set(unreachable)
         self.arm_goals = 0
         self.arm_fails_at = arm_fails_at
         self.executed = []
@@ -91,6 +95,9 @@ class PoseWorld:
             target = ("position", *action[1:])
             if target in self.blocked:
                 return False, "move_base aborted: no path to the goal"
+            if target in self.unreachable:
+                self.robot = ("here",)
+                return False, "move_base aborted: oscillating"
             if held and held[0] == self.slip:
                 self.blocks[held[0]] = ("floor", transform(9.3, 7.7, 0.05, 0.7))
                 self.slip = None
@@ -114,7 +121,10 @@ class PoseWorld:
         return True, "no motion"
 
     def observation(self):
-        robot = self.g.world_matrix(self.g.robot_frame_of(self.robot))
+        if self.robot == ("here",):  # stuck half way, at no named position
+            robot = transform(9.0, 6.0, 0.0, 0.3)
+        else:
+            robot = self.g.world_matrix(self.g.robot_frame_of(self.robot))
         blocks = {b: self.block_matrix(b) for b in self.blocks}
         return ex.Observation(blocks, robot, GRIPPER)
 
@@ -152,7 +162,8 @@ def run(grounding, problem, world, max_replans=3, blocked_before_plan=()):
     first = depth_first(problem, SearchOptions(), Verifier(grounding, set(blocked_before_plan)))
     runner = ex.MissionRunner(problem, max_replans=max_replans)
     command = runner.start(first.found, first.plan)
-    seen = []
+    seen, replans = [], []
+    runner.replan_commands = replans  # for the tests to read
     while not isinstance(command, ex.Finish):
         seen.append(type(command).__name__)
         if isinstance(command, ex.Execute):
@@ -162,8 +173,16 @@ def run(grounding, problem, world, max_replans=3, blocked_before_plan=()):
             observed = ex.observe_state(grounding, spec, world.observation())
             command = runner.on_observed(observed)
         elif isinstance(command, ex.Replan):
+            replans.append(command)
             again = replace(problem, init=command.state, length_bound=command.length_bound)
-            result = depth_first(again, SearchOptions(), Verifier(grounding, world.blocked))
+            check = Verifier(grounding, world.blocked)
+            rejected = set(command.rejected)
+
+            def verifier(state, action, check=check, rejected=rejected):
+                # what the planner node does with PlanFromState's rejected_actions
+                return Verdict(False, "rejected") if action in rejected else check(state, action)
+
+            result = depth_first(again, SearchOptions(), verifier)
             command = runner.on_replanned(result.found, result.plan, result.message)
         elif isinstance(command, ex.CheckTower):
             expected = ex.tower_blocks(grounding, command.state)
@@ -416,7 +435,56 @@ def test_no_plan_from_the_observed_state_fails():
     runner.on_executed(False, "move_base aborted: blocked", 1.0)
     command = runner.on_observed(ex.ObservedState(problem.init, True, ()))
     assert isinstance(command, ex.Replan) and command.length_bound == 18
+    first_move = result.plan[0]
+    assert first_move[0] == "moveTo" and command.rejected == (first_move,)
+    # no plan without that move: the same replan once more, leaving out nothing
+    command = runner.on_replanned(False, [], "no plan with at most 19 actions")
+    assert isinstance(command, ex.Replan) and command.rejected == ()
+    assert command.state == problem.init and runner.replans == 1
     command = runner.on_replanned(False, [], "no plan with at most 19 actions")
     assert command == ex.Finish(
         False, "no plan from the observed state: no plan with at most 19 actions"
     )
+
+
+def test_a_move_that_never_arrives_is_not_chosen_again(grounding):
+    """env 3 on main: moveTo(heap,d,1) failed four times, because every replan chose it again."""
+    problem = problem_of()
+    _r, _f, first = run(grounding, problem, PoseWorld(grounding, problem))
+    heap_moves = [a for a in first.plan if a[:2] == ("moveTo", "heap")]
+    stuck = heap_moves[-1]  # the last block's heap position
+    world = PoseWorld(grounding, problem, unreachable={("position", *stuck[1:])})
+    runner, finish, _ = run(grounding, problem, world)
+    assert finish.succeeded, finish.reason
+    failed = [r.action for r in runner.records if not r.ok]
+    assert failed == [stuck]  # once, not again
+    assert runner.replans == 1
+    [replan] = runner.replan_commands
+    assert replan.rejected == (stuck,)
+    assert stuck not in runner.plans[1]
+    assert ("moveTo", stuck[1], stuck[2], 2) in runner.plans[1]  # its other heap position
+
+
+def test_every_failed_move_so_far_is_rejected(grounding):
+    """Both heap positions of a block fail in turn: the second replan leaves out both; with
+    no position left for the block, the replan falls back to leaving out only the latest."""
+    problem = problem_of()
+    _r, _f, first = run(grounding, problem, PoseWorld(grounding, problem))
+    stuck = [a for a in first.plan if a[:2] == ("moveTo", "heap")][-1]
+    both = {("position", stuck[1], stuck[2], i) for i in (1, 2)}
+    world = PoseWorld(grounding, problem, unreachable=both)
+    runner, finish, _ = run(grounding, problem, world, max_replans=2)
+    assert not finish.succeeded
+    commands = runner.replan_commands
+    other = ("moveTo", stuck[1], stuck[2], 2)
+    assert commands[0].rejected == (stuck,)
+    assert commands[1].rejected == (stuck, other)  # no plan: the block has no position left
+    assert commands[2].rejected == (other,)  # the latest failure only
+    assert runner.plans[2].count(stuck) == 1  # so the first position is tried again
+
+
+def test_rejected_actions_policy():
+    move, grab = ("moveTo", "heap", "d", 1), ("grabFromHeap", "d")
+    assert ex.rejected_actions({move: 1, grab: 1}) == (move,)
+    assert ex.rejected_actions({grab: 2, move: 1}) == (grab, move)
+    assert ex.rejected_actions({}) == ()

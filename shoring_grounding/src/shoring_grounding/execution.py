@@ -10,6 +10,7 @@
 - :func:`differences`: the physical atoms (robot position, blocks, tower directions) that
   differ between the expected and the observed state.
 - :func:`replan_length_bound`: the literal length bound Max for a plan from a given state.
+- :func:`rejected_actions`: which failed actions a replan must leave out.
 - :class:`MissionRunner`: the plan runner as a state machine whose transitions are data
   (:data:`TRANSITIONS`); the node executes its commands and feeds the results back.
 """
@@ -268,6 +269,29 @@ def replan_length_bound(atoms, spec):
     return 4 * to_place - 2 * held + max(spec.height - done, 0)
 
 
+# -- what a replan must leave out ------------------------------------------------------------
+
+#: an arm action (grab or put) is left out of replans once it has failed this often: one
+#: failure can be passing (a grasp that slipped, an injected error) and is tried again.
+ARM_FAILURES_TO_REJECT = 2
+
+
+def rejected_actions(failures, arm_failures_to_reject=ARM_FAILURES_TO_REJECT):
+    """The ground actions a replan must not choose, from ``failures`` (action -> how often it
+    failed in execution so far), in the order of first failure.
+
+    A moveTo that failed once is rejected: its goal is a fixed pose (the grounded robot
+    position), and move_base that could not reach it once (no path, oscillating beside an
+    obstacle the check did not know) fails there again, from wherever the robot starts. A grab
+    or put is rejected after ``arm_failures_to_reject`` failures; finishLevel never fails.
+    """
+    out = []
+    for action, count in failures.items():
+        if action[0] == "moveTo" or count >= arm_failures_to_reject:
+            out.append(tuple(action))
+    return tuple(out)
+
+
 # -- the plan runner --------------------------------------------------------------------------
 
 WAITING = "waiting"
@@ -312,6 +336,7 @@ class Observe:
 class Replan:
     state: tuple
     length_bound: int
+    rejected: tuple = ()  # ground actions the plan must not contain (they failed when executed)
 
 
 @dataclass(frozen=True)
@@ -362,6 +387,9 @@ class MissionRunner:
         self._index = 0
         self._current = tuple(problem.init)
         self._last_ok = True
+        self.failures = {}  # ground action -> how often it failed in execution
+        self._rejected = ()  # what the pending replan leaves out
+        self._fallbacks = []  # smaller rejection sets to try when the replan finds no plan
 
     # -- transitions -----------------------------------------------------------------------
 
@@ -378,7 +406,8 @@ class MissionRunner:
         if self.state == OBSERVING:
             return Observe(self._expected[self._index])
         if self.state == REPLANNING:
-            return Replan(self._current, replan_length_bound(self._current, self.spec))
+            bound = replan_length_bound(self._current, self.spec)
+            return Replan(self._current, bound, self._rejected)
         if self.state == CHECKING:
             return CheckTower(self._current)
         if self.state in (SUCCEEDED, FAILED):
@@ -412,6 +441,9 @@ class MissionRunner:
     def on_executed(self, ok, outcome, seconds):
         self._require(EXECUTING, "executed")
         self._last_ok = bool(ok)
+        if not ok:
+            action = self._plan[self._index]
+            self.failures[action] = self.failures.get(action, 0) + 1
         self.records.append(
             ActionRecord(
                 len(self.plans) - 1,
@@ -460,9 +492,19 @@ class MissionRunner:
             )
             return self._go("replan_limit")
         self.replans += 1
+        self._rejected = rejected_actions(self.failures)
+        # Without a plan that leaves all of them out, leave out only the latest failure, then
+        # none: a move that failed once beside a passing obstacle may be the only way left.
+        latest = (record.action,) if record.action in self._rejected else ()
+        self._fallbacks = [r for r in (latest, ()) if r != self._rejected]
         return self._go("deviation")
 
     def on_replanned(self, found, actions, message=""):
+        self._require(REPLANNING, "replanned")
+        if not found and self._fallbacks:
+            self._rejected = self._fallbacks.pop(0)
+            return self._command()  # the same replan, leaving out fewer actions
+        self._fallbacks = []
         return self._take_plan(found, actions, message)
 
     def on_tower_checked(self, ok, message):

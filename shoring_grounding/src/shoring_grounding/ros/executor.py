@@ -148,6 +148,8 @@ class ExecutorNode:
         rospy.Subscriber(names["blocks"], BlockStates, self._on_blocks, queue_size=1)
         self.runner = ex.MissionRunner(self.problem, max_replans=self.max_replans)
         self.plan_msgs = []
+        self.rejected_per_plan = [[]]  # what each plan was asked to leave out
+        self.unfound_replans = []  # replans that found nothing and were asked again
         self.report = None
 
     @classmethod
@@ -242,7 +244,11 @@ class ExecutorNode:
     def _replan(self, command):
         try:
             self.plan_from_state.wait_for_service(timeout=self.server_wait_s)
-            response = self.plan_from_state(state_to_msg(command.state), command.length_bound)
+            response = self.plan_from_state(
+                state_to_msg(command.state),
+                command.length_bound,
+                [action_to_msg(a) for a in command.rejected],
+            )
         except (rospy.ROSException, rospy.ServiceException) as error:
             return Plan(found=False, message=f"{self.names['plan_from_state']}: {error}")
         return response.plan
@@ -342,14 +348,17 @@ class ExecutorNode:
                 self._publish(self.runner.state, record)
             elif isinstance(command, ex.Replan):
                 rospy.logwarn(
-                    "executor: replan %d of at most %d from the observed state (length bound %d)",
+                    "executor: replan %d of at most %d from the observed state (length bound %d)%s",
                     self.runner.replans,
                     self.max_replans,
                     command.length_bound,
+                    "; leaving out " + " ".join(format_term(a) for a in command.rejected)
+                    if command.rejected
+                    else "",
                 )
+                rejected = [format_term(a) for a in command.rejected]
                 self._publish(ex.REPLANNING, message=f"replan {self.runner.replans}")
                 plan = self._replan(command)
-                self.plan_msgs.append(plan)
                 if plan.found:
                     rospy.loginfo(
                         "executor: new plan of %d actions: %s",
@@ -359,6 +368,14 @@ class ExecutorNode:
                 command = self.runner.on_replanned(
                     plan.found, [msg_to_action(a) for a in plan.actions], plan.message
                 )
+                if isinstance(command, ex.Replan):  # no plan: asked again, leaving out fewer
+                    rospy.logwarn("executor: no plan leaving out %s: %s", rejected, plan.message)
+                    self.unfound_replans.append(
+                        {"rejected_actions": rejected, "message": plan.message}
+                    )
+                else:
+                    self.plan_msgs.append(plan)
+                    self.rejected_per_plan.append(rejected)
             elif isinstance(command, ex.CheckTower):
                 self._publish(ex.CHECKING)
                 ok, message = self._check_tower(command)
@@ -391,10 +408,14 @@ class ExecutorNode:
                     "verifier_calls": int(p.verifier_calls),
                     "seconds": float(p.seconds),
                     "message": p.message,
+                    "rejected_actions": (
+                        self.rejected_per_plan[i] if i < len(self.rejected_per_plan) else []
+                    ),
                 }
-                for p in self.plan_msgs
+                for i, p in enumerate(self.plan_msgs)
             ],
             "replans": self.runner.replans,
+            "replans_without_plan": list(self.unfound_replans),
             "lost_blocks": list(self.runner.lost),
             "actions": [
                 {

@@ -15,14 +15,16 @@ Parameters (private):
   ~plan_on_start (bool, true)
 Topics: ~plan (shoring_msgs/Plan, latched). Services: ~replan (std_srvs/Trigger),
 ~plan_from_state (shoring_msgs/PlanFromState): plan from a given state to the problem's goal,
-with the same search, optimizations and geometric check (a fresh check cache), and publish it.
+with the same search, optimizations and geometric check (a fresh check cache), and publish it;
+the request's ``rejected_actions`` are infeasible in every state of that search (they are not
+asked of the geometric check), e.g. a move that failed when it was executed.
 """
 
 import dataclasses
 import threading
 
 import rospy
-from shoring_common.ros.conversions import msg_to_atoms
+from shoring_common.ros.conversions import msg_to_action, msg_to_atoms
 from shoring_common.terms import format_term
 from shoring_common.yamldoc import load_from_parameters
 from std_srvs.srv import Trigger, TriggerResponse
@@ -31,7 +33,7 @@ from shoring_msgs.msg import Plan
 from shoring_msgs.srv import PlanFromState, PlanFromStateResponse
 
 from ..problem_io import ProblemFileError, load_problem, load_problem_text
-from ..search import SEARCHES, SearchLimits, SearchOptions
+from ..search import SEARCHES, SearchLimits, SearchOptions, Verdict
 from ..strips import DomainError
 from ..verifiers import CachingVerifier, make_verifier
 from .geometric_check import GeometricCheckUnavailable, GeometricCheckVerifier
@@ -47,6 +49,25 @@ def load_problem_from_parameters(params):
     if problem is None:
         raise PlannerConfigError("set ~problem_file (a problem YAML) or ~problem (the same inline)")
     return problem
+
+
+class RejectingVerifier:
+    """A verifier that turns down the ground actions in ``rejected`` in every state and asks
+    ``verifier`` (None: no check) about all others. ROS-free; ``rejected_calls`` counts the
+    candidates it turned down itself."""
+
+    def __init__(self, verifier, rejected):
+        self.verifier = verifier
+        self.rejected = frozenset(tuple(a) for a in rejected)
+        self.rejected_calls = 0
+
+    def __call__(self, state, action):
+        if action in self.rejected:
+            self.rejected_calls += 1
+            return Verdict(False, "failed when it was executed (rejected_actions)", 0.0)
+        if self.verifier is None:
+            return Verdict(True)
+        return self.verifier(state, action)
 
 
 class PlannerNode:
@@ -100,9 +121,9 @@ class PlannerNode:
         )
         return make_verifier(name, problem), f"{name} (offline)"
 
-    def plan(self, problem=None):
+    def plan(self, problem=None, rejected_actions=()):
         with self._lock:
-            return self._plan(self.problem if problem is None else problem)
+            return self._plan(self.problem if problem is None else problem, rejected_actions)
 
     def problem_from_state(self, atoms, length_bound=-1):
         """The node's problem with ``atoms`` as its initial state; ValueError naming the atom."""
@@ -117,7 +138,7 @@ class PlannerNode:
         except DomainError as error:
             raise ValueError(f"the state cannot be planned from: {error}") from None
 
-    def _plan(self, problem):
+    def _plan(self, problem, rejected_actions=()):
         rospy.loginfo(
             "planner: problem %s, search %s, optimizations %s, length bound %s",
             problem.name,
@@ -129,6 +150,12 @@ class PlannerNode:
             verifier, verifier_name = self._verifier(problem)
         except (GeometricCheckUnavailable, ValueError) as error:
             return self._publish_failure(str(error))
+        if rejected_actions:
+            rospy.loginfo(
+                "planner: rejected in every state for this plan: %s",
+                " ".join(format_term(a) for a in rejected_actions),
+            )
+            verifier = RejectingVerifier(verifier, rejected_actions)
         max_length = int(self.params.get("max_length", -1)) if problem is self.problem else -1
         max_seconds = float(self.params.get("max_seconds", 0.0)) or None
         try:
@@ -142,7 +169,8 @@ class PlannerNode:
             )
         except GeometricCheckUnavailable as error:
             return self._publish_failure(str(error))
-        calls = verifier.calls if isinstance(verifier, CachingVerifier) else None
+        cache = verifier.verifier if isinstance(verifier, RejectingVerifier) else verifier
+        calls = cache.calls if isinstance(cache, CachingVerifier) else None
         msg = result_to_plan_msg(result, verifier_name, rospy.Time.now(), calls)
         self.plan_pub.publish(msg)
         if result.found:
@@ -177,12 +205,16 @@ class PlannerNode:
     def _on_plan_from_state(self, request):
         try:
             problem = self.problem_from_state(msg_to_atoms(request.state), request.length_bound)
+            rejected = tuple(msg_to_action(a) for a in request.rejected_actions)
+            for action in rejected:
+                if not action[0]:
+                    raise ValueError("rejected_actions: an action without a name")
         except ValueError as error:
             rospy.logerr("planner: plan_from_state: %s", error)
             msg = Plan(found=False, message=str(error), search=self.search, length_bound=-1)
             msg.header.stamp = rospy.Time.now()
             return PlanFromStateResponse(plan=msg)
-        return PlanFromStateResponse(plan=self.plan(problem))
+        return PlanFromStateResponse(plan=self.plan(problem, rejected))
 
     def _on_replan(self, _request):
         msg = self.plan()
