@@ -5,6 +5,14 @@
 DWAPlannerROS:
   xy_goal_tolerance: 0.04
   yaw_goal_tolerance: 0.08
+  # The last 0.5 m: shoring_nav's pose controller drives to the goal position and heading (the
+  # rollout scoring alone circled goals beside the tower and heap until move_base gave up),
+  # and once within 4 cm only the heading is corrected.
+  final_approach_distance: 0.5
+  latch_xy_goal_tolerance: true
+  # Backwards at up to 0.1 m/s: at a tower position the block is 0.1 m ahead of the base and a
+  # turn on the spot would sweep the footprint's corners through it.
+  min_vel_x: -0.1
 
 # The last centimetres to a goal are slow; shoring_nav's 10 s took them for oscillation and
 # gave up beside heap and tower again and again.
@@ -15,3 +23,13 @@ oscillation_timeout: 30.0
 # in front), with 2 cm to spare. shoring_nav's 0.70 m x 0.50 m footprint leaves wheels and
 # laser outside it, and a turn beside the tower pushed a placed block aside.
 footprint: [[0.50, 0.37], [-0.44, 0.37], [-0.44, -0.37], [0.50, -0.37]]
+
+# A goal is reached once the base stands (shoring_nav's keys): the arm planner plans a pick or
+# place from where the base is when move_base reports; a base still turning at 0.4 rad/s turns
+# about 1.5 degrees more while it brakes, and the block lands turned by that much.
+goal_stop_vel: 0.005
+goal_stop_vel_theta: 0.005
+# The global plan ends with a straight 0.8 m run along the goal's heading: the base arrives
+# facing the tower or heap block, since a turn on the spot there would sweep the footprint's
+# corners through the blocks.
+goal_approach_distance: 0.8

@@ -47,10 +47,32 @@ LocalPlanner::LocalPlanner(const LocalPlannerParams& params) : params_(params) {
 void LocalPlanner::setPlan(const std::vector<Pose2D>& plan, bool keep_state) {
   plan_ = plan;
   if (!keep_state) last_rotation_sign_ = 0;
+  // move_base replans about once a second: a new plan to the same goal keeps the goal state;
+  // a plan in a new frame (keep_state) is the same goal moved.
+  if (plan_.empty()) {
+    resetGoalState();
+  } else if (keep_state) {
+    goal_ = plan_.back();
+  } else if (distance(plan_.back(), goal_) > 0.01 ||
+             std::abs(normalizeAngle(plan_.back().yaw - goal_.yaw)) > 0.01) {
+    resetGoalState();
+    goal_ = plan_.back();
+  }
+}
+
+void LocalPlanner::resetGoalState() {
+  goal_ = {1e9, 1e9, 0.0};
+  position_latched_ = false;
+  approach_direction_ = 0;
 }
 
 bool LocalPlanner::isPositionReached(const Pose2D& pose) const {
-  return !plan_.empty() && distance(pose, plan_.back()) <= params_.xy_goal_tolerance;
+  if (plan_.empty()) return false;
+  const double d = distance(pose, plan_.back());
+  if (params_.latch_xy_goal_tolerance && position_latched_) {
+    return d <= 3.0 * params_.xy_goal_tolerance;
+  }
+  return d <= params_.xy_goal_tolerance;
 }
 
 bool LocalPlanner::isGoalReached(const Pose2D& pose) const {
@@ -192,6 +214,86 @@ LocalPlanResult LocalPlanner::rotateToGoal(const Costmap2D& costmap, const Polyg
   return result;
 }
 
+Twist2D LocalPlanner::approachCommand(const Pose2D& pose, const Twist2D& velocity,
+                                      int direction) const {
+  // Polar pose controller (Siegwart, Nourbakhsh: Autonomous Mobile Robots, 3.6.2.4) with
+  // gains that meet its strong stability condition k_alpha + 5/3 k_beta - 2/pi k_rho > 0.
+  constexpr double kRho = 0.6, kAlpha = 2.0, kBeta = -0.8;
+  constexpr double kMinVel = 0.03;  // m/s: slower than this a real base barely moves
+  const Pose2D& goal = plan_.back();
+  const double rho = distance(pose, goal);
+  double alpha = normalizeAngle(std::atan2(goal.y - pose.y, goal.x - pose.x) - pose.yaw);
+  if (direction < 0) alpha = normalizeAngle(alpha + M_PI);
+  const double beta = normalizeAngle(-normalizeAngle(pose.yaw - goal.yaw) - alpha);
+  // Turn towards the goal first: no forward speed while it lies more than 90 degrees aside.
+  double v = kRho * rho * std::max(0.0, std::cos(alpha));
+  v = std::min(v, params_.final_approach_max_vel);
+  if (std::cos(alpha) > 0.7) v = std::max(v, kMinVel);
+  double w = kAlpha * alpha + kBeta * beta;
+  w = std::clamp(w, -params_.max_vel_theta, params_.max_vel_theta);
+  // The acceleration limits, as the rollouts have them.
+  const double dv = params_.acc_lim_x * params_.sim_period;
+  const double dw = params_.acc_lim_theta * params_.sim_period;
+  v = std::clamp(direction * v, velocity.v - dv, velocity.v + dv);
+  w = std::clamp(w, velocity.w - dw, velocity.w + dw);
+  if (std::abs(v) < 1e-3 && std::abs(w) < params_.min_vel_theta) {
+    w = std::copysign(params_.min_vel_theta, w == 0.0 ? alpha : w);
+  }
+  return {v, w};
+}
+
+LocalPlanResult LocalPlanner::approachGoal(const Costmap2D& costmap, const Polygon& footprint,
+                                           const Pose2D& pose, const Twist2D& velocity) {
+  LocalPlanResult result;
+  const Pose2D& goal = plan_.back();
+  // The direction is chosen once per goal: switching near alpha = +-pi/2 would chatter.
+  if (approach_direction_ == 0) {
+    const double alpha = normalizeAngle(std::atan2(goal.y - pose.y, goal.x - pose.x) - pose.yaw);
+    approach_direction_ = std::abs(alpha) <= M_PI / 2 ? 1 : -1;
+  }
+  result.cmd = approachCommand(pose, velocity, approach_direction_);
+  // The controller's own way to the goal, closed loop, cycle by cycle, and the turn on the
+  // spot to the goal's heading at its end: it drives only if all of it is free.
+  Pose2D p = pose;
+  Twist2D v = velocity;
+  const double dt = params_.sim_period;
+  const int cycles = int(std::ceil(4.0 * params_.sim_time / dt));
+  bool arrived = false;
+  for (int k = 0; k < cycles && !arrived; ++k) {
+    const Twist2D cmd = k == 0 ? result.cmd : approachCommand(p, v, approach_direction_);
+    const int steps = std::max(
+        1, int(std::ceil(std::max(std::abs(cmd.v) * dt / params_.sim_granularity,
+                                  std::abs(cmd.w) * dt / params_.angular_sim_granularity))));
+    for (int s = 0; s < steps; ++s) {
+      p.x += cmd.v * std::cos(p.yaw) * dt / steps;
+      p.y += cmd.v * std::sin(p.yaw) * dt / steps;
+      p.yaw = normalizeAngle(p.yaw + cmd.w * dt / steps);
+      if (footprintCost(costmap, footprint, p) < 0.0) {
+        result.valid = false;
+        result.reason = "the final approach would collide";
+        return result;
+      }
+    }
+    result.trajectory.push_back(p);
+    v = cmd;
+    arrived = distance(p, goal) <= params_.xy_goal_tolerance;
+  }
+  if (arrived) {
+    const double turn = normalizeAngle(goal.yaw - p.yaw);
+    const int steps = int(std::ceil(std::abs(turn) / params_.angular_sim_granularity));
+    for (int s = 1; s <= steps; ++s) {
+      Pose2D q = p;
+      q.yaw = normalizeAngle(p.yaw + turn * s / steps);
+      if (footprintCost(costmap, footprint, q) < 0.0) {
+        result.reason = "the turn to the goal's heading at the end of the approach would collide";
+        return result;
+      }
+    }
+  }
+  result.valid = true;
+  return result;
+}
+
 LocalPlanResult LocalPlanner::computeVelocity(const Costmap2D& costmap, const Polygon& footprint,
                                               const Pose2D& pose, const Twist2D& velocity) {
   LocalPlanResult result;
@@ -203,7 +305,16 @@ LocalPlanResult LocalPlanner::computeVelocity(const Costmap2D& costmap, const Po
     result.valid = true;
     return result;
   }
-  if (isPositionReached(pose)) return rotateToGoal(costmap, footprint, pose, velocity);
+  if (isPositionReached(pose)) {
+    position_latched_ = params_.latch_xy_goal_tolerance;
+    return rotateToGoal(costmap, footprint, pose, velocity);
+  }
+  position_latched_ = false;
+  if (params_.final_approach_distance > 0.0 &&
+      distance(pose, plan_.back()) <= params_.final_approach_distance) {
+    LocalPlanResult approach = approachGoal(costmap, footprint, pose, velocity);
+    if (approach.valid) return approach;
+  }
   if (footprintCost(costmap, footprint, pose) == -2.0) {
     result.reason = "the robot is outside the local costmap";
     return result;

@@ -190,7 +190,6 @@ const Unsupported kUnsupported[] = {
     {"stop_time_buffer", "trajectories are checked over sim_time"},
     {"scaling_speed", "the footprint is not scaled with speed"},
     {"max_scaling_factor", "the footprint is not scaled with speed"},
-    {"latch_xy_goal_tolerance", "the position is checked on every cycle"},
     {"trans_stopped_vel", "the robot counts as stopped below min_vel_trans"},
     {"theta_stopped_vel", "the robot counts as stopped below min_vel_theta"},
     {"acc_lim_trans", "acc_lim_x limits the forward acceleration"},
@@ -399,6 +398,15 @@ CostmapConfig readCostmap(ParamReader& r, const std::string& ns, bool local) {
   return c;
 }
 
+// shoring_nav's own keys: a goal is reached once the base stands, and approached along its
+// heading (navigator.h).
+void readGoalStop(ParamReader& r, NavigatorParams& n) {
+  n.goal_stop_vel = r.number("goal_stop_vel", n.goal_stop_vel, 0.0, 10.0);
+  n.goal_stop_vel_theta = r.number("goal_stop_vel_theta", n.goal_stop_vel_theta, 0.0, 10.0);
+  n.goal_approach_distance =
+      r.number("goal_approach_distance", n.goal_approach_distance, 0.0, 10.0);
+}
+
 void readNavigator(ParamReader& r, MoveBaseConfig& c) {
   NavigatorParams& n = c.navigator;
   c.controller_frequency_hz = r.number("controller_frequency", 20.0, 0.1, 1000.0);
@@ -408,6 +416,7 @@ void readNavigator(ParamReader& r, MoveBaseConfig& c) {
   n.max_planning_retries = r.integer("max_planning_retries", -1, -1, 1000000);
   n.oscillation_timeout = r.number("oscillation_timeout", 0.0, 0.0, 1e6);
   n.oscillation_distance = r.number("oscillation_distance", 0.5, 0.0, 1e3);
+  readGoalStop(r, n);
   n.recovery_behavior_enabled = r.flag("recovery_behavior_enabled", true);
   n.clearing_rotation_allowed = r.flag("clearing_rotation_allowed", true);
   n.conservative_reset_dist = r.number("conservative_reset_dist", 3.0, 0.0, 1e4);
@@ -447,6 +456,16 @@ void readGlobalPlanner(ParamReader& r, MoveBaseConfig& c) {
   }
 }
 
+// The local planner's last stretch to the goal (shoring_nav's own keys beside DWAPlannerROS's
+// latch_xy_goal_tolerance): see local_planner.h.
+void readFinalApproach(ParamReader& r, LocalPlannerParams& l, const std::string& d) {
+  l.latch_xy_goal_tolerance = r.flag(d + "latch_xy_goal_tolerance", l.latch_xy_goal_tolerance);
+  l.final_approach_distance =
+      r.number(d + "final_approach_distance", l.final_approach_distance, 0.0, 10.0);
+  l.final_approach_max_vel =
+      r.number(d + "final_approach_max_vel", l.final_approach_max_vel, 0.01, 10.0);
+}
+
 void readLocalPlanner(ParamReader& r, MoveBaseConfig& c) {
   c.base_local_planner = r.text("base_local_planner", "dwa_local_planner/DWAPlannerROS");
   if (c.base_local_planner != "dwa_local_planner/DWAPlannerROS") {
@@ -484,6 +503,7 @@ void readLocalPlanner(ParamReader& r, MoveBaseConfig& c) {
       r.number(d + "oscillation_reset_dist", l.oscillation_reset_dist, 0.0, 100.0);
   l.oscillation_reset_angle =
       r.number(d + "oscillation_reset_angle", l.oscillation_reset_angle, 0.0, 7.0);
+  readFinalApproach(r, l, d);
   // A differential drive: sideways motion must be zero.
   for (const char* key : {"max_vel_y", "min_vel_y", "acc_lim_y", "vy_samples"}) {
     const std::string path = d + key;

@@ -73,6 +73,8 @@ void Navigator::setGoal(const Pose2D& goal, double now_s) {
   last_plan_attempt_s_ = -1e9;
   oscillation_pose_ = {1e9, 1e9, 0.0};
   last_failure_.clear();
+  via_index_ = -1;
+  via_done_ = false;
 }
 
 void Navigator::cancel() {
@@ -82,7 +84,7 @@ void Navigator::cancel() {
 }
 
 bool Navigator::planNow(const Pose2D& pose, std::string& reason) {
-  const PlanResult result = planner_.makePlan(global_.costmap(), pose, goal_);
+  const PlanResult result = planWithApproach(pose);
   if (!result.found()) {
     reason = result.reason;
     return false;
@@ -96,7 +98,10 @@ void Navigator::sendPlanToController(const Pose2D& local_from_global, bool new_p
   plan_frame_ = local_from_global;
   std::vector<Pose2D> local;
   local.reserve(plan_.size());
-  for (const Pose2D& p : plan_) local.push_back(compose(local_from_global, p));
+  const std::size_t n = via_index_ >= 0 && via_index_ < long(plan_.size())
+                            ? std::size_t(via_index_) + 1
+                            : plan_.size();  // up to the run's start, or all of it
+  for (std::size_t k = 0; k < n; ++k) local.push_back(compose(local_from_global, plan_[k]));
   controller_.setPlan(local, !new_plan);
 }
 
@@ -157,7 +162,9 @@ NavOutput Navigator::step(double now_s, const Pose2D& pose, const Twist2D& veloc
           log(LogLevel::kWarn, "navigator: replanning failed, keeping the old plan: " + reason);
         }
       }
-      if (controller_.isGoalReached(local_pose)) {
+      passVia(pose);
+      if (via_index_ < 0 && controller_.isGoalReached(local_pose)) {
+        if (!standsStill(velocity)) return out;  // zero command: braking at the goal
         fire(NavEvent::kGoalReached);
         out.status = NavStatus::kSucceeded;
         out.message = "goal reached";
@@ -196,6 +203,60 @@ NavOutput Navigator::step(double now_s, const Pose2D& pose, const Twist2D& veloc
       return runRecovery(now_s, pose, local_pose);
   }
   return out;
+}
+
+PlanResult Navigator::planWithApproach(const Pose2D& pose) {
+  via_index_ = -1;
+  const double d = via_done_ ? 0.0 : params_.goal_approach_distance;
+  const Costmap2D& costmap = global_.costmap();
+  if (d > 0.0) {
+    const Pose2D pre{goal_.x - d * std::cos(goal_.yaw), goal_.y - d * std::sin(goal_.yaw),
+                     goal_.yaw};
+    // Already on the run (behind the goal, near its line, facing along it): no detour.
+    const double along =
+        (pose.x - pre.x) * std::cos(goal_.yaw) + (pose.y - pre.y) * std::sin(goal_.yaw);
+    const double across =
+        std::abs(-(pose.x - pre.x) * std::sin(goal_.yaw) + (pose.y - pre.y) * std::cos(goal_.yaw));
+    const bool on_run = along >= -0.05 && along <= d && across <= 0.1 &&
+                        std::abs(normalizeAngle(pose.yaw - goal_.yaw)) <= 0.5;
+    const Polygon& footprint = global_.params().footprint;
+    const int n = std::max(1, int(std::ceil(d / 0.05)));
+    std::vector<Pose2D> run;
+    bool free = true;
+    for (int k = 0; k <= n && free; ++k) {
+      const Pose2D p{pre.x + d * k / n * std::cos(goal_.yaw),
+                     pre.y + d * k / n * std::sin(goal_.yaw), goal_.yaw};
+      free = footprintCost(costmap, footprint, p) >= 0.0;
+      run.push_back(p);
+    }
+    if (on_run) via_done_ = true;
+    if (free && !on_run) {
+      PlanResult result = planner_.makePlan(costmap, pose, pre);
+      if (result.found()) {
+        via_index_ = long(result.poses.size()) - 1;
+        result.poses.insert(result.poses.end(), run.begin() + 1, run.end());
+        return result;
+      }
+    }
+  }
+  return planner_.makePlan(costmap, pose, goal_);
+}
+
+void Navigator::passVia(const Pose2D& pose) {
+  // The start of the run is a waypoint: near it and about facing along the run is enough.
+  if (via_index_ < 0 || via_index_ >= long(plan_.size())) return;
+  const Pose2D& via = plan_[via_index_];
+  if (distance(pose, via) <= 0.15 && std::abs(normalizeAngle(pose.yaw - via.yaw)) <= 0.35) {
+    via_index_ = -1;
+    via_done_ = true;
+    sendPlanToController(plan_frame_, true);
+  }
+}
+
+bool Navigator::standsStill(const Twist2D& velocity) const {
+  if (params_.goal_stop_vel <= 0.0 && params_.goal_stop_vel_theta <= 0.0) return true;
+  return std::abs(velocity.v) <= params_.goal_stop_vel &&
+         std::abs(velocity.w) <= params_.goal_stop_vel_theta;
 }
 
 NavOutput Navigator::runRecovery(double now_s, const Pose2D& pose, const Pose2D& local_pose) {

@@ -248,3 +248,159 @@ TEST(Navigator, LocalCostmapInItsOwnFrame) {
   EXPECT_EQ(collisions, 0);
   EXPECT_LT(distance(w.sim.pose(), {7.0, 2.0, 0.0}), 0.15);
 }
+
+namespace {
+// The mission's robot (shoring_bringup's move_base_mission.yaml): its footprint, goal
+// tolerances, the final approach and driving backwards.
+CostmapParams missionParams(bool rolling) {
+  CostmapParams p = globalParams();
+  p.footprint = parseFootprint("[[0.50, 0.37], [-0.44, 0.37], [-0.44, -0.37], [0.50, -0.37]]");
+  p.rolling_window = rolling;
+  p.width_m = 3.0;
+  p.height_m = 3.0;
+  return p;
+}
+
+LocalPlannerParams missionController(bool final_approach) {
+  LocalPlannerParams l;
+  l.xy_goal_tolerance = 0.04;
+  l.yaw_goal_tolerance = 0.08;
+  l.min_vel_x = -0.1;
+  l.latch_xy_goal_tolerance = final_approach;
+  l.final_approach_distance = final_approach ? 0.5 : 0.0;
+  return l;
+}
+
+// A tower block across the way (0.1 m x 0.6 m), in the map as the known objects are; the goal
+// 0.9 m from the tower centre faces it, 0.1 m between the footprint's front and the block.
+struct TowerSide {
+  OccupancyMap map = room();
+  LayeredCostmap global{missionParams(false)};
+  LayeredCostmap local{missionParams(true)};
+  GlobalPlanner planner;
+  LocalPlanner controller;
+  DiffDriveSim sim{map, {2.5, 3.2, 0.5, missionParams(false).footprint}};
+  const Pose2D goal{4.0, 2.0, 0.0};
+  explicit TowerSide(bool final_approach) : controller(missionController(final_approach)) {
+    fillRect(map, 91, 34, 93, 46);  // x 4.55-4.65 m, y 1.7-2.3 m
+    global.setStaticMap(map);
+    local.setStaticMap(map);
+    sim = DiffDriveSim(map, {2.5, 3.2, 0.5, missionParams(false).footprint});
+  }
+  NavStatus run(Navigator& nav, double seconds, int* collisions, double* took_s) {
+    for (double t = 0.0; t < seconds; t += kDt) {
+      const LaserScan scan = toScan(sim);
+      global.addScan(scan);
+      local.addScan(scan);
+      const NavOutput out = nav.step(t, sim.pose(), sim.velocity());
+      if (out.status == NavStatus::kSucceeded || out.status == NavStatus::kAborted) {
+        *took_s = t;
+        return out.status;
+      }
+      if (std::getenv("NAV_DEBUG") && int(std::lround(t / kDt)) % 10 == 0) {
+        std::printf("t %.1f state %s pose %.3f %.3f %.3f cmd %.2f %.2f %s\n", t,
+                    navStateName(nav.state()), sim.pose().x, sim.pose().y, sim.pose().yaw,
+                    out.cmd.v, out.cmd.w, out.message.c_str());
+      }
+      sim.setCommand(out.cmd, t);
+      sim.step(t, kDt);
+      if (sim.inCollision()) ++*collisions;
+    }
+    return NavStatus::kActive;
+  }
+};
+
+NavigatorParams missionNavigator() {
+  NavigatorParams params;
+  params.planner_frequency = 1.0;
+  params.oscillation_timeout = 30.0;
+  params.goal_approach_distance = 0.8;
+  return params;
+}
+}  // namespace
+
+TEST(FinalApproach, SettlesBesideTheTowerWithinTheMissionTolerances) {
+  // From the side, slanted: the rollout scoring alone has to hit 4 cm and 0.08 rad here.
+  for (const Pose2D start :
+       {Pose2D{2.2, 3.0, -0.3}, Pose2D{2.0, 1.2, 0.9}, Pose2D{3.0, 3.3, 0.0}}) {
+    TowerSide w(true);
+    w.sim.setPose(start);
+    Navigator nav(missionNavigator(), w.global, w.local, w.planner, w.controller);
+    nav.setGoal(w.goal, 0.0);
+    int collisions = 0;
+    double took_s = 0.0;
+    EXPECT_EQ(w.run(nav, 120.0, &collisions, &took_s), NavStatus::kSucceeded)
+        << "from " << start.x << " " << start.y;
+    EXPECT_EQ(collisions, 0);
+    EXPECT_LE(distance(w.sim.pose(), w.goal), 0.04 + 1e-9);
+    EXPECT_LE(std::abs(normalizeAngle(w.sim.pose().yaw - w.goal.yaw)), 0.08 + 1e-9);
+    EXPECT_TRUE(nav.recoveriesRun().empty()) << "from " << start.x << " " << start.y;
+  }
+}
+
+TEST(FinalApproach, BacksAwayFromTheTowerToAGoalBehind) {
+  // Standing at the tower, the block 0.1 m ahead: turning on the spot would sweep the
+  // footprint's corners through it; the way out is backwards.
+  TowerSide w(true);
+  w.sim.setPose(w.goal);
+  Navigator nav(missionNavigator(), w.global, w.local, w.planner, w.controller);
+  const Pose2D behind{1.5, 2.2, M_PI};
+  nav.setGoal(behind, 0.0);
+  int collisions = 0;
+  double took_s = 0.0;
+  EXPECT_EQ(w.run(nav, 120.0, &collisions, &took_s), NavStatus::kSucceeded);
+  EXPECT_EQ(collisions, 0);
+  EXPECT_LE(distance(w.sim.pose(), behind), 0.04 + 1e-9);
+  EXPECT_TRUE(nav.recoveriesRun().empty());
+}
+
+TEST(FinalApproach, PositionLatchKeepsTurningOnTheSpot) {
+  LocalPlannerParams params = missionController(true);
+  LocalPlanner planner(params);
+  Costmap2D costmap(100, 100, 0.05, 0.0, 0.0, costs::kFree);
+  const Polygon fp = missionParams(false).footprint;
+  planner.setPlan({{2.0, 2.5, 0.0}, {2.5, 2.5, 0.0}});
+  // 3 cm off: reached; turning 1 rad left to do
+  LocalPlanResult r = planner.computeVelocity(costmap, fp, {2.47, 2.5, -1.0}, {});
+  ASSERT_TRUE(r.valid);
+  EXPECT_EQ(r.cmd.v, 0.0);
+  EXPECT_GT(r.cmd.w, 0.0);
+  // drifted to 6 cm while turning: still only turning (latched, within 3 x 4 cm)
+  r = planner.computeVelocity(costmap, fp, {2.44, 2.5, -0.5}, {0.0, 0.5});
+  ASSERT_TRUE(r.valid);
+  EXPECT_EQ(r.cmd.v, 0.0);
+  // a new goal drops the latch
+  planner.setPlan({{2.0, 2.5, 0.0}, {3.0, 2.5, 0.0}});
+  EXPECT_FALSE(planner.isPositionReached({2.44, 2.5, -0.5}));
+  // the same goal again (move_base replans once a second) keeps it
+  r = planner.computeVelocity(costmap, fp, {2.97, 2.5, -1.0}, {});
+  planner.setPlan({{2.2, 2.5, 0.0}, {3.0, 2.5, 0.0}});
+  EXPECT_TRUE(planner.isPositionReached({2.93, 2.5, -0.9}));
+}
+
+TEST(Navigator, ReportsTheGoalOnlyOnceTheBaseStands) {
+  TowerSide w(true);
+  w.sim.setPose({2.5, 2.0, 0.0});
+  NavigatorParams params = missionNavigator();
+  params.goal_stop_vel = 0.005;
+  params.goal_stop_vel_theta = 0.005;
+  Navigator nav(params, w.global, w.local, w.planner, w.controller);
+  nav.setGoal(w.goal, 0.0);
+  NavStatus status = NavStatus::kActive;
+  int braking_cycles = 0;
+  for (double t = 0.0; t < 120.0 && status == NavStatus::kActive; t += kDt) {
+    const NavOutput out = nav.step(t, w.sim.pose(), w.sim.velocity());
+    status = out.status;
+    if (status == NavStatus::kActive && w.controller.isGoalReached(w.sim.pose())) {
+      ++braking_cycles;
+      EXPECT_EQ(out.cmd.v, 0.0);
+      EXPECT_EQ(out.cmd.w, 0.0);
+    }
+    w.sim.setCommand(out.cmd, t);
+    w.sim.step(t, kDt);
+  }
+  ASSERT_EQ(status, NavStatus::kSucceeded);
+  EXPECT_GT(braking_cycles, 0) << "the base arrived standing: nothing was tested";
+  EXPECT_LE(std::abs(w.sim.velocity().v), 0.005);
+  EXPECT_LE(std::abs(w.sim.velocity().w), 0.005);
+}

@@ -7,6 +7,13 @@
 // (distances in metres, measured through free space on the local costmap, at the end point and
 // at a point forward_point_distance ahead of it). In-place rotation that would undo the last
 // one is suppressed until the robot moved or turned enough (oscillation suppression).
+//
+// The last stretch to the goal (final_approach_distance > 0): a pose controller in polar
+// coordinates (Siegwart's rho, alpha, beta) drives straight to the goal position and heading,
+// forwards or, when the goal lies behind, backwards, as long as its rollout is free; the
+// rollout scoring alone circles around a goal it cannot hit within a few centimetres.
+// latch_xy_goal_tolerance: once the position is reached, only the heading is corrected
+// (the position counts as reached while it stays within 3 x xy_goal_tolerance).
 #pragma once
 
 #include <string>
@@ -41,6 +48,10 @@ struct LocalPlannerParams {
   // rad; dwa_local_planner uses 0.2, but here only in-place rotation reversals are suppressed,
   // so the reset needs a larger turn to keep a rotation going.
   double oscillation_reset_angle = 0.8;
+  // m; 0: off. Within this distance of the goal the pose controller drives (see above).
+  double final_approach_distance = 0.0;
+  double final_approach_max_vel = 0.25;  // m/s, forwards or backwards
+  bool latch_xy_goal_tolerance = false;
 };
 
 struct LocalPlanResult {
@@ -72,6 +83,10 @@ class LocalPlanner {
                                   const Pose2D& pose, const Twist2D& velocity);
 
  private:
+  LocalPlanResult approachGoal(const Costmap2D& costmap, const Polygon& footprint,
+                               const Pose2D& pose, const Twist2D& velocity);
+  Twist2D approachCommand(const Pose2D& pose, const Twist2D& velocity, int direction) const;
+  void resetGoalState();
   LocalPlanResult rotateToGoal(const Costmap2D& costmap, const Polygon& footprint,
                                const Pose2D& pose, const Twist2D& velocity);
   void computeDistanceGrids(const Costmap2D& costmap, const Pose2D& pose);
@@ -87,6 +102,11 @@ class LocalPlanner {
   // Oscillation suppression.
   int last_rotation_sign_ = 0;
   Pose2D rotation_anchor_;
+  // Per goal (kept while new plans end at the same goal): the latched position, and the
+  // direction the final approach drives in (+1 forwards, -1 backwards, 0 not chosen yet).
+  Pose2D goal_;
+  bool position_latched_ = false;
+  int approach_direction_ = 0;
 };
 
 }  // namespace shoring_nav

@@ -78,6 +78,15 @@ struct NavigatorParams {
   double aggressive_reset_dist = -1.0;   // m; < 0: 4 * circumscribed radius, as move_base
   double rotate_speed = 1.0;             // rad/s of the rotate recovery
   double controller_period = 0.05;       // s
+  // A goal counts as reached only once the base stands (|v| and |w| below these, m/s and
+  // rad/s; both 0: at once, as move_base): an arm planned from the pose of a base still turning
+  // misses its target by what the base turns after. Until then the command is zero.
+  double goal_stop_vel = 0.0;
+  double goal_stop_vel_theta = 0.0;
+  // m; 0: off. The global plan ends with a straight run of this length along the goal's
+  // heading (when that run is free): the base arrives facing the way it must stand, and
+  // needs no turn on the spot beside the tower or the heap.
+  double goal_approach_distance = 0.0;
 };
 
 enum class NavStatus { kIdle, kActive, kSucceeded, kAborted };
@@ -114,6 +123,9 @@ class Navigator {
   void fire(NavEvent event);
   bool planNow(const Pose2D& pose, std::string& reason);
   NavOutput runRecovery(double now_s, const Pose2D& pose, const Pose2D& local_pose);
+  bool standsStill(const Twist2D& velocity) const;
+  PlanResult planWithApproach(const Pose2D& pose);
+  void passVia(const Pose2D& pose);
   void sendPlanToController(const Pose2D& local_from_global, bool new_plan);
 
   NavigatorParams params_;
@@ -125,6 +137,10 @@ class Navigator {
   Pose2D goal_;
   std::vector<Pose2D> plan_;
   Pose2D plan_frame_;  // local_from_global of the controller's copy of the plan
+  // goal_approach_distance: plan_[via_index_] is the start of the straight run; until the base
+  // passes it (via_done_), the controller gets the plan only up to there.
+  long via_index_ = -1;
+  bool via_done_ = false;
   std::vector<int> history_;
   std::vector<RecoveryBehavior> recoveries_run_;
   double last_valid_plan_s_ = 0.0;
