@@ -150,6 +150,7 @@ class ExecutorNode:
         self.plan_msgs = []
         self.rejected_per_plan = [[]]  # what each plan was asked to leave out
         self.unfound_replans = []  # replans that found nothing and were asked again
+        self.tower_blocks = []  # the simulator's tower check, block by block
         self.report = None
 
     @classmethod
@@ -266,6 +267,24 @@ class ExecutorNode:
             response = self.check_tower(request)
         except rospy.ServiceException as error:
             return False, f"{self.names['check_tower']} failed: {error}"
+        self.tower_blocks = [
+            {
+                "name": b.name,
+                "distance_m": float(b.distance_m),
+                "yaw_error_deg": math.degrees(b.yaw_error_rad),
+                "tilt_deg": math.degrees(b.tilt_rad),
+                "fell": bool(b.fell),
+            }
+            for b in response.blocks
+        ]
+        for b in self.tower_blocks:
+            rospy.loginfo(
+                "executor: tower block %s: %.1f mm, %.2f deg off its slot, tilted %.2f deg",
+                b["name"],
+                1000.0 * b["distance_m"],
+                b["yaw_error_deg"],
+                b["tilt_deg"],
+            )
         return response.ok, response.message or ("tower standing" if response.ok else "")
 
     def _publish(self, state, record=None, message=""):
@@ -417,6 +436,7 @@ class ExecutorNode:
             "replans": self.runner.replans,
             "replans_without_plan": list(self.unfound_replans),
             "lost_blocks": list(self.runner.lost),
+            "tower_blocks": list(self.tower_blocks),
             "actions": [
                 {
                     "plan": r.plan_number,
