@@ -399,18 +399,23 @@ class DispatcherNode:
             return None
         if self._arm_is_at(self.named_configuration(self.travel_configuration)):
             return None  # already there: no motion to send
+        # the state's blocks and the known obstacles, in the world frame (the arm planner
+        # looks up where the robot stands)
+        boxes = [
+            CollisionBox(box.id, pose_stamped(self.global_frame, box.pose), Vector3(*box.size_m))
+            for box in query.obstacles
+        ]
+        return self._move_arm_to(self.travel_configuration, boxes)
+
+    def _move_arm_to(self, name, boxes):
+        """The arm into the named configuration through arm_planner/move_to; None or a reason."""
         if not wait_until_connected(self.move_arm, self.server_wait_s):
             raise PlannerUnavailable(
                 f"arm planner action {self.move_to_name} is not available "
                 f"(waited {self.server_wait_s:g} s)"
             )
-        goal = MoveArmToGoal(name=self.travel_configuration, execute=True)
-        # the state's blocks and the known obstacles, in the world frame (the arm planner
-        # looks up where the robot stands)
-        goal.world_blocks = [
-            CollisionBox(box.id, pose_stamped(self.global_frame, box.pose), Vector3(*box.size_m))
-            for box in query.obstacles
-        ]
+        goal = MoveArmToGoal(name=name, execute=True)
+        goal.world_blocks = boxes
         self.move_arm.send_goal(goal)
         if not self.move_arm.wait_for_result(rospy.Duration(self.arm_execute_timeout_s)):
             self.move_arm.cancel_goal()
@@ -421,7 +426,7 @@ class DispatcherNode:
         result = self.move_arm.get_result()
         if result is None or not result.success:
             why = f"{result.reason}: {result.message}" if result is not None else "no result"
-            return f"arm not stowed in {self.travel_configuration!r}: {why}"
+            return f"arm not stowed in {name!r}: {why}"
         return None
 
     def _execute_navigation(self, query):
@@ -463,6 +468,27 @@ class DispatcherNode:
     def _execute_arm(self, query):
         start = rospy.Time.now()
         result = self._run_arm(query, execute=True)
+        if _refused_before_moving(result) and self.travel_configuration:
+            # The controller refused a segment whose end had passed when it arrived (a short
+            # segment, a busy machine): nothing moved. From the travel configuration the
+            # pick or place starts with a long transfer; try once more from there.
+            rospy.logwarn(
+                "dispatcher: %s of block %s: %s; folding the arm and trying once more",
+                "pick" if query.operation == PICK else "place",
+                query.block,
+                result.message,
+            )
+            robot = self.grounding.world_matrix(query.robot_frame)
+            boxes = [
+                CollisionBox(
+                    box.id,
+                    pose_stamped(self.global_frame, Pose(robot @ box.pose.matrix)),
+                    Vector3(*box.size_m),
+                )
+                for box in list(query.world_blocks) + list(query.obstacles)
+            ]
+            if self._move_arm_to(self.travel_configuration, boxes) is None:
+                result = self._run_arm(query, execute=True)
         seconds = (rospy.Time.now() - start).to_sec()
         if result.success:
             return GeometricCheckResult(
@@ -472,6 +498,16 @@ class DispatcherNode:
         if result.message:
             reason = f"{reason}: {result.message}"
         return GeometricCheckResult(False, reason, 0.0)
+
+
+def _refused_before_moving(result):
+    """An executed pick or place whose controller rejected a segment for its old stamp."""
+    return (
+        not result.success
+        and result.reason == "execution_failed"
+        and "REJECTED" in result.message
+        and "header.stamp is too old" in result.message
+    )
 
 
 def _positive(params, name, default):
