@@ -1,6 +1,7 @@
 #include "shoring_nav/navigator.h"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "shoring_nav/log.h"
@@ -231,7 +232,7 @@ PlanResult Navigator::planWithApproach(const Pose2D& pose) {
     }
     if (on_run) via_done_ = true;
     if (free && !on_run) {
-      PlanResult result = planner_.makePlan(costmap, pose, pre);
+      PlanResult result = planFromFreeStart(pose, pre);
       if (result.found()) {
         via_index_ = long(result.poses.size()) - 1;
         result.poses.insert(result.poses.end(), run.begin() + 1, run.end());
@@ -239,7 +240,43 @@ PlanResult Navigator::planWithApproach(const Pose2D& pose) {
       }
     }
   }
-  return planner_.makePlan(costmap, pose, goal_);
+  return planFromFreeStart(pose, goal_);
+}
+
+PlanResult Navigator::planFromFreeStart(const Pose2D& pose, const Pose2D& goal) {
+  return shoring_nav::planFromFreeStart(planner_, global_.costmap(), pose, goal);
+}
+
+PlanResult planFromFreeStart(GlobalPlanner& planner, const Costmap2D& costmap, const Pose2D& pose,
+                             const Pose2D& goal, double tolerance_m) {
+  PlanResult result = planner.makePlan(costmap, pose, goal, tolerance_m);
+  if (result.status != PlanStatus::kStartInObstacle) return result;
+  // The base stands in the inflated margin of an obstacle (the local planner's finer costmap
+  // let it pass a corner closer than the global one allows): plan from the nearest cell
+  // outside it, at most 0.3 m away, as global_planner clears the robot's own cell.
+  unsigned mx, my;
+  if (!costmap.worldToMap(pose.x, pose.y, mx, my)) return result;
+  const int reach = int(std::ceil(0.3 / costmap.resolution()));
+  double best = std::numeric_limits<double>::max();
+  Pose2D start = pose;
+  for (int dy = -reach; dy <= reach; ++dy) {
+    for (int dx = -reach; dx <= reach; ++dx) {
+      const int x = int(mx) + dx, y = int(my) + dy;
+      if (x < 0 || y < 0 || x >= int(costmap.width()) || y >= int(costmap.height())) continue;
+      if (costmap.cost(x, y) >= costs::kInscribed) continue;
+      const double d = std::hypot(dx, dy) * costmap.resolution();
+      if (d < best && d <= 0.3) {
+        best = d;
+        start = {costmap.originX() + (x + 0.5) * costmap.resolution(),
+                 costmap.originY() + (y + 0.5) * costmap.resolution(), pose.yaw};
+      }
+    }
+  }
+  if (best > 0.3) return result;
+  PlanResult moved = planner.makePlan(costmap, start, goal, tolerance_m);
+  if (!moved.found()) return result;
+  moved.poses.insert(moved.poses.begin(), pose);
+  return moved;
 }
 
 void Navigator::passVia(const Pose2D& pose) {

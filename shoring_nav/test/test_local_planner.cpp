@@ -404,3 +404,22 @@ TEST(Navigator, ReportsTheGoalOnlyOnceTheBaseStands) {
   EXPECT_LE(std::abs(w.sim.velocity().v), 0.005);
   EXPECT_LE(std::abs(w.sim.velocity().w), 0.005);
 }
+
+TEST(Navigator, PlansFromTheNearestFreeCellWhenTheStartIsInTheInflatedMargin) {
+  // The global costmap's coarser cells put an obstacle corner 0.33 m from the base's centre,
+  // inside its inscribed radius (0.37 m), though the base stands clear of it: move_base must
+  // still plan, from the nearest cell outside the margin.
+  TowerSide w(true);
+  OccupancyMap global_map = room();
+  fillRect(global_map, 60, 47, 61, 48);  // one cell at (3.0, 2.35); the base at (3.0, 2.02)
+  w.global.setStaticMap(global_map);
+  w.sim.setPose({3.0, 2.02, 0.0});
+  Navigator nav(missionNavigator(), w.global, w.local, w.planner, w.controller);
+  const Pose2D goal{1.5, 1.5, M_PI};
+  nav.setGoal(goal, 0.0);
+  int collisions = 0;
+  double took_s = 0.0;
+  EXPECT_EQ(w.run(nav, 120.0, &collisions, &took_s), NavStatus::kSucceeded);
+  EXPECT_EQ(collisions, 0);
+  EXPECT_LE(distance(w.sim.pose(), goal), 0.04 + 1e-9);
+}

@@ -8,7 +8,8 @@ Checks, independently of the executor's own verdict:
   inverse in a tower slot (2 cm, 3 degrees), two per level on levels 1 and 2, and
   shoring_sim/check_tower with those grounded poses says ok (within 2 cm and 3 degrees);
 - ~first_level_direction (0: any; 2: turned, North) is level 1's direction;
-- ~lost_blocks (list) are not on the tower; ~outcome_contains: some action's outcome contains it.
+- ~lost_blocks (list) are not on the tower; ~outcome_contains: some action's outcome contains it;
+- no moveTo fails twice (a failed move is left out of later plans).
 
 Parameters: ~world_file, ~timeout_s (wall seconds for the whole mission).
 """
@@ -96,6 +97,17 @@ class Mission(unittest.TestCase):
         if wanted:
             outcomes = [p.outcome for p in self.progress if p.action]
             self.assertTrue(any(wanted in o for o in outcomes), f"{wanted!r} not in {outcomes}")
+
+    def test_4_a_failed_move_is_not_chosen_again(self):
+        """Replanning learns: a moveTo that failed is left out of every later plan."""
+        self.assertIsNotNone(self.final, "the executor did not finish in time")
+        with self.lock:
+            done = [p for p in self.progress if p.action and p.mission_state != "executing"]
+        failed_moves = []
+        for p in done:
+            if p.action.startswith("moveTo(") and p.outcome.startswith("move_base"):
+                self.assertNotIn(p.action, failed_moves, f"{p.action} failed twice")
+                failed_moves.append(p.action)
 
     def _tower(self):
         with self.lock:

@@ -65,6 +65,12 @@ constexpr RecoveryBehavior kRecoverySequence[] = {
 const char* navStateName(NavState state);
 const char* recoveryName(RecoveryBehavior behavior);
 
+// planner.makePlan, and when the start lies in an obstacle's inflated margin (a coarse costmap
+// can put a base that stands clear there), the plan from the nearest cell outside it, at most
+// 0.3 m away, with the start prepended (global_planner clears the robot's own cell likewise).
+PlanResult planFromFreeStart(GlobalPlanner& planner, const Costmap2D& costmap, const Pose2D& start,
+                             const Pose2D& goal, double tolerance_m = -1.0);
+
 struct NavigatorParams {
   double planner_frequency = 0.0;     // Hz; 0: plan once per goal and when control fails
   double planner_patience = 5.0;      // s
@@ -125,6 +131,7 @@ class Navigator {
   NavOutput runRecovery(double now_s, const Pose2D& pose, const Pose2D& local_pose);
   bool standsStill(const Twist2D& velocity) const;
   PlanResult planWithApproach(const Pose2D& pose);
+  PlanResult planFromFreeStart(const Pose2D& pose, const Pose2D& goal);
   void passVia(const Pose2D& pose);
   void sendPlanToController(const Pose2D& local_from_global, bool new_plan);
 

@@ -351,7 +351,8 @@ bool MoveBaseNode::onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPlan
     return true;
   }
   global_->update();
-  const PlanResult result = planner_.makePlan(global_->costmap(), start, goal, req.tolerance);
+  const PlanResult result =
+      planFromFreeStart(planner_, global_->costmap(), start, goal, req.tolerance);
   if (!result.found()) {
     ROS_WARN("move_base: make_plan: no path (%s): %s", planStatusName(result.status),
              result.reason.c_str());
