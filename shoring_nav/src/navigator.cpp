@@ -164,6 +164,19 @@ NavOutput Navigator::step(double now_s, const Pose2D& pose, const Twist2D& veloc
         }
       }
       passVia(pose);
+      if (via_index_ >= 0 && params_.oscillation_timeout > 0.0 &&
+          now_s - last_oscillation_reset_s_ > 0.5 * params_.oscillation_timeout) {
+        // No way onto the run (an obstacle beside its start leaves no room to turn onto it):
+        // drive to the goal itself, before the oscillation timeout would abort the goal.
+        log(LogLevel::kWarn,
+            "navigator: the start of the straight run to the goal is out of "
+            "reach; driving to the goal directly");
+        via_index_ = -1;
+        via_done_ = true;
+        last_oscillation_reset_s_ = now_s;
+        std::string reason;
+        planNow(pose, reason);
+      }
       if (via_index_ < 0 && controller_.isGoalReached(local_pose)) {
         if (!standsStill(velocity)) return out;  // zero command: braking at the goal
         fire(NavEvent::kGoalReached);
