@@ -29,7 +29,8 @@ footprint: [[0.50, 0.37], [-0.44, 0.37], [-0.44, -0.37], [0.50, -0.37]]
 # about 1.5 degrees more while it brakes, and the block lands turned by that much.
 goal_stop_vel: 0.005
 goal_stop_vel_theta: 0.005
-# The global plan ends with a straight 0.8 m run along the goal's heading: the base arrives
+# The global plan ends with a straight 0.5 m run along the goal's heading: the base arrives
 # facing the tower or heap block, since a turn on the spot there would sweep the footprint's
-# corners through the blocks.
-goal_approach_distance: 0.8
+# corners through the blocks. 0.8 m put the run's start beside the crate of environments 2 and
+# 4 (heap position b,1), too close to turn there.
+goal_approach_distance: 0.5
