@@ -65,6 +65,12 @@ constexpr RecoveryBehavior kRecoverySequence[] = {
 const char* navStateName(NavState state);
 const char* recoveryName(RecoveryBehavior behavior);
 
+// planner.makePlan, and when the start lies in an obstacle's inflated margin (a coarse costmap
+// can put a base that stands clear there), the plan from the nearest cell outside it, at most
+// 0.3 m away, with the start prepended (global_planner clears the robot's own cell likewise).
+PlanResult planFromFreeStart(GlobalPlanner& planner, const Costmap2D& costmap, const Pose2D& start,
+                             const Pose2D& goal, double tolerance_m = -1.0);
+
 struct NavigatorParams {
   double planner_frequency = 0.0;     // Hz; 0: plan once per goal and when control fails
   double planner_patience = 5.0;      // s
@@ -81,6 +87,15 @@ struct NavigatorParams {
   // one the base does not carry out): the next one follows, after the last the goal aborts.
   double recovery_time_limit_s = 30.0;
   double controller_period = 0.05;  // s
+  // A goal counts as reached only once the base stands (|v| and |w| below these, m/s and
+  // rad/s; both 0: at once, as move_base): an arm planned from the pose of a base still turning
+  // misses its target by what the base turns after. Until then the command is zero.
+  double goal_stop_vel = 0.0;
+  double goal_stop_vel_theta = 0.0;
+  // m; 0: off. The global plan ends with a straight run of this length along the goal's
+  // heading (when that run is free): the base arrives facing the way it must stand, and
+  // needs no turn on the spot beside the tower or the heap.
+  double goal_approach_distance = 0.0;
 };
 
 enum class NavStatus { kIdle, kActive, kSucceeded, kAborted };
@@ -117,6 +132,10 @@ class Navigator {
   void fire(NavEvent event);
   bool planNow(const Pose2D& pose, std::string& reason);
   NavOutput runRecovery(double now_s, const Pose2D& pose, const Pose2D& local_pose);
+  bool standsStill(const Twist2D& velocity) const;
+  PlanResult planWithApproach(const Pose2D& pose);
+  PlanResult planFromFreeStart(const Pose2D& pose, const Pose2D& goal);
+  void passVia(const Pose2D& pose);
   void sendPlanToController(const Pose2D& local_from_global, bool new_plan);
 
   NavigatorParams params_;
@@ -128,6 +147,10 @@ class Navigator {
   Pose2D goal_;
   std::vector<Pose2D> plan_;
   Pose2D plan_frame_;  // local_from_global of the controller's copy of the plan
+  // goal_approach_distance: plan_[via_index_] is the start of the straight run; until the base
+  // passes it (via_done_), the controller gets the plan only up to there.
+  long via_index_ = -1;
+  bool via_done_ = false;
   std::vector<int> history_;
   std::vector<RecoveryBehavior> recoveries_run_;
   double last_valid_plan_s_ = 0.0;
