@@ -1,6 +1,7 @@
 #include "shoring_nav/navigator.h"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "shoring_nav/log.h"
@@ -73,6 +74,8 @@ void Navigator::setGoal(const Pose2D& goal, double now_s) {
   last_plan_attempt_s_ = -1e9;
   oscillation_pose_ = {1e9, 1e9, 0.0};
   last_failure_.clear();
+  via_index_ = -1;
+  via_done_ = false;
 }
 
 void Navigator::cancel() {
@@ -82,7 +85,7 @@ void Navigator::cancel() {
 }
 
 bool Navigator::planNow(const Pose2D& pose, std::string& reason) {
-  const PlanResult result = planner_.makePlan(global_.costmap(), pose, goal_);
+  const PlanResult result = planWithApproach(pose);
   if (!result.found()) {
     reason = result.reason;
     return false;
@@ -96,7 +99,10 @@ void Navigator::sendPlanToController(const Pose2D& local_from_global, bool new_p
   plan_frame_ = local_from_global;
   std::vector<Pose2D> local;
   local.reserve(plan_.size());
-  for (const Pose2D& p : plan_) local.push_back(compose(local_from_global, p));
+  const std::size_t n = via_index_ >= 0 && via_index_ < long(plan_.size())
+                            ? std::size_t(via_index_) + 1
+                            : plan_.size();  // up to the run's start, or all of it
+  for (std::size_t k = 0; k < n; ++k) local.push_back(compose(local_from_global, plan_[k]));
   controller_.setPlan(local, !new_plan);
 }
 
@@ -157,7 +163,22 @@ NavOutput Navigator::step(double now_s, const Pose2D& pose, const Twist2D& veloc
           log(LogLevel::kWarn, "navigator: replanning failed, keeping the old plan: " + reason);
         }
       }
-      if (controller_.isGoalReached(local_pose)) {
+      passVia(pose);
+      if (via_index_ >= 0 && params_.oscillation_timeout > 0.0 &&
+          now_s - last_oscillation_reset_s_ > 0.5 * params_.oscillation_timeout) {
+        // No way onto the run (an obstacle beside its start leaves no room to turn onto it):
+        // drive to the goal itself, before the oscillation timeout would abort the goal.
+        log(LogLevel::kWarn,
+            "navigator: the start of the straight run to the goal is out of "
+            "reach; driving to the goal directly");
+        via_index_ = -1;
+        via_done_ = true;
+        last_oscillation_reset_s_ = now_s;
+        std::string reason;
+        planNow(pose, reason);
+      }
+      if (via_index_ < 0 && controller_.isGoalReached(local_pose)) {
+        if (!standsStill(velocity)) return out;  // zero command: braking at the goal
         fire(NavEvent::kGoalReached);
         out.status = NavStatus::kSucceeded;
         out.message = "goal reached";
@@ -196,6 +217,96 @@ NavOutput Navigator::step(double now_s, const Pose2D& pose, const Twist2D& veloc
       return runRecovery(now_s, pose, local_pose);
   }
   return out;
+}
+
+PlanResult Navigator::planWithApproach(const Pose2D& pose) {
+  via_index_ = -1;
+  const double d = via_done_ ? 0.0 : params_.goal_approach_distance;
+  const Costmap2D& costmap = global_.costmap();
+  if (d > 0.0) {
+    const Pose2D pre{goal_.x - d * std::cos(goal_.yaw), goal_.y - d * std::sin(goal_.yaw),
+                     goal_.yaw};
+    // Already on the run (behind the goal, near its line, facing along it): no detour.
+    const double along =
+        (pose.x - pre.x) * std::cos(goal_.yaw) + (pose.y - pre.y) * std::sin(goal_.yaw);
+    const double across =
+        std::abs(-(pose.x - pre.x) * std::sin(goal_.yaw) + (pose.y - pre.y) * std::cos(goal_.yaw));
+    const bool on_run = along >= -0.05 && along <= d && across <= 0.1 &&
+                        std::abs(normalizeAngle(pose.yaw - goal_.yaw)) <= 0.5;
+    const Polygon& footprint = global_.params().footprint;
+    const int n = std::max(1, int(std::ceil(d / 0.05)));
+    std::vector<Pose2D> run;
+    bool free = true;
+    for (int k = 0; k <= n && free; ++k) {
+      const Pose2D p{pre.x + d * k / n * std::cos(goal_.yaw),
+                     pre.y + d * k / n * std::sin(goal_.yaw), goal_.yaw};
+      free = footprintCost(costmap, footprint, p) >= 0.0;
+      run.push_back(p);
+    }
+    if (on_run) via_done_ = true;
+    if (free && !on_run) {
+      PlanResult result = planFromFreeStart(pose, pre);
+      if (result.found()) {
+        via_index_ = long(result.poses.size()) - 1;
+        result.poses.insert(result.poses.end(), run.begin() + 1, run.end());
+        return result;
+      }
+    }
+  }
+  return planFromFreeStart(pose, goal_);
+}
+
+PlanResult Navigator::planFromFreeStart(const Pose2D& pose, const Pose2D& goal) {
+  return shoring_nav::planFromFreeStart(planner_, global_.costmap(), pose, goal);
+}
+
+PlanResult planFromFreeStart(GlobalPlanner& planner, const Costmap2D& costmap, const Pose2D& pose,
+                             const Pose2D& goal, double tolerance_m) {
+  PlanResult result = planner.makePlan(costmap, pose, goal, tolerance_m);
+  if (result.status != PlanStatus::kStartInObstacle) return result;
+  // The base stands in the inflated margin of an obstacle (the local planner's finer costmap
+  // let it pass a corner closer than the global one allows): plan from the nearest cell
+  // outside it, at most 0.3 m away, as global_planner clears the robot's own cell.
+  unsigned mx, my;
+  if (!costmap.worldToMap(pose.x, pose.y, mx, my)) return result;
+  const int reach = int(std::ceil(0.3 / costmap.resolution()));
+  double best = std::numeric_limits<double>::max();
+  Pose2D start = pose;
+  for (int dy = -reach; dy <= reach; ++dy) {
+    for (int dx = -reach; dx <= reach; ++dx) {
+      const int x = int(mx) + dx, y = int(my) + dy;
+      if (x < 0 || y < 0 || x >= int(costmap.width()) || y >= int(costmap.height())) continue;
+      if (costmap.cost(x, y) >= costs::kInscribed) continue;
+      const double d = std::hypot(dx, dy) * costmap.resolution();
+      if (d < best && d <= 0.3) {
+        best = d;
+        start = {costmap.originX() + (x + 0.5) * costmap.resolution(),
+                 costmap.originY() + (y + 0.5) * costmap.resolution(), pose.yaw};
+      }
+    }
+  }
+  if (best > 0.3) return result;
+  PlanResult moved = planner.makePlan(costmap, start, goal, tolerance_m);
+  if (!moved.found()) return result;
+  moved.poses.insert(moved.poses.begin(), pose);
+  return moved;
+}
+
+void Navigator::passVia(const Pose2D& pose) {
+  // The start of the run is a waypoint: near it and about facing along the run is enough.
+  if (via_index_ < 0 || via_index_ >= long(plan_.size())) return;
+  const Pose2D& via = plan_[via_index_];
+  if (distance(pose, via) <= 0.15 && std::abs(normalizeAngle(pose.yaw - via.yaw)) <= 0.35) {
+    via_index_ = -1;
+    via_done_ = true;
+    sendPlanToController(plan_frame_, true);
+  }
+}
+
+bool Navigator::standsStill(const Twist2D& velocity) const {
+  if (params_.goal_stop_vel <= 0.0 && params_.goal_stop_vel_theta <= 0.0) return true;
+  return std::abs(velocity.v) <= params_.goal_stop_vel &&
+         std::abs(velocity.w) <= params_.goal_stop_vel_theta;
 }
 
 NavOutput Navigator::runRecovery(double now_s, const Pose2D& pose, const Pose2D& local_pose) {
@@ -237,6 +348,16 @@ NavOutput Navigator::runRecovery(double now_s, const Pose2D& pose, const Pose2D&
     rotating_ = true;
     rotated_rad_ = 0.0;
     last_yaw_ = pose.yaw;
+    recovery_started_s_ = now_s;
+  }
+  if (now_s - recovery_started_s_ > params_.recovery_time_limit_s) {
+    std::ostringstream text;
+    text << "navigator: recovery " << recoveryName(behavior) << " stopped after "
+         << params_.recovery_time_limit_s << " s (recovery_time_limit_s), " << rotated_rad_
+         << " rad turned";
+    log(LogLevel::kWarn, text.str());
+    finish();
+    return out;
   }
   rotated_rad_ += std::abs(normalizeAngle(pose.yaw - last_yaw_));
   last_yaw_ = pose.yaw;

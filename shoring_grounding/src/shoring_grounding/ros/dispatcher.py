@@ -116,6 +116,8 @@ class DispatcherNode:
         self.move_timeout_s = _positive(params, "move_timeout_s", 300.0)
         self.arm_execute_timeout_s = _positive(params, "arm_execute_timeout_s", 300.0)
         self.tf_timeout_s = _positive(params, "tf_timeout_s", 1.0)
+        # A make_plan call that gets no answer (a frozen move_base) ends after this long.
+        self.make_plan_timeout_s = _positive(params, "make_plan_timeout_s", 30.0)
         for name in ("server_wait_s", "arm_timeout_s"):
             _positive(params, name, 1.0)
         try:
@@ -173,7 +175,7 @@ class DispatcherNode:
         label = format_term(action)
         self.server.publish_feedback(GeometricCheckFeedback(stage="grounding"))
         try:
-            atoms = msg_to_atoms(goal.state)
+            atoms = checked_atoms(msg_to_atoms(goal.state))
             robot_pose = self._robot_pose() if HERE in atoms else None
             query = geometric_query(self.grounding, atoms, action, robot_pose, self.obstacles)
             if goal.execute:
@@ -261,12 +263,12 @@ class DispatcherNode:
                 f"navigation service {self.make_plan_name} is not available "
                 f"(waited {self.server_wait_s:g} s)"
             ) from None
-        try:
-            plan = self.make_plan(start, goal, self.plan_tolerance_m).plan
-        except rospy.ServiceException as error:
-            raise PlannerUnavailable(
-                f"navigation service {self.make_plan_name} failed: {error}"
-            ) from None
+        plan = self._call_with_timeout(
+            lambda: self.make_plan(start, goal, self.plan_tolerance_m).plan,
+            self.make_plan_timeout_s,
+            f"navigation service {self.make_plan_name}",
+            "make_plan_timeout_s",
+        )
         if not plan.poses:
             return GeometricCheckResult(
                 False,
@@ -276,6 +278,28 @@ class DispatcherNode:
             )
         points = [(p.pose.position.x, p.pose.position.y) for p in plan.poses]
         return GeometricCheckResult(True, "", path_length_m(points))
+
+    @staticmethod
+    def _call_with_timeout(call, timeout_s, what, parameter):
+        """``call()``'s value; PlannerUnavailable naming ``what`` when it fails or gives no
+        answer within ``timeout_s`` (rospy cannot cancel a service call: a frozen server keeps
+        one worker thread waiting until it answers or dies)."""
+        outcome = {}
+
+        def work():
+            try:
+                outcome["value"] = call()
+            except (rospy.ServiceException, rospy.ROSException) as error:
+                outcome["error"] = error
+
+        worker = threading.Thread(target=work, daemon=True)
+        worker.start()
+        worker.join(timeout_s)
+        if worker.is_alive():
+            raise PlannerUnavailable(f"{what} gave no answer within {timeout_s:g} s (~{parameter})")
+        if "error" in outcome:
+            raise PlannerUnavailable(f"{what} failed: {outcome['error']}")
+        return outcome["value"]
 
     # -- arm -----------------------------------------------------------------------------
 
@@ -399,18 +423,23 @@ class DispatcherNode:
             return None
         if self._arm_is_at(self.named_configuration(self.travel_configuration)):
             return None  # already there: no motion to send
+        # the state's blocks and the known obstacles, in the world frame (the arm planner
+        # looks up where the robot stands)
+        boxes = [
+            CollisionBox(box.id, pose_stamped(self.global_frame, box.pose), Vector3(*box.size_m))
+            for box in query.obstacles
+        ]
+        return self._move_arm_to(self.travel_configuration, boxes)
+
+    def _move_arm_to(self, name, boxes):
+        """The arm into the named configuration through arm_planner/move_to; None or a reason."""
         if not wait_until_connected(self.move_arm, self.server_wait_s):
             raise PlannerUnavailable(
                 f"arm planner action {self.move_to_name} is not available "
                 f"(waited {self.server_wait_s:g} s)"
             )
-        goal = MoveArmToGoal(name=self.travel_configuration, execute=True)
-        # the state's blocks and the known obstacles, in the world frame (the arm planner
-        # looks up where the robot stands)
-        goal.world_blocks = [
-            CollisionBox(box.id, pose_stamped(self.global_frame, box.pose), Vector3(*box.size_m))
-            for box in query.obstacles
-        ]
+        goal = MoveArmToGoal(name=name, execute=True)
+        goal.world_blocks = boxes
         self.move_arm.send_goal(goal)
         if not self.move_arm.wait_for_result(rospy.Duration(self.arm_execute_timeout_s)):
             self.move_arm.cancel_goal()
@@ -421,7 +450,7 @@ class DispatcherNode:
         result = self.move_arm.get_result()
         if result is None or not result.success:
             why = f"{result.reason}: {result.message}" if result is not None else "no result"
-            return f"arm not stowed in {self.travel_configuration!r}: {why}"
+            return f"arm not stowed in {name!r}: {why}"
         return None
 
     def _execute_navigation(self, query):
@@ -463,6 +492,27 @@ class DispatcherNode:
     def _execute_arm(self, query):
         start = rospy.Time.now()
         result = self._run_arm(query, execute=True)
+        if _refused_before_moving(result) and self.travel_configuration:
+            # The controller refused a segment whose end had passed when it arrived (a short
+            # segment, a busy machine): nothing moved. From the travel configuration the
+            # pick or place starts with a long transfer; try once more from there.
+            rospy.logwarn(
+                "dispatcher: %s of block %s: %s; folding the arm and trying once more",
+                "pick" if query.operation == PICK else "place",
+                query.block,
+                result.message,
+            )
+            robot = self.grounding.world_matrix(query.robot_frame)
+            boxes = [
+                CollisionBox(
+                    box.id,
+                    pose_stamped(self.global_frame, Pose(robot @ box.pose.matrix)),
+                    Vector3(*box.size_m),
+                )
+                for box in list(query.world_blocks) + list(query.obstacles)
+            ]
+            if self._move_arm_to(self.travel_configuration, boxes) is None:
+                result = self._run_arm(query, execute=True)
         seconds = (rospy.Time.now() - start).to_sec()
         if result.success:
             return GeometricCheckResult(
@@ -472,6 +522,49 @@ class DispatcherNode:
         if result.message:
             reason = f"{reason}: {result.message}"
         return GeometricCheckResult(False, reason, 0.0)
+
+
+# The atoms of a shoring state and their arities (the planner's domain); a state with another
+# atom, or one of these with other arguments, is refused like a malformed action.
+STATE_ATOMS = {
+    "position": 3,
+    "possiblePos": 3,
+    "block": 4,
+    "free": 2,
+    "direction": 2,
+    "possibleDir": 1,
+    "constructing": 1,
+    "done": 1,
+}
+
+
+def checked_atoms(atoms):
+    """``atoms``, or DispatchError naming the first that is no atom of a shoring state."""
+    for atom in atoms:
+        name = atom[0]
+        if name not in STATE_ATOMS:
+            raise DispatchError(
+                f"malformed state: unknown atom {format_term(atom)} "
+                f"(known: {', '.join(sorted(STATE_ATOMS))})"
+            )
+        if len(atom) - 1 != STATE_ATOMS[name]:
+            raise DispatchError(
+                f"malformed state: {format_term(atom)}: {name} takes {STATE_ATOMS[name]} "
+                f"arguments, got {len(atom) - 1}"
+            )
+        if any(isinstance(arg, str) and not arg for arg in atom[1:]):
+            raise DispatchError(f"malformed state: {format_term(atom)} has an empty argument")
+    return atoms
+
+
+def _refused_before_moving(result):
+    """An executed pick or place whose controller rejected a segment for its old stamp."""
+    return (
+        not result.success
+        and result.reason == "execution_failed"
+        and "REJECTED" in result.message
+        and "header.stamp is too old" in result.message
+    )
 
 
 def _positive(params, name, default):
