@@ -17,8 +17,15 @@ if(CATKIN_ENABLE_TESTING)
   # results dir and are counted by `make test`. Example:
   add_rostest(system/plan_grounds_to_frames.test)
   add_rostest(sim/sim_world_tf.test)
-  # The whole-mission rostests (test/mission/: the four environments of thesis 6.2 and the
-  # three faults) take 5-20 minutes each on a 2-core machine and do not pass reliably yet, so
-  # they run with `make test-missions`, not here (see test/README.md).
+  # The whole mission in simulation (test/mission/): the four environments of thesis 6.2 and
+  # the three faults, 2-6 minutes of wall time each on a loaded 2-core machine (about 25
+  # minutes together; see docs/BENCHMARKS.md, Mission). `make test-missions` runs them alone.
+  add_rostest(mission/mission_env1.test)
+  add_rostest(mission/mission_env2.test)
+  add_rostest(mission/mission_env3.test)
+  add_rostest(mission/mission_env4.test)
+  add_rostest(mission/mission_block_slip.test)
+  add_rostest(mission/mission_obstacle.test)
+  add_rostest(mission/mission_arm_goal_fails.test)
   # --- end of rostest system tests ------------------------------------------------------
 endif()
