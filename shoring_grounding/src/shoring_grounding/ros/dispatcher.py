@@ -20,7 +20,7 @@ from geometry_msgs.msg import PoseStamped, Vector3
 from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 from nav_msgs.srv import GetPlan
 from sensor_msgs.msg import JointState
-from shoring_common.ros.action_client import wait_until_connected
+from shoring_common.ros.action_client import wait_for_result, wait_until_connected
 from shoring_common.ros.conversions import msg_to_action, msg_to_atoms
 from shoring_common.terms import format_term
 from visualization_msgs.msg import Marker, MarkerArray
@@ -365,7 +365,7 @@ class DispatcherNode:
         goal = self._arm_goal(query, execute)
         timeout_s = self.arm_execute_timeout_s if execute else self.arm_timeout_s
         self.arm.send_goal(goal)
-        if not self.arm.wait_for_result(rospy.Duration(timeout_s)):
+        if not wait_for_result(self.arm, timeout_s):
             self.arm.cancel_goal()
             raise PlannerUnavailable(
                 f"arm planner action {self.pick_place_name} gave no answer within {timeout_s:g} s"
@@ -441,7 +441,7 @@ class DispatcherNode:
         goal = MoveArmToGoal(name=name, execute=True)
         goal.world_blocks = boxes
         self.move_arm.send_goal(goal)
-        if not self.move_arm.wait_for_result(rospy.Duration(self.arm_execute_timeout_s)):
+        if not wait_for_result(self.move_arm, self.arm_execute_timeout_s):
             self.move_arm.cancel_goal()
             return (
                 f"arm not stowed: no answer from {self.move_to_name} within "
@@ -469,7 +469,7 @@ class DispatcherNode:
             )
         start = rospy.Time.now()
         self.move_base.send_goal(goal)
-        if not self.move_base.wait_for_result(rospy.Duration(self.move_timeout_s)):
+        if not wait_for_result(self.move_base, self.move_timeout_s):
             self.move_base.cancel_goal()
             return GeometricCheckResult(
                 False,

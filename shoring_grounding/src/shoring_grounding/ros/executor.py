@@ -18,7 +18,7 @@ import rospy
 import tf2_ros
 from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import Pose as PoseMsg
-from shoring_common.ros.action_client import wait_until_connected
+from shoring_common.ros.action_client import wait_for_result, wait_until_connected
 from shoring_common.ros.conversions import (
     action_to_msg,
     msg_to_action,
@@ -232,7 +232,7 @@ class ExecutorNode:
             state=state_to_msg(command.state), action=action_to_msg(command.action), execute=True
         )
         self.dispatcher.send_goal(goal)
-        if not self.dispatcher.wait_for_result(rospy.Duration(self.action_timeout_s)):
+        if not wait_for_result(self.dispatcher, self.action_timeout_s):
             self.dispatcher.cancel_goal()
             return False, f"no result within {self.action_timeout_s:g} s"
         status, result = self.dispatcher.get_state(), self.dispatcher.get_result()

@@ -5,7 +5,7 @@ import threading
 import actionlib
 import rospy
 from actionlib_msgs.msg import GoalStatus
-from shoring_common.ros.action_client import wait_until_connected
+from shoring_common.ros.action_client import wait_for_result, wait_until_connected
 from shoring_common.ros.conversions import action_to_msg, state_to_msg
 from shoring_common.terms import format_term
 
@@ -72,7 +72,7 @@ class GeometricCheckVerifier:
         )
         with self._lock:
             self._client.send_goal(goal)
-            if not self._client.wait_for_result(rospy.Duration(self.answer_timeout_s)):
+            if not wait_for_result(self._client, self.answer_timeout_s):
                 self._client.cancel_goal()
                 raise GeometricCheckUnavailable(
                     f"geometric check server {self.action_name} gave no answer within "

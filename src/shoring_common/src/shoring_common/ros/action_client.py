@@ -20,3 +20,29 @@ def wait_until_connected(client, timeout_s):
             return False
         rospy.sleep(0.01)
     return True
+
+
+def wait_for_result(client, timeout_s, now=None, slice_s=0.2):
+    """True once the goal sent last by ``client`` is done, False after ``timeout_s`` (ROS time).
+
+    SimpleActionClient.send_goal() assigns its goal handle only after the goal is published.
+    When the server answers at once, the result can arrive before that assignment; the
+    client's transition callback then sees a goal handle it is "not tracking", drops the
+    DONE transition, and wait_for_result() waits for the whole timeout although the result
+    is there. So wait in short slices and also look at the goal handle's own state, which
+    the result message sets whatever the callback did.
+    """
+    from actionlib import CommState  # noqa: PLC0415 (kept out of the module's import time)
+
+    now = now or rospy.get_time
+    deadline = now() + timeout_s
+    while True:
+        remaining = deadline - now()
+        # Below a microsecond a Duration rounds to zero, which would wait for ever.
+        if remaining < 1e-6 or rospy.is_shutdown():
+            return False
+        if client.wait_for_result(rospy.Duration(min(slice_s, remaining))):
+            return True
+        handle = getattr(client, "gh", None)
+        if handle is not None and handle.get_comm_state() == CommState.DONE:
+            return True
