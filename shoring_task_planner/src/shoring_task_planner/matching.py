@@ -204,3 +204,25 @@ def compile_condition(positive, negative, slot_of):
 
     holds.source = generator.source
     return holds
+
+
+def compile_join(patterns):
+    """A function ``join(tables)`` yielding the bindings of ``patterns``, one table per pattern.
+
+    ``tables[i]`` is the sequence of atoms that pattern ``i`` may match (atoms of its
+    predicate); no negative items. Each binding is a tuple of the values of ``names`` (the
+    named variables, in order of first appearance). Grounding uses it for semi-naive
+    evaluation: one pattern joined against the atoms new in a round, the others against all.
+    Returns ``(join, names)``.
+    """
+    renamed = tuple((f"{p[0]}#{i}",) + tuple(p[1:]) for i, p in enumerate(patterns))
+    slot_of = {pattern[0]: i for i, pattern in enumerate(renamed)}
+    names = []
+    for pattern in patterns:
+        for arg in pattern[1:]:
+            base, _ = _unwrap(arg)
+            if isinstance(base, Var) and base.name is not None and base.name not in names:
+                names.append(base.name)
+    values = "".join(f"v_{n}, " for n in names)
+    function = _compile("join", renamed, (), slot_of, lambda emitter: f"({values})")
+    return function, tuple(names)

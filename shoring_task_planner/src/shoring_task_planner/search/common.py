@@ -88,6 +88,7 @@ class SearchResult:
     message: str = ""
     rejected: int = 0  # candidate actions the verifier turned down
     extra: dict = field(default_factory=dict)
+    expansions: int | None = None  # states whose successors were generated
 
     @property
     def found(self):
