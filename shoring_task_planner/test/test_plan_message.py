@@ -41,3 +41,40 @@ def test_inline_problem_errors_name_the_key():
 def test_no_problem_parameter():
     with pytest.raises(PlannerConfigError, match="problem_file"):
         load_problem_from_parameters({})
+
+
+@pytest.mark.parametrize(
+    "search, params, expected",
+    [
+        ("dfs", {"heuristic": "hff", "weight": 3.0}, {}),
+        ("astar", {}, {"heuristic": None}),
+        ("gbfs", {"heuristic": "hadd"}, {"heuristic": "hadd"}),
+        ("wastar", {"weight": 1.5}, {"heuristic": None, "weight": 1.5}),
+    ],
+)
+def test_node_search_settings_pass_what_the_search_takes(search, params, expected):
+    from types import SimpleNamespace
+
+    from shoring_task_planner.ros.planner_node import PlannerNode
+
+    node = SimpleNamespace(search=search)
+    assert PlannerNode._search_settings(node, params) == expected
+
+
+@pytest.mark.parametrize(
+    "params, fragment",
+    [
+        ({"heuristic": "lmcut2"}, "~heuristic: unknown heuristic 'lmcut2' (choose from hadd"),
+        ({"weight": float("nan")}, "~weight: weight must be finite and at least 1"),
+        ({"weight": 0.5}, "~weight: weight must be finite and at least 1"),
+        ({"weight": "heavy"}, "~weight: weight must be a number"),
+    ],
+)
+def test_node_bad_search_settings_name_the_parameter(params, fragment):
+    from types import SimpleNamespace
+
+    from shoring_task_planner.ros.planner_node import PlannerNode
+
+    with pytest.raises(PlannerConfigError) as error:
+        PlannerNode._search_settings(SimpleNamespace(search="wastar"), params)
+    assert fragment in str(error.value)

@@ -13,7 +13,7 @@ import sys
 from shoring_common.terms import format_term
 
 from .problem_io import ProblemFileError, load_problem
-from .search import SEARCHES, SearchLimits, SearchOptions
+from .search import HEURISTICS, SEARCH_SETTINGS, SEARCHES, SearchLimits, SearchOptions, run_search
 from .verifiers import VERIFIERS, CachingVerifier, make_verifier
 
 EXIT_FOUND, EXIT_NO_PLAN, EXIT_BAD_INPUT = 0, 1, 2
@@ -47,12 +47,39 @@ def positive_seconds(text):
     return value
 
 
+def weight_type(text):
+    """An argparse type: the weight of weighted A*, a finite number >= 1."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
+    if not math.isfinite(value) or value < 1:
+        raise argparse.ArgumentTypeError(f"must be a finite number >= 1, got {text!r}")
+    return value
+
+
 def build_parser():
     parser = argparse.ArgumentParser(
-        prog="plan", description="Plan a STRIPS problem the way the thesis's Prolog planner does."
+        prog="plan",
+        description="Plan a STRIPS problem: the thesis's Prolog search (dfs, id) or a heuristic "
+        "search over the ground task (astar, gbfs, wastar).",
     )
     parser.add_argument("problem", help="problem file (YAML)")
-    parser.add_argument("--search", choices=sorted(SEARCHES), default="dfs")
+    parser.add_argument(
+        "--search",
+        choices=list(SEARCHES),
+        default="dfs",
+        help="dfs and id: the thesis's searches; astar, gbfs, wastar: heuristic searches "
+        "over the ground task (default: dfs)",
+    )
+    parser.add_argument(
+        "--heuristic",
+        choices=HEURISTICS,
+        help="heuristic of astar, gbfs, wastar (default: hmax for astar, hff otherwise)",
+    )
+    parser.add_argument(
+        "--weight", type=weight_type, metavar="W", help="weight of wastar, >= 1 (default: 2)"
+    )
     parser.add_argument(
         "--opt",
         default="length,toggle,action",
@@ -103,6 +130,8 @@ def result_to_dict(problem, result, verifier_name, verifier_calls=None):
         "optimizations": list(result.options.names()),
         "verifier": verifier_name,
         "message": result.message,
+        "expansions": result.expansions,
+        "heuristic": result.extra.get("heuristic"),
         "iterations": [
             {
                 "length_bound": it.length_bound,
@@ -136,12 +165,21 @@ def format_report(summary):
         f"geometric checks: {summary['geometric_checks']:,} ({summary['rejected']:,} rejected, "
         f"{summary['verifier_calls']:,} reached the verifier)"
     )
+    if summary["expansions"] is not None:
+        lines.append(f"expansions:       {summary['expansions']:,}")
     lines.append(f"time:             {summary['seconds']:.3f} s")
     return "\n".join(lines)
 
 
 def main(argv=None):
-    args = build_parser().parse_args(argv)
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    for flag, value in (("heuristic", args.heuristic), ("weight", args.weight)):
+        if value is not None and flag not in SEARCH_SETTINGS[args.search]:
+            takes = [name for name, keys in SEARCH_SETTINGS.items() if flag in keys]
+            parser.error(
+                f"argument --{flag}: applies to --search {'|'.join(takes)}, not {args.search}"
+            )
     try:
         options = SearchOptions.parse(args.opt)
         problem = load_problem(args.problem)
@@ -155,9 +193,20 @@ def main(argv=None):
     limits = SearchLimits(max_depth=args.max_depth, max_seconds=args.max_seconds)
     if args.cache_checks and verifier is not None:
         verifier = CachingVerifier(verifier)
-    result = SEARCHES[args.search](
-        problem, options, verifier, length_bound=args.max_length, limits=limits
-    )
+    try:
+        result = run_search(
+            args.search,
+            problem,
+            options,
+            verifier,
+            length_bound=args.max_length,
+            limits=limits,
+            heuristic=args.heuristic,
+            weight=args.weight,
+        )
+    except ValueError as error:  # e.g. a goal the ground task cannot express
+        print(f"plan: {error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
     calls = verifier.calls if isinstance(verifier, CachingVerifier) else None
     if verifier is None:
         calls = 0

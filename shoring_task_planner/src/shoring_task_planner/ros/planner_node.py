@@ -3,7 +3,9 @@
 Parameters (private):
   ~problem_file (str)            problem YAML (see the package README); or
   ~problem (dict)                the same schema inline, e.g. loaded with rosparam
-  ~search (str, "dfs")           dfs | id
+  ~search (str, "dfs")           dfs | id | astar | gbfs | wastar
+  ~heuristic (str, "")           hadd | hff | hmax for astar, gbfs, wastar; "": the search's own
+  ~weight (float, 2.0)           weight of wastar, finite and >= 1
   ~optimizations (str, "length,toggle,action")
   ~max_length (int, -1)          literal length bound Max; -1: the problem's own
   ~max_seconds (float, 0)        stop planning after this long; 0: no limit
@@ -31,7 +33,8 @@ from shoring_msgs.msg import Plan
 from shoring_msgs.srv import PlanFromState, PlanFromStateResponse
 
 from ..problem_io import ProblemFileError, load_problem, load_problem_text
-from ..search import SEARCHES, SearchLimits, SearchOptions
+from ..search import HEURISTICS, SEARCH_SETTINGS, SEARCHES, SearchLimits, SearchOptions, run_search
+from ..search.wastar import DEFAULT_WEIGHT, check_weight
 from ..strips import DomainError
 from ..verifiers import CachingVerifier, make_verifier
 from .geometric_check import GeometricCheckUnavailable, GeometricCheckVerifier
@@ -57,6 +60,7 @@ class PlannerNode:
             raise PlannerConfigError(
                 f"~search: unknown search {self.search!r} ({', '.join(SEARCHES)})"
             )
+        self.search_settings = self._search_settings(params)
         try:
             self.options = SearchOptions.parse(params.get("optimizations", "length,toggle,action"))
         except ValueError as error:
@@ -69,6 +73,22 @@ class PlannerNode:
         )
         self._lock = threading.Lock()
         self._check_client = None
+
+    def _search_settings(self, params):
+        """The heuristic and weight the search takes; PlannerConfigError names a bad one."""
+        heuristic = params.get("heuristic", "") or None
+        if heuristic is not None and heuristic not in HEURISTICS:
+            raise PlannerConfigError(
+                f"~heuristic: unknown heuristic {heuristic!r} (choose from "
+                f"{', '.join(HEURISTICS)}, or '' for the search's default)"
+            )
+        try:
+            weight = check_weight(params.get("weight", DEFAULT_WEIGHT))
+        except ValueError as error:
+            raise PlannerConfigError(f"~weight: {error}") from None
+        settings = {"heuristic": heuristic, "weight": weight}
+        takes = SEARCH_SETTINGS[self.search]
+        return {key: value for key, value in settings.items() if key in takes}
 
     @classmethod
     def from_parameters(cls):
@@ -132,13 +152,15 @@ class PlannerNode:
         max_length = int(self.params.get("max_length", -1)) if problem is self.problem else -1
         max_seconds = float(self.params.get("max_seconds", 0.0)) or None
         try:
-            result = SEARCHES[self.search](
+            result = run_search(
+                self.search,
                 problem,
                 self.options,
                 verifier,
                 length_bound=None if max_length < 0 else max_length,
                 limits=SearchLimits(max_seconds=max_seconds),
                 progress=self._progress,
+                **self.search_settings,
             )
         except GeometricCheckUnavailable as error:
             return self._publish_failure(str(error))

@@ -63,6 +63,8 @@ def best_first(
 
     def evaluate(state):
         counts["evaluations"] += 1
+        if counts["evaluations"] % 8 == 0:
+            clock.check(counts["expansions"], counts["checks"], 0)
         return h_function(state)
 
     order = itertools.count()
@@ -85,8 +87,7 @@ def best_first(
                 break
             closed.add(state)
             counts["expansions"] += 1
-            if counts["expansions"] % 16 == 0:
-                clock.check(counts["expansions"], counts["checks"], g)
+            clock.check(counts["expansions"], counts["checks"], g)
             if max_length is not None and g >= max_length:
                 continue
             if g >= limits.max_depth:

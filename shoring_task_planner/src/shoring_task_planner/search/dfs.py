@@ -47,6 +47,7 @@ class _Run:
         self.steps = 0
         self.checks = 0
         self.rejected = 0
+        self.expansions = 0
         self.plan = []
 
     def result(self, search_name):
@@ -77,12 +78,14 @@ class _Run:
             options=self.options,
             message=message,
             rejected=self.rejected,
+            expansions=self.expansions,
         )
 
     def _solve(self, table, depth):
         compiled = self.compiled
         if compiled.goal(table):
             return True
+        self.expansions += 1
         if self.steps >= self.clock.next_check:
             self.clock.check(self.steps, self.checks, depth)
         if depth >= self.limits.max_depth:

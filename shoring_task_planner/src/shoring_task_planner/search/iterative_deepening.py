@@ -27,7 +27,7 @@ def iterative_deepening(
         raise ValueError(f"problem {problem.name}: iterative deepening needs a final length bound")
     options = dataclasses.replace(options, length=True)
     began = time.perf_counter()
-    iterations, steps, checks, rejected = [], 0, 0, 0
+    iterations, steps, checks, rejected, expansions = [], 0, 0, 0, 0
     result = None
     for bound in range(start, last + 1):
         remaining = None
@@ -40,6 +40,7 @@ def iterative_deepening(
         steps += result.planning_steps
         checks += result.geometric_checks
         rejected += result.rejected
+        expansions += result.expansions
         iterations.append(
             Iteration(
                 bound, result.planning_steps, result.geometric_checks, result.found, result.seconds
@@ -63,4 +64,5 @@ def iterative_deepening(
         iterations=tuple(iterations),
         message=message,
         rejected=rejected,
+        expansions=expansions,
     )
