@@ -111,6 +111,6 @@ def test_cache_checks_reports_the_calls_that_reached_the_verifier(capsys):
     _, out, _ = _run(capsys, *args, "--verifier", "thesis", "--cache-checks", "--json")
     summary = json.loads(out)
     assert summary["planning_steps"] == 347_912 and summary["geometric_checks"] == 78_373
-    assert summary["verifier_calls"] == 190
+    assert summary["verifier_calls"] == 14  # one per grounded query (thesis rule)
     _, out, _ = _run(capsys, *args, "--verifier", "thesis", "--json")
     assert json.loads(out)["verifier_calls"] == 78_373

@@ -47,9 +47,13 @@ def test_no_problem_parameter():
     "search, params, expected",
     [
         ("dfs", {"heuristic": "hff", "weight": 3.0}, {}),
-        ("astar", {}, {"heuristic": None}),
-        ("gbfs", {"heuristic": "hadd"}, {"heuristic": "hadd"}),
-        ("wastar", {"weight": 1.5}, {"heuristic": None, "weight": 1.5}),
+        ("astar", {}, {"heuristic": None, "checks": "lazy"}),
+        ("gbfs", {"heuristic": "hadd"}, {"heuristic": "hadd", "checks": "lazy"}),
+        (
+            "wastar",
+            {"weight": 1.5, "checks": "eager"},
+            {"heuristic": None, "weight": 1.5, "checks": "eager"},
+        ),
     ],
 )
 def test_node_search_settings_pass_what_the_search_takes(search, params, expected):
@@ -68,6 +72,7 @@ def test_node_search_settings_pass_what_the_search_takes(search, params, expecte
         ({"weight": float("nan")}, "~weight: weight must be finite and at least 1"),
         ({"weight": 0.5}, "~weight: weight must be finite and at least 1"),
         ({"weight": "heavy"}, "~weight: weight must be a number"),
+        ({"checks": "sometimes"}, "~checks: unknown check mode 'sometimes' (choose from lazy"),
     ],
 )
 def test_node_bad_search_settings_name_the_parameter(params, fragment):

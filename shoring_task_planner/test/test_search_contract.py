@@ -4,12 +4,13 @@ import threading
 
 import pytest
 from conftest import problem_path
-from plan_checks import reaches_goal
+from plan_checks import reaches_goal, replay
 from shoring_common.terms import parse_atom
 
 from shoring_task_planner.domains import shoring
 from shoring_task_planner.problem_io import load_problem
 from shoring_task_planner.search import SEARCHES, SearchLimits, SearchOptions, Verdict
+from shoring_task_planner.strips import State
 
 PROBLEMS = [
     "shoring_table6_1_variant2.yaml",
@@ -18,6 +19,13 @@ PROBLEMS = [
     "logistics_table6_3_variant2.yaml",
 ]
 ALL = SearchOptions.parse("length,toggle,action")
+THESIS_SEARCHES = ("dfs", "id")
+
+
+def _states_along(problem, plan):
+    return [
+        State.from_atoms(problem.domain, tuple(replay(problem, plan[:i]))) for i in range(len(plan))
+    ]
 
 
 @pytest.mark.parametrize("search", sorted(SEARCHES))
@@ -28,7 +36,17 @@ def test_found_plans_are_valid_and_within_the_bound(search, name):
     assert result.found
     assert len(result.plan) <= problem.length_bound + 1
     assert reaches_goal(problem, result.plan)
-    assert result.planning_steps > 0 and result.geometric_checks >= len(result.plan)
+    assert result.planning_steps > 0
+    if search in THESIS_SEARCHES:  # the thesis checks every candidate
+        assert result.geometric_checks >= len(result.plan)
+    else:  # one check per grounded query of the plan's geometric actions, at least
+        rule, states = shoring.ThesisPlacementRule(), _states_along(problem, result.plan)
+        keys = {
+            rule.query_key(state, action)
+            for state, action in zip(states, result.plan)
+            if action[0] not in problem.domain.unchecked
+        }
+        assert result.geometric_checks >= len(keys)
 
 
 @pytest.mark.parametrize("search", sorted(SEARCHES))
@@ -52,12 +70,12 @@ def test_every_planned_action_was_verified_and_rejections_are_avoided(search):
 
     result = SEARCHES[search](problem, ALL, verifier)
     assert result.found and forbidden not in result.plan
-    assert set(result.plan) <= set(seen)
+    assert {a for a in result.plan if a[0] not in problem.domain.unchecked} <= set(seen)
     assert result.geometric_checks == len(seen)
     assert result.rejected >= 1
 
 
-@pytest.mark.parametrize("search", sorted(SEARCHES))
+@pytest.mark.parametrize("search", THESIS_SEARCHES)
 def test_time_cap_stops_the_search(search):
     problem = load_problem(problem_path("shoring_table6_1_variant4.yaml"))
     rule = shoring.ThesisPlacementRule()

@@ -13,7 +13,15 @@ import sys
 from shoring_common.terms import format_term
 
 from .problem_io import ProblemFileError, load_problem
-from .search import HEURISTICS, SEARCH_SETTINGS, SEARCHES, SearchLimits, SearchOptions, run_search
+from .search import (
+    CHECK_MODES,
+    HEURISTICS,
+    SEARCH_SETTINGS,
+    SEARCHES,
+    SearchLimits,
+    SearchOptions,
+    run_search,
+)
 from .verifiers import VERIFIERS, CachingVerifier, make_verifier
 
 EXIT_FOUND, EXIT_NO_PLAN, EXIT_BAD_INPUT = 0, 1, 2
@@ -78,6 +86,12 @@ def build_parser():
         help="heuristic of astar, gbfs, wastar (default: hmax for astar, hff otherwise)",
     )
     parser.add_argument(
+        "--checks",
+        choices=CHECK_MODES,
+        help="astar, gbfs, wastar: lazy (default) checks the actions of a candidate plan and "
+        "plans again around a rejected one; eager checks every action the search follows",
+    )
+    parser.add_argument(
         "--weight", type=weight_type, metavar="W", help="weight of wastar, >= 1 (default: 2)"
     )
     parser.add_argument(
@@ -132,6 +146,8 @@ def result_to_dict(problem, result, verifier_name, verifier_calls=None):
         "message": result.message,
         "expansions": result.expansions,
         "heuristic": result.extra.get("heuristic"),
+        "checks": result.extra.get("checks"),
+        "plans": result.extra.get("plans"),
         "iterations": [
             {
                 "length_bound": it.length_bound,
@@ -174,7 +190,11 @@ def format_report(summary):
 def main(argv=None):
     parser = build_parser()
     args = parser.parse_args(argv)
-    for flag, value in (("heuristic", args.heuristic), ("weight", args.weight)):
+    for flag, value in (
+        ("heuristic", args.heuristic),
+        ("weight", args.weight),
+        ("checks", args.checks),
+    ):
         if value is not None and flag not in SEARCH_SETTINGS[args.search]:
             takes = [name for name, keys in SEARCH_SETTINGS.items() if flag in keys]
             parser.error(
@@ -203,6 +223,7 @@ def main(argv=None):
             limits=limits,
             heuristic=args.heuristic,
             weight=args.weight,
+            checks=args.checks,
         )
     except ValueError as error:  # e.g. a goal the ground task cannot express
         print(f"plan: {error}", file=sys.stderr)

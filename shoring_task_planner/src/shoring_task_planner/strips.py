@@ -75,6 +75,9 @@ class Domain:
     name: str
     operators: tuple[Operator, ...]
     predicates: Mapping[str, int]
+    # Operators whose actions move nothing and need no geometric check (the heuristic
+    # searches do not ask about them; the thesis's searches ask about every action).
+    unchecked: tuple[str, ...] = ()
 
     def __post_init__(self):
         for op in self.operators:

@@ -33,8 +33,11 @@ class CachingVerifier:
     202 distinct pairs). A geometric check grounds the action in the environment
     that the abstract state describes (thesis 5.1, step 6), so its verdict depends on
     the pair alone and can be kept. The key is the state as a set (atom order is
-    irrelevant to geometry). Counts: ``calls`` reached the wrapped verifier, ``hits``
-    were answered from memory. Exceptions are not kept. Thread-safe.
+    irrelevant to geometry). A verifier that can name the grounded query an action
+    needs (``query_key(state, action)``: the same base goal among the same obstacles,
+    the same put over the same tower) is keyed by that instead, so one answer serves
+    every pair that needs the same geometry. Counts: ``calls`` reached the wrapped
+    verifier, ``hits`` were answered from memory. Exceptions are not kept. Thread-safe.
     """
 
     def __init__(self, verifier):
@@ -43,9 +46,16 @@ class CachingVerifier:
         self.hits = 0
         self._verdicts = {}
         self._lock = threading.Lock()
+        if hasattr(verifier, "query_key"):
+            self.query_key = verifier.query_key
+
+    def _key(self, state, action):
+        if hasattr(self.verifier, "query_key"):
+            return ("query", self.verifier.query_key(state, action))
+        return (state.as_set(), action)
 
     def __call__(self, state, action):
-        key = (state.as_set(), action)
+        key = self._key(state, action)
         with self._lock:
             if key in self._verdicts:
                 self.hits += 1

@@ -112,6 +112,7 @@ def domain(blocks_per_level=2, grab_positions=2):
         name=f"shoring(k={blocks_per_level},grab={grab_positions})",
         operators=operators(blocks_per_level, grab_positions),
         predicates=PREDICATES,
+        unchecked=("finishLevel",),
     )
 
 
@@ -156,6 +157,15 @@ class ThesisPlacementRule:
     Every other action is feasible. Thread-safe: it keeps no state.
     """
 
+    def query_key(self, state, action):
+        """What the verdict depends on: for a put, the robot's tower position and the
+        (direction, slot) put to; every other action is feasible."""
+        slot = _put_slot(action)
+        if slot is None:
+            return ("feasible",)
+        robot = next((r for r in state.of("position") if r[1] == "tower"), None)
+        return ("put", robot[3] if robot else None) + slot
+
     def __call__(self, state, action):
         name = action[0]
         if name == "putFirst":
@@ -176,6 +186,14 @@ class ThesisPlacementRule:
                 f"can be placed, not direction {direction} slot {slot}",
             )
         return Verdict(False, "the robot is not at the tower")
+
+
+def _put_slot(action):
+    if action[0] == "putFirst":
+        return action[4], action[3]
+    if action[0] == "putParallel":
+        return action[5], action[4]
+    return None
 
 
 def parse_robot_start(text):

@@ -6,6 +6,7 @@ Parameters (private):
   ~search (str, "dfs")           dfs | id | astar | gbfs | wastar
   ~heuristic (str, "")           hadd | hff | hmax for astar, gbfs, wastar; "": the search's own
   ~weight (float, 2.0)           weight of wastar, finite and >= 1
+  ~checks (str, "lazy")          astar, gbfs, wastar: lazy | eager geometric checking
   ~optimizations (str, "length,toggle,action")
   ~max_length (int, -1)          literal length bound Max; -1: the problem's own
   ~max_seconds (float, 0)        stop planning after this long; 0: no limit
@@ -33,7 +34,15 @@ from shoring_msgs.msg import Plan
 from shoring_msgs.srv import PlanFromState, PlanFromStateResponse
 
 from ..problem_io import ProblemFileError, load_problem, load_problem_text
-from ..search import HEURISTICS, SEARCH_SETTINGS, SEARCHES, SearchLimits, SearchOptions, run_search
+from ..search import (
+    CHECK_MODES,
+    HEURISTICS,
+    SEARCH_SETTINGS,
+    SEARCHES,
+    SearchLimits,
+    SearchOptions,
+    run_search,
+)
 from ..search.wastar import DEFAULT_WEIGHT, check_weight
 from ..strips import DomainError
 from ..verifiers import CachingVerifier, make_verifier
@@ -86,7 +95,12 @@ class PlannerNode:
             weight = check_weight(params.get("weight", DEFAULT_WEIGHT))
         except ValueError as error:
             raise PlannerConfigError(f"~weight: {error}") from None
-        settings = {"heuristic": heuristic, "weight": weight}
+        checks = params.get("checks", "lazy")
+        if checks not in CHECK_MODES:
+            raise PlannerConfigError(
+                f"~checks: unknown check mode {checks!r} (choose from {', '.join(CHECK_MODES)})"
+            )
+        settings = {"heuristic": heuristic, "weight": weight, "checks": checks}
         takes = SEARCH_SETTINGS[self.search]
         return {key: value for key, value in settings.items() if key in takes}
 

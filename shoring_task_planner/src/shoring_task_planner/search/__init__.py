@@ -2,12 +2,13 @@
 
 ``dfs`` and ``id`` are the thesis's searches (their counts are the thesis's tables);
 ``astar``, ``gbfs`` and ``wastar`` search the ground task with a heuristic
-(``heuristic=``; ``wastar`` also ``weight=``). :func:`run_search` passes each search
-only the settings it takes.
+(``heuristic=``, ``checks=`` lazy or eager; ``wastar`` also ``weight=``).
+:func:`run_search` passes each search only the settings it takes.
 """
 
 from ..heuristics import HEURISTICS
 from .astar import astar
+from .best_first import CHECK_MODES
 from .common import (
     OPTIMIZATIONS,
     CompiledProblem,
@@ -34,9 +35,9 @@ SEARCHES = {
 SEARCH_SETTINGS = {
     "dfs": (),
     "id": (),
-    "astar": ("heuristic",),
-    "gbfs": ("heuristic",),
-    "wastar": ("heuristic", "weight"),
+    "astar": ("heuristic", "checks"),
+    "gbfs": ("heuristic", "checks"),
+    "wastar": ("heuristic", "weight", "checks"),
 }
 
 
@@ -50,6 +51,7 @@ def run_search(
     progress=None,
     heuristic=None,
     weight=None,
+    checks=None,
 ):
     """Run ``SEARCHES[name]``; ``heuristic``/``weight`` None means the search's default.
 
@@ -57,7 +59,7 @@ def run_search(
     """
     if name not in SEARCHES:
         raise ValueError(f"unknown search {name!r} (choose from {', '.join(SEARCHES)})")
-    settings = {"heuristic": heuristic, "weight": weight}
+    settings = {"heuristic": heuristic, "weight": weight, "checks": checks}
     given = {key: value for key, value in settings.items() if value is not None}
     for key in given:
         if key not in SEARCH_SETTINGS[name]:
@@ -75,6 +77,7 @@ def run_search(
 
 
 __all__ = [
+    "CHECK_MODES",
     "HEURISTICS",
     "OPTIMIZATIONS",
     "SEARCHES",

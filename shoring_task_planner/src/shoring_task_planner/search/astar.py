@@ -14,6 +14,7 @@ def astar(
     limits=SearchLimits(),
     progress=None,
     heuristic=DEFAULT_HEURISTIC,
+    checks="lazy",
 ):
     return best_first(
         problem,
@@ -26,4 +27,5 @@ def astar(
         priority=lambda g, h: g + h,
         search_name="astar",
         reopen=True,
+        checks=checks,
     )

@@ -26,6 +26,8 @@ from ..grounding import ground
 from ..heuristics import ADMISSIBLE, make_heuristic
 from .common import Clock, SearchOptions, SearchResult, Stop
 
+CHECK_MODES = ("lazy", "eager")
+
 
 def _feasible(verdict):
     return verdict.feasible if hasattr(verdict, "feasible") else bool(verdict)
@@ -42,9 +44,17 @@ def best_first(
     priority,
     search_name,
     reopen,
+    checks="lazy",
     task=None,
 ):
-    """Run one best-first search; ``priority(g, h)`` is the first key of a node."""
+    """Run one best-first search; ``priority(g, h)`` is the first key of a node.
+
+    ``checks``: ``eager`` asks the verifier about every action the search would follow;
+    ``lazy`` plans without asking, then checks the actions of the plan in order and plans
+    again around the first rejected one, until every action of a plan is accepted.
+    """
+    if checks not in CHECK_MODES:
+        raise ValueError(f"unknown check mode {checks!r} (choose from {', '.join(CHECK_MODES)})")
     began = time.perf_counter()
     bound = problem.length_bound if length_bound is None else length_bound
     if not options.length:
@@ -52,87 +62,49 @@ def best_first(
     used = SearchOptions(length=bound is not None, toggle=False, action=False)
     task = task or ground(problem)
     h_function = make_heuristic(heuristic, task)
-    # An admissible h proves that a state cannot reach the goal within the length bound.
-    admissible = heuristic in ADMISSIBLE
-    max_length = None if bound is None else bound + 1
-    # Under a length bound a state first reached by a long path must be reopened when a
-    # shorter one turns up, or the bound could cut off the only plan.
-    reopen = reopen or max_length is not None
     clock = Clock(limits, progress)
-    counts = {"expansions": 0, "generated": 0, "evaluations": 0, "checks": 0, "rejected": 0}
+    counts = {
+        "expansions": 0,
+        "generated": 0,
+        "evaluations": 0,
+        "checks": 0,
+        "rejected": 0,
+        "plans": 0,
+    }
+    checked = {op.name for op in problem.domain.operators} - set(problem.domain.unchecked)
+    verdicts = _Verdicts(verifier, task, counts)
 
-    def evaluate(state):
-        counts["evaluations"] += 1
-        if counts["evaluations"] % 8 == 0:
-            clock.check(counts["expansions"], counts["checks"], 0)
-        return h_function(state)
+    if verifier is None:
 
-    order = itertools.count()
-    start = task.initial
-    g_of = {start: 0}
-    parent = {start: None}
-    closed = set()
-    h0 = evaluate(start)
-    open_list = [] if h0 == math.inf else [(priority(0, h0), h0, next(order), start)]
-    status, message, goal_state = "exhausted", "", None
-    try:
-        while open_list:
-            _, h, _, state = heapq.heappop(open_list)
-            if state in closed:
-                continue
-            g = g_of[state]
-            if task.goal_reached(state):
-                goal_state = state
-                status = "found"
-                break
-            closed.add(state)
-            counts["expansions"] += 1
-            clock.check(counts["expansions"], counts["checks"], g)
-            if max_length is not None and g >= max_length:
-                continue
-            if g >= limits.max_depth:
-                raise Stop(
-                    "runaway", f"plan length reached {limits.max_depth} (the --max-depth limit)"
-                )
-            verifier_state = None
-            for op in task.applicable(state):
-                successor = op.apply(state)
-                counts["generated"] += 1
-                if successor in closed and not reopen:
-                    continue
-                if g_of.get(successor, math.inf) <= g + 1:
-                    continue
-                h_successor = evaluate(successor)
-                if h_successor == math.inf:
-                    continue
-                if admissible and max_length is not None and g + 1 + h_successor > max_length:
-                    continue
+        def check_edge(state, op):
+            if op.action[0] in checked:
                 counts["checks"] += 1
-                if verifier is not None:
-                    if verifier_state is None:
-                        verifier_state = task.to_state(state)
-                    if not _feasible(verifier(verifier_state, op.action)):
-                        counts["rejected"] += 1
-                        continue
-                closed.discard(successor)
-                g_of[successor] = g + 1
-                parent[successor] = (state, op.action)
-                heapq.heappush(
-                    open_list,
-                    (priority(g + 1, h_successor), h_successor, next(order), successor),
-                )
+            return True
+    elif checks == "eager":
+
+        def check_edge(state, op):
+            return op.action[0] not in checked or verdicts.ask(state, op.action)
+    else:
+
+        def check_edge(state, op):
+            return op.action[0] not in checked or verdicts.known(state, op.action) is not False
+
+    search = _Search(task, h_function, priority, reopen, bound, heuristic, limits, clock, counts)
+    status, message, plan = "exhausted", "", ()
+    try:
+        while True:
+            counts["plans"] += 1
+            status, plan = search.run(check_edge)
+            if status != "found" or checks == "eager" or verifier is None:
+                break
+            rejected_at = verdicts.first_rejection(plan, checked)
+            if rejected_at is None:
+                break
     except Stop as stop:
-        status, message = stop.status, stop.message
-    plan = []
-    if goal_state is not None:
-        state = goal_state
-        while parent[state] is not None:
-            state, action = parent[state]
-            plan.append(action)
-        plan.reverse()
-    elif status == "exhausted":
-        if max_length is not None:
-            message = f"no plan with at most {max_length} actions (length bound {bound})"
+        status, message, plan = stop.status, stop.message, ()
+    if status == "exhausted":
+        if bound is not None:
+            message = f"no plan with at most {bound + 1} actions (length bound {bound})"
         else:
             message = "no plan: every reachable state was expanded"
     return SearchResult(
@@ -149,9 +121,158 @@ def best_first(
         expansions=counts["expansions"],
         extra={
             "heuristic": heuristic,
+            "checks": checks,
+            "plans": counts["plans"],
             "generated": counts["generated"],
             "evaluations": counts["evaluations"],
             "ground_operators": len(task.operators),
             "grounding_seconds": task.seconds,
         },
     )
+
+
+class _Verdicts:
+    """The verdicts asked so far, keyed by the verifier's grounded query where it gives one.
+
+    A verifier with ``query_key(state, action)`` says which geometry an action needs
+    (for the thesis rule: the robot's tower position and the slot put to); one verdict
+    then answers every action with the same key (failure generalisation). Other
+    verifiers are keyed by the state as a set and the action.
+    """
+
+    def __init__(self, verifier, task, counts):
+        self.verifier = verifier
+        self.task = task
+        self.counts = counts
+        self.by_key = {}
+        self.rejected_names = set()
+        self.key_of = getattr(verifier, "query_key", None)
+
+    def _key(self, state, action, verifier_state=None):
+        if self.key_of is None:
+            return (state, action)
+        return self.key_of(verifier_state or self.task.to_state(state), action)
+
+    def known(self, state, action):
+        """False when the same query was rejected before, else None (no call is made)."""
+        if action[0] not in self.rejected_names:
+            return None
+        return self.by_key.get(self._key(state, action))
+
+    def ask(self, state, action):
+        """Ask the verifier (counted as one check) unless the same query was answered."""
+        verifier_state = self.task.to_state(state)
+        key = self._key(state, action, verifier_state)
+        if key in self.by_key:
+            return self.by_key[key]
+        self.counts["checks"] += 1
+        feasible = _feasible(self.verifier(verifier_state, action))
+        self.by_key[key] = feasible
+        if not feasible:
+            self.counts["rejected"] += 1
+            self.rejected_names.add(action[0])
+        return feasible
+
+    def first_rejection(self, plan, checked):
+        """Check ``plan``'s actions in order; the index of the first rejected one, or None."""
+        state = self.task.initial
+        for index, (action, op) in enumerate(plan.steps):
+            if action[0] in checked and not self.ask(state, action):
+                return index
+            state = op.apply(state)
+        return None
+
+
+class _Plan(tuple):
+    """A plan (its actions) that also keeps its ground operators, for replaying it."""
+
+    steps = ()
+
+
+class _Search:
+    def __init__(self, task, h_function, priority, reopen, bound, heuristic, limits, clock, counts):
+        self.task = task
+        self.h_function = h_function
+        self.priority = priority
+        self.max_length = None if bound is None else bound + 1
+        # Under a length bound a state first reached by a long path must be reopened when a
+        # shorter one turns up, or the bound could cut off the only plan.
+        self.reopen = reopen or self.max_length is not None
+        # An admissible h proves that a state cannot reach the goal within the length bound.
+        self.admissible = heuristic in ADMISSIBLE
+        self.limits = limits
+        self.clock = clock
+        self.counts = counts
+        self.h_cache = {}
+
+    def evaluate(self, state):
+        h = self.h_cache.get(state)
+        if h is None:
+            counts = self.counts
+            counts["evaluations"] += 1
+            if counts["evaluations"] % 8 == 0:
+                self.clock.check(counts["expansions"], counts["checks"], 0)
+            h = self.h_cache[state] = self.h_function(state)
+        return h
+
+    def run(self, check_edge):
+        """One search; returns (status, plan) with status "found" or "exhausted"."""
+        task, counts, priority = self.task, self.counts, self.priority
+        max_length, admissible, reopen = self.max_length, self.admissible, self.reopen
+        order = itertools.count()
+        start = task.initial
+        g_of = {start: 0}
+        parent = {start: None}
+        closed = set()
+        h0 = self.evaluate(start)
+        open_list = [] if h0 == math.inf else [(priority(0, h0), h0, next(order), start)]
+        while open_list:
+            _, h, _, state = heapq.heappop(open_list)
+            if state in closed:
+                continue
+            g = g_of[state]
+            if task.goal_reached(state):
+                return "found", self._plan(parent, state)
+            closed.add(state)
+            counts["expansions"] += 1
+            self.clock.check(counts["expansions"], counts["checks"], g)
+            if max_length is not None and g >= max_length:
+                continue
+            if g >= self.limits.max_depth:
+                raise Stop(
+                    "runaway",
+                    f"plan length reached {self.limits.max_depth} (the --max-depth limit)",
+                )
+            for op in task.applicable(state):
+                successor = op.apply(state)
+                counts["generated"] += 1
+                if successor in closed and not reopen:
+                    continue
+                if g_of.get(successor, math.inf) <= g + 1:
+                    continue
+                h_successor = self.evaluate(successor)
+                if h_successor == math.inf:
+                    continue
+                if admissible and max_length is not None and g + 1 + h_successor > max_length:
+                    continue
+                if not check_edge(state, op):
+                    continue
+                closed.discard(successor)
+                g_of[successor] = g + 1
+                parent[successor] = (state, op)
+                heapq.heappush(
+                    open_list,
+                    (priority(g + 1, h_successor), h_successor, next(order), successor),
+                )
+        return "exhausted", _Plan()
+
+    @staticmethod
+    def _plan(parent, state):
+        steps = []
+        while parent[state] is not None:
+            state, op = parent[state]
+            steps.append((op.action, op))
+        steps.reverse()
+        plan = _Plan(action for action, _ in steps)
+        plan.steps = tuple(steps)
+        return plan

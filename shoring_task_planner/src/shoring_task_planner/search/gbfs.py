@@ -14,6 +14,7 @@ def greedy_best_first(
     limits=SearchLimits(),
     progress=None,
     heuristic=DEFAULT_HEURISTIC,
+    checks="lazy",
 ):
     return best_first(
         problem,
@@ -26,4 +27,5 @@ def greedy_best_first(
         priority=lambda g, h: h,
         search_name="gbfs",
         reopen=False,
+        checks=checks,
     )

@@ -29,6 +29,7 @@ def weighted_astar(
     limits=SearchLimits(),
     progress=None,
     heuristic=DEFAULT_HEURISTIC,
+    checks="lazy",
     weight=DEFAULT_WEIGHT,
 ):
     weight = check_weight(weight)
@@ -43,4 +44,5 @@ def weighted_astar(
         priority=lambda g, h: g + weight * h,
         search_name="wastar",
         reopen=True,
+        checks=checks,
     )
