@@ -11,6 +11,7 @@ catkin_package()
 catkin_install_python(
   PROGRAMS
     scripts/plan
+    scripts/make_problem
     nodes/planner_node
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
