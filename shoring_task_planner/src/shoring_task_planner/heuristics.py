@@ -31,7 +31,8 @@ class _Relaxation:
         self.condition_ops = []  # condition -> operators waiting for it
         self.fact_conditions = {}  # fact -> conditions it satisfies
         op_conditions = []
-        for items in [op.conditions() for op in task.operators] + [task.goal_any]:
+        relaxed_ops = _merge_alternatives(task.operators)
+        for items in [conditions for conditions, _ in relaxed_ops] + [task.goal_any]:
             ids = []
             for options in items:
                 if options not in condition_id:
@@ -41,12 +42,12 @@ class _Relaxation:
                         self.fact_conditions.setdefault(fact, []).append(condition_id[options])
                 ids.append(condition_id[options])
             op_conditions.append(tuple(dict.fromkeys(ids)))
-        self.goal = len(task.operators)  # the goal is the last pseudo-operator
+        self.goal = len(relaxed_ops)  # the goal is the last pseudo-operator
         for op_index, ids in enumerate(op_conditions):
             for cid in ids:
                 self.condition_ops[cid].append(op_index)
         self.op_conditions = op_conditions
-        self.op_add = [tuple(op.add) for op in task.operators]
+        self.op_add = [tuple(add) for _, add in relaxed_ops]
         self.n_conditions = len(self.condition_ops)
         self.free_ops = [i for i, ids in enumerate(op_conditions) if not ids]
 
@@ -144,6 +145,40 @@ class HFF(_Relaxation):
             chosen.add(op_index)
             stack.extend(support[cid] for cid in self.op_conditions[op_index])
         return chosen
+
+
+def _merge_alternatives(operators):
+    """The relaxed operators: (conditions, add) pairs, with operators that differ in one
+    condition only merged into one whose condition is the union of theirs.
+
+    ``putParallel(A,B,LEVEL,POS,DIR)`` is ground once for every block B already on the
+    level; relaxed, those operators are one with the precondition "some block on the
+    level". A condition reached at cost c makes every merged operator reachable at the
+    cost of its cheapest member, so hmax, hadd and hff do not change; evaluations touch
+    far fewer operators.
+    """
+    items = [(tuple(op.conditions()), op.add) for op in operators]
+    sizes = {}
+    keys = []
+    for conditions, add in items:
+        op_keys = []
+        for j, condition in enumerate(conditions):
+            rest = frozenset(conditions[:j] + conditions[j + 1 :])
+            key = (add, rest)
+            sizes[key] = sizes.get(key, 0) + 1
+            op_keys.append((key, condition))
+        keys.append(op_keys)
+    merged, singles = {}, []
+    for (conditions, add), op_keys in zip(items, keys):
+        best = max(op_keys, key=lambda kc: sizes[kc[0]], default=None)
+        if best is None or sizes[best[0]] < 2:
+            singles.append((conditions, add))
+            continue
+        merged.setdefault(best[0], set()).update(best[1])
+    out = list(singles)
+    for (add, rest), alternatives in merged.items():
+        out.append((tuple(rest) + (frozenset(alternatives),), add))
+    return out
 
 
 def make_heuristic(name, task):
