@@ -147,11 +147,18 @@ class _Verdicts:
         self.by_key = {}
         self.rejected_names = set()
         self.key_of = getattr(verifier, "query_key", None)
+        self._last = None
 
     def _key(self, state, action, verifier_state=None):
         if self.key_of is None:
             return (state, action)
-        return self.key_of(verifier_state or self.task.to_state(state), action)
+        return self.key_of(verifier_state or self._verifier_state(state), action)
+
+    def _verifier_state(self, state):
+        # The search asks about the actions of one state one after the other.
+        if self._last is None or self._last[0] is not state:
+            self._last = (state, self.task.to_state(state))
+        return self._last[1]
 
     def known(self, state, action):
         """False when the same query was rejected before, else None (no call is made)."""
@@ -161,7 +168,7 @@ class _Verdicts:
 
     def ask(self, state, action):
         """Ask the verifier (counted as one check) unless the same query was answered."""
-        verifier_state = self.task.to_state(state)
+        verifier_state = self._verifier_state(state)
         key = self._key(state, action, verifier_state)
         if key in self.by_key:
             return self.by_key[key]
