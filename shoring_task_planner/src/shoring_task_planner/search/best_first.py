@@ -1,0 +1,285 @@
+"""Best-first search over the ground task, the one loop behind A*, weighted A* and GBFS.
+
+States are frozensets of atoms (:mod:`..grounding`); a state is expanded once
+(duplicate detection on the state as a set), unless a cheaper path to it is
+found later by A* or weighted A* (then it is reopened). The priority of a node
+decides the algorithm: ``g + h`` (A*), ``g + W h`` (weighted A*), ``h``
+(greedy best-first); ties go to the smaller ``h``, then to the older node.
+
+Geometric checks: every action that the search would add to its open list
+(a new state, or a shorter path to one, that the heuristic does not rule out)
+goes to the verifier once, on the state before it; a rejected action is not
+followed. A plan found is a sequence of checked actions.
+
+The thesis's optimizations: ``length`` bounds the plan to ``length_bound + 1``
+actions as the thesis does; ``toggle`` and ``action`` are pruning rules for a
+search without duplicate detection and are not used (the result's options say
+so).
+"""
+
+import heapq
+import itertools
+import math
+import time
+
+from ..grounding import ground
+from ..heuristics import ADMISSIBLE, make_heuristic
+from .common import Clock, SearchOptions, SearchResult, Stop
+
+CHECK_MODES = ("lazy", "eager")
+
+
+def _feasible(verdict):
+    return verdict.feasible if hasattr(verdict, "feasible") else bool(verdict)
+
+
+def best_first(
+    problem,
+    options,
+    verifier,
+    length_bound,
+    limits,
+    progress,
+    heuristic,
+    priority,
+    search_name,
+    reopen,
+    checks="lazy",
+    task=None,
+):
+    """Run one best-first search; ``priority(g, h)`` is the first key of a node.
+
+    ``checks``: ``eager`` asks the verifier about every action the search would follow;
+    ``lazy`` plans without asking, then checks the actions of the plan in order and plans
+    again around the first rejected one, until every action of a plan is accepted.
+    """
+    if checks not in CHECK_MODES:
+        raise ValueError(f"unknown check mode {checks!r} (choose from {', '.join(CHECK_MODES)})")
+    began = time.perf_counter()
+    bound = problem.length_bound if length_bound is None else length_bound
+    if not options.length:
+        bound = None
+    used = SearchOptions(length=bound is not None, toggle=False, action=False)
+    task = task or ground(problem)
+    h_function = make_heuristic(heuristic, task)
+    clock = Clock(limits, progress)
+    counts = {
+        "expansions": 0,
+        "generated": 0,
+        "evaluations": 0,
+        "checks": 0,
+        "rejected": 0,
+        "plans": 0,
+    }
+    checked = {op.name for op in problem.domain.operators} - set(problem.domain.unchecked)
+    verdicts = _Verdicts(verifier, task, counts)
+
+    if verifier is None:
+
+        def check_edge(state, op):
+            if op.action[0] in checked:
+                counts["checks"] += 1
+            return True
+    elif checks == "eager":
+
+        def check_edge(state, op):
+            return op.action[0] not in checked or verdicts.ask(state, op.action)
+    else:
+
+        def check_edge(state, op):
+            return op.action[0] not in checked or verdicts.known(state, op.action) is not False
+
+    search = _Search(task, h_function, priority, reopen, bound, heuristic, limits, clock, counts)
+    status, message, plan = "exhausted", "", ()
+    try:
+        while True:
+            counts["plans"] += 1
+            status, plan = search.run(check_edge)
+            if status != "found" or checks == "eager" or verifier is None:
+                break
+            rejected_at = verdicts.first_rejection(plan, checked)
+            if rejected_at is None:
+                break
+    except Stop as stop:
+        status, message, plan = stop.status, stop.message, ()
+    if status == "exhausted":
+        if bound is not None:
+            message = f"no plan with at most {bound + 1} actions (length bound {bound})"
+        else:
+            message = "no plan: every reachable state was expanded"
+    return SearchResult(
+        status=status,
+        plan=tuple(plan),
+        planning_steps=counts["expansions"],
+        geometric_checks=counts["checks"],
+        seconds=time.perf_counter() - began,
+        length_bound=bound,
+        search=search_name,
+        options=used,
+        message=message,
+        rejected=counts["rejected"],
+        expansions=counts["expansions"],
+        extra={
+            "heuristic": heuristic,
+            "checks": checks,
+            "plans": counts["plans"],
+            "generated": counts["generated"],
+            "evaluations": counts["evaluations"],
+            "ground_operators": len(task.operators),
+            "grounding_seconds": task.seconds,
+        },
+    )
+
+
+class _Verdicts:
+    """The verdicts asked so far, keyed by the verifier's grounded query where it gives one.
+
+    A verifier with ``query_key(state, action)`` says which geometry an action needs
+    (for the thesis rule: the robot's tower position and the slot put to); one verdict
+    then answers every action with the same key (failure generalisation). Other
+    verifiers are keyed by the state as a set and the action.
+    """
+
+    def __init__(self, verifier, task, counts):
+        self.verifier = verifier
+        self.task = task
+        self.counts = counts
+        self.by_key = {}
+        self.rejected_names = set()
+        self.key_of = getattr(verifier, "query_key", None)
+        self._last = None
+
+    def _key(self, state, action, verifier_state=None):
+        if self.key_of is None:
+            return (state, action)
+        return self.key_of(verifier_state or self._verifier_state(state), action)
+
+    def _verifier_state(self, state):
+        # The search asks about the actions of one state one after the other.
+        if self._last is None or self._last[0] is not state:
+            self._last = (state, self.task.to_state(state))
+        return self._last[1]
+
+    def known(self, state, action):
+        """False when the same query was rejected before, else None (no call is made)."""
+        if action[0] not in self.rejected_names:
+            return None
+        return self.by_key.get(self._key(state, action))
+
+    def ask(self, state, action):
+        """Ask the verifier (counted as one check) unless the same query was answered."""
+        verifier_state = self._verifier_state(state)
+        key = self._key(state, action, verifier_state)
+        if key in self.by_key:
+            return self.by_key[key]
+        self.counts["checks"] += 1
+        feasible = _feasible(self.verifier(verifier_state, action))
+        self.by_key[key] = feasible
+        if not feasible:
+            self.counts["rejected"] += 1
+            self.rejected_names.add(action[0])
+        return feasible
+
+    def first_rejection(self, plan, checked):
+        """Check ``plan``'s actions in order; the index of the first rejected one, or None."""
+        state = self.task.initial
+        for index, (action, op) in enumerate(plan.steps):
+            if action[0] in checked and not self.ask(state, action):
+                return index
+            state = op.apply(state)
+        return None
+
+
+class _Plan(tuple):
+    """A plan (its actions) that also keeps its ground operators, for replaying it."""
+
+    steps = ()
+
+
+class _Search:
+    def __init__(self, task, h_function, priority, reopen, bound, heuristic, limits, clock, counts):
+        self.task = task
+        self.h_function = h_function
+        self.priority = priority
+        self.max_length = None if bound is None else bound + 1
+        # Under a length bound a state first reached by a long path must be reopened when a
+        # shorter one turns up, or the bound could cut off the only plan.
+        self.reopen = reopen or self.max_length is not None
+        # An admissible h proves that a state cannot reach the goal within the length bound.
+        self.admissible = heuristic in ADMISSIBLE
+        self.limits = limits
+        self.clock = clock
+        self.counts = counts
+        self.h_cache = {}
+
+    def evaluate(self, state):
+        h = self.h_cache.get(state)
+        if h is None:
+            counts = self.counts
+            counts["evaluations"] += 1
+            if counts["evaluations"] % 8 == 0:
+                self.clock.check(counts["expansions"], counts["checks"], 0)
+            h = self.h_cache[state] = self.h_function(state)
+        return h
+
+    def run(self, check_edge):
+        """One search; returns (status, plan) with status "found" or "exhausted"."""
+        task, counts, priority = self.task, self.counts, self.priority
+        max_length, admissible, reopen = self.max_length, self.admissible, self.reopen
+        order = itertools.count()
+        start = task.initial
+        g_of = {start: 0}
+        parent = {start: None}
+        closed = set()
+        h0 = self.evaluate(start)
+        open_list = [] if h0 == math.inf else [(priority(0, h0), h0, next(order), start)]
+        while open_list:
+            _, h, _, state = heapq.heappop(open_list)
+            if state in closed:
+                continue
+            g = g_of[state]
+            if task.goal_reached(state):
+                return "found", self._plan(parent, state)
+            closed.add(state)
+            counts["expansions"] += 1
+            self.clock.check(counts["expansions"], counts["checks"], g)
+            if max_length is not None and g >= max_length:
+                continue
+            if g >= self.limits.max_depth:
+                raise Stop(
+                    "runaway",
+                    f"plan length reached {self.limits.max_depth} (the --max-depth limit)",
+                )
+            for op in task.applicable(state):
+                successor = op.apply(state)
+                counts["generated"] += 1
+                if successor in closed and not reopen:
+                    continue
+                if g_of.get(successor, math.inf) <= g + 1:
+                    continue
+                h_successor = self.evaluate(successor)
+                if h_successor == math.inf:
+                    continue
+                if admissible and max_length is not None and g + 1 + h_successor > max_length:
+                    continue
+                if not check_edge(state, op):
+                    continue
+                closed.discard(successor)
+                g_of[successor] = g + 1
+                parent[successor] = (state, op)
+                heapq.heappush(
+                    open_list,
+                    (priority(g + 1, h_successor), h_successor, next(order), successor),
+                )
+        return "exhausted", _Plan()
+
+    @staticmethod
+    def _plan(parent, state):
+        steps = []
+        while parent[state] is not None:
+            state, op = parent[state]
+            steps.append((op.action, op))
+        steps.reverse()
+        plan = _Plan(action for action, _ in steps)
+        plan.steps = tuple(steps)
+        return plan
