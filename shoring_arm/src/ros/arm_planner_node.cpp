@@ -285,7 +285,10 @@ Status ArmPlannerNode::runSegment(const PlannedSegment& segment, const Preempted
   shoring_msgs::FollowJointTrajectoryGoal goal;
   goal.trajectory =
       ros_conversions::toTrajectoryMsg(segment.trajectory, planner_->arm().model->jointNames());
-  goal.trajectory.header.stamp = ros::Time::now();
+  // Zero: the controller starts the segment when it receives it (control_msgs semantics). A
+  // stamp of now would let a short segment count as already over when the goal arrives late
+  // (a loaded machine, a simulated clock running ahead), and the controller refuses it.
+  goal.trajectory.header.stamp = ros::Time(0);
   goal.goal_time_tolerance = ros::Duration(0.5);
   const double duration_s = segment.trajectory.empty() ? 0.0 : segment.trajectory.back().time_s;
   const double margin_s = controller_wait_s_ + 10.0;
