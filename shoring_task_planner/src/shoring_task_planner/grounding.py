@@ -34,16 +34,8 @@ from dataclasses import dataclass
 
 from shoring_common.terms import Succ, Var, format_term
 
-from .matching import _unify, compile_join
+from .matching import _unify, _unwrap, compile_join
 from .strips import State
-
-
-def _unwrap(arg):
-    depth = 0
-    while isinstance(arg, Succ):
-        depth += 1
-        arg = arg.arg
-    return arg, depth
 
 
 def _partial(pattern, binding):

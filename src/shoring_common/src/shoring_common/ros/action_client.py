@@ -1,6 +1,7 @@
-"""Waiting for an action server until a goal sent now is sure to arrive."""
+"""Waiting for an action server until a goal sent now is sure to arrive, and for its result."""
 
 import rospy
+from actionlib import CommState
 
 
 def wait_until_connected(client, timeout_s):
@@ -32,8 +33,6 @@ def wait_for_result(client, timeout_s, now=None, slice_s=0.2):
     is there. So wait in short slices and also look at the goal handle's own state, which
     the result message sets whatever the callback did.
     """
-    from actionlib import CommState  # noqa: PLC0415 (kept out of the module's import time)
-
     now = now or rospy.get_time
     deadline = now() + timeout_s
     while True:
