@@ -492,27 +492,6 @@ class DispatcherNode:
     def _execute_arm(self, query):
         start = rospy.Time.now()
         result = self._run_arm(query, execute=True)
-        if _refused_before_moving(result) and self.travel_configuration:
-            # The controller refused a segment whose end had passed when it arrived (a short
-            # segment, a busy machine): nothing moved. From the travel configuration the
-            # pick or place starts with a long transfer; try once more from there.
-            rospy.logwarn(
-                "dispatcher: %s of block %s: %s; folding the arm and trying once more",
-                "pick" if query.operation == PICK else "place",
-                query.block,
-                result.message,
-            )
-            robot = self.grounding.world_matrix(query.robot_frame)
-            boxes = [
-                CollisionBox(
-                    box.id,
-                    pose_stamped(self.global_frame, Pose(robot @ box.pose.matrix)),
-                    Vector3(*box.size_m),
-                )
-                for box in list(query.world_blocks) + list(query.obstacles)
-            ]
-            if self._move_arm_to(self.travel_configuration, boxes) is None:
-                result = self._run_arm(query, execute=True)
         seconds = (rospy.Time.now() - start).to_sec()
         if result.success:
             return GeometricCheckResult(
@@ -555,16 +534,6 @@ def checked_atoms(atoms):
         if any(isinstance(arg, str) and not arg for arg in atom[1:]):
             raise DispatchError(f"malformed state: {format_term(atom)} has an empty argument")
     return atoms
-
-
-def _refused_before_moving(result):
-    """An executed pick or place whose controller rejected a segment for its old stamp."""
-    return (
-        not result.success
-        and result.reason == "execution_failed"
-        and "REJECTED" in result.message
-        and "header.stamp is too old" in result.message
-    )
 
 
 def _positive(params, name, default):
