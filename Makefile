@@ -149,12 +149,20 @@ format: venv
 # One package at a time (-p 1): the drivers' and simulators' tests run soft real-time loops
 # (SYNC, heartbeats, control at 10-50 ms) that another package's tests on the same 2 cores
 # can starve into false timeouts.
+# A whole-run limit (TEST_TIME_LIMIT_S, default 75 min) below CI's 90 min, so a hung test ends
+# with the totals of what ran rather than no output; each pytest test has its own limit too
+# (SHORING_PYTEST_TIMEOUT_S in cmake/shoring_pytest.cmake) and each rostest its time-limit.
+TEST_TIME_LIMIT_S ?= 4500
 run-tests:
 	@rm -rf $(WS)/build/*/test_results
 	@. $(DEVEL_SETUP) && \
 	rc=0; \
-	catkin test --workspace $(WS) $(CATKIN_UI) -p 1 --continue-on-failure $(PKGS) || rc=$$?; \
+	timeout --kill-after=60 $(TEST_TIME_LIMIT_S) \
+	  catkin test --workspace $(WS) $(CATKIN_UI) -p 1 --continue-on-failure $(PKGS) || rc=$$?; \
 	echo; \
+	if [ $$rc -eq 124 ] || [ $$rc -eq 137 ]; then \
+	  echo "catkin test stopped after TEST_TIME_LIMIT_S=$(TEST_TIME_LIMIT_S) s: the results below are those of the tests that ended"; \
+	fi; \
 	results_rc=0; \
 	catkin_test_results $(WS)/build --all --verbose 2>&1 | tee $(WS)/test_results.txt \
 	  || results_rc=$$?; \

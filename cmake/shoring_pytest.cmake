@@ -5,6 +5,11 @@
 #   include("${CMAKE_CURRENT_SOURCE_DIR}/../cmake/shoring_pytest.cmake")
 #   shoring_add_pytest()
 # The package needs a pytest.ini beside its CMakeLists.txt.
+
+# Each test's wall-time limit (pytest-timeout): a test that hangs fails by name after this long
+# instead of stalling `make test`. Generous on purpose: a limit, not a timing assertion.
+set(SHORING_PYTEST_TIMEOUT_S 600 CACHE STRING "per-test time limit of the pytest tests, s")
+
 function(shoring_add_pytest)
   cmake_parse_arguments(ARG "" "DIRECTORY" "" ${ARGN})
   if(NOT ARG_DIRECTORY)
@@ -26,6 +31,7 @@ function(shoring_add_pytest)
       " -o cache_dir=${CMAKE_CURRENT_BINARY_DIR}/pytest_cache"
       " -o junit_suite_name=${PROJECT_NAME}"
       " --continue-on-collection-errors"
+      " --timeout=${SHORING_PYTEST_TIMEOUT_S}"
       " --junitxml=${_pytest_results_dir}/${_pytest_xml}"
       " ${CMAKE_CURRENT_SOURCE_DIR}/${ARG_DIRECTORY}")
     string(CONCAT _pytest_cmd ${_pytest_cmd})

@@ -20,6 +20,7 @@ if(CATKIN_ENABLE_TESTING)
       " ${PYTEST_EXECUTABLE} -c ${CMAKE_CURRENT_SOURCE_DIR}/pytest.ini"
       " -o cache_dir=${CMAKE_CURRENT_BINARY_DIR}/pytest_cache"
       " -o junit_suite_name=${PROJECT_NAME}_bad_input"
+      " --timeout=${SHORING_PYTEST_TIMEOUT_S}"
       " --junitxml=${_bad_input_results}/pytest-bad_input.xml"
       " ${CMAKE_CURRENT_SOURCE_DIR}/bad_input")
     string(CONCAT _bad_input_cmd ${_bad_input_cmd})
