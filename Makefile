@@ -93,6 +93,7 @@ deps: apt venv
 
 # Installs only missing Debian packages (apt-get update only then).
 apt:
+	@date -u "+== %T UTC: make apt"
 	@$(ROOT)/deps/install-apt.sh $(ROOT)/deps/apt.txt
 
 # The venv is (re)made from ROS's Python; pip runs only when deps/requirements.txt changed.
@@ -125,10 +126,12 @@ workspace: venv
 PKGS ?=
 
 build: workspace
+	@date -u "+== %T UTC: make build"
 	catkin build --workspace $(WS) $(CATKIN_UI) --summarize $(PKGS)
 
 # ---------------------------------------------------------------------------------------------
 lint: venv
+	@date -u "+== %T UTC: make lint"
 	cd $(ROOT) && ruff check . $(PY_SCRIPTS)
 	cd $(ROOT) && ruff format --check . $(PY_SCRIPTS)
 	@cd $(ROOT) && if [ -n "$(strip $(CXX_FILES))" ]; then \
@@ -154,6 +157,7 @@ format: venv
 # (SHORING_PYTEST_TIMEOUT_S in cmake/shoring_pytest.cmake) and each rostest its time-limit.
 TEST_TIME_LIMIT_S ?= 4500
 run-tests:
+	@date -u "+== %T UTC: make run-tests"
 	@rm -rf $(WS)/build/*/test_results
 	@. $(DEVEL_SETUP) && \
 	rc=0; \

@@ -7,8 +7,11 @@
 # The package needs a pytest.ini beside its CMakeLists.txt.
 
 # Each test's wall-time limit (pytest-timeout): a test that hangs fails by name after this long
-# instead of stalling `make test`. Generous on purpose: a limit, not a timing assertion.
-set(SHORING_PYTEST_TIMEOUT_S 600 CACHE STRING "per-test time limit of the pytest tests, s")
+# instead of stalling `make test`. Generous on purpose (the slowest test
+# takes ~25 s on 2 cores): a limit, not a timing assertion.
+if(NOT DEFINED SHORING_PYTEST_TIMEOUT_S)
+  set(SHORING_PYTEST_TIMEOUT_S 180) # -DSHORING_PYTEST_TIMEOUT_S=... to change
+endif()
 
 function(shoring_add_pytest)
   cmake_parse_arguments(ARG "" "DIRECTORY" "" ${ARGN})
