@@ -10,6 +10,7 @@ Publishes: tf_static (every fixed frame), tf (block_<name> frames), ~markers
 Services: ~set_state (shoring_msgs/SetAbstractState), ~get_state (shoring_msgs/GetAbstractState).
 """
 
+import math
 import threading
 
 import rospy
@@ -53,6 +54,18 @@ def initial_atoms(params, world):
         raise WorldModelConfigError(f"~initial_state: {error}") from None
 
 
+def publish_rate_hz(params):
+    """~publish_rate_hz: finite, in (0, 1000] Hz."""
+    value = params.get("publish_rate_hz", 10.0)
+    try:
+        rate = float(value)
+    except (TypeError, ValueError):
+        rate = math.nan
+    if isinstance(value, bool) or not (math.isfinite(rate) and 0.0 < rate <= 1000.0):
+        raise WorldModelConfigError(f"~publish_rate_hz: a number of Hz in (0, 1000], got {value!r}")
+    return rate
+
+
 class WorldModelNode:
     def __init__(self, params):
         world = load_world_from_parameters(params)
@@ -69,7 +82,8 @@ class WorldModelNode:
         self.state_pub = rospy.Publisher("~state", AbstractState, queue_size=1, latch=True)
         self.set_srv = rospy.Service("~set_state", SetAbstractState, self._on_set_state)
         self.get_srv = rospy.Service("~get_state", GetAbstractState, self._on_get_state)
-        self.period = rospy.Duration(1.0 / float(params.get("publish_rate_hz", 10.0)))
+        self.period = rospy.Duration(1.0 / publish_rate_hz(params))
+        self._last_block_stamp = rospy.Time(0)
         with self._lock:
             self._render(self.grounded)
 
@@ -91,6 +105,11 @@ class WorldModelNode:
     def _tick(self, _event):
         """Re-send the block frames with a fresh stamp; the markers change only with the state."""
         stamp = rospy.Time.now()
+        # A timer on simulated time can fire twice within one /clock step (it catches up after a
+        # jump); the same stamp twice would make every tf2 listener warn TF_REPEATED_DATA.
+        if stamp <= self._last_block_stamp:
+            return
+        self._last_block_stamp = stamp
         with self._lock:
             transforms = self._block_transforms
         for transform in transforms:
