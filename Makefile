@@ -155,6 +155,8 @@ format: venv
 # A whole-run limit (TEST_TIME_LIMIT_S, default 75 min) below CI's 90 min, so a hung test ends
 # with the totals of what ran rather than no output; each pytest test has its own limit too
 # (SHORING_PYTEST_TIMEOUT_S in cmake/shoring_pytest.cmake) and each rostest its time-limit.
+# The output streams as the tests run (--interleave-output), so a log cut short still shows
+# which test was running.
 TEST_TIME_LIMIT_S ?= 4500
 run-tests:
 	@date -u "+== %T UTC: make run-tests"
@@ -162,7 +164,7 @@ run-tests:
 	@. $(DEVEL_SETUP) && \
 	rc=0; \
 	timeout --kill-after=60 $(TEST_TIME_LIMIT_S) \
-	  catkin test --workspace $(WS) $(CATKIN_UI) -p 1 --continue-on-failure $(PKGS) || rc=$$?; \
+	  catkin test --workspace $(WS) $(CATKIN_UI) -p 1 --interleave-output --continue-on-failure $(PKGS) || rc=$$?; \
 	echo; \
 	if [ $$rc -eq 124 ] || [ $$rc -eq 137 ]; then \
 	  echo "catkin test stopped after TEST_TIME_LIMIT_S=$(TEST_TIME_LIMIT_S) s: the results below are those of the tests that ended"; \
