@@ -307,12 +307,20 @@ PlanResult GlobalPlanner::makePlan(const Costmap2D& costmap, const Pose2D& start
   const bool goal_free = lut_[cost_[goal_cell]] >= 0.0f;
   if (goal_free) candidates.push_back(goal_cell);
   if (tolerance_m > 0.0) {
-    const int r = static_cast<int>(std::ceil(tolerance_m / costmap.resolution()));
+    // The window is clipped to the map before it is walked, so a tolerance wider than the map
+    // (up to +inf) visits every cell once and never more; the radius in cells is bounded
+    // before the cast so that it cannot overflow.
+    const double r_cells = std::ceil(tolerance_m / costmap.resolution());
+    const long r = static_cast<long>(
+        std::min(r_cells, static_cast<double>(std::max(costmap.width(), costmap.height()))));
+    const long x0 = std::max(0L, long(gx) - r),
+               x1 = std::min(long(costmap.width()) - 1, long(gx) + r);
+    const long y0 = std::max(0L, long(gy) - r),
+               y1 = std::min(long(costmap.height()) - 1, long(gy) + r);
     std::vector<std::pair<double, uint32_t>> near;
-    for (int dy = -r; dy <= r; ++dy) {
-      for (int dx = -r; dx <= r; ++dx) {
-        const int x = int(gx) + dx, y = int(gy) + dy;
-        if (x < 0 || y < 0 || x >= int(costmap.width()) || y >= int(costmap.height())) continue;
+    for (long y = y0; y <= y1; ++y) {
+      for (long x = x0; x <= x1; ++x) {
+        ++result.tolerance_cells;
         double wx, wy;
         costmap.mapToWorld(x, y, wx, wy);
         const double d = std::hypot(wx - goal.x, wy - goal.y);

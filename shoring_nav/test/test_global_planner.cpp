@@ -188,6 +188,29 @@ TEST(GlobalPlanner, ToleranceReplacesABlockedGoal) {
   EXPECT_EQ(r.status, PlanStatus::kGoalInObstacle);
 }
 
+TEST(GlobalPlanner, ToleranceWiderThanTheMapSearchesTheMapOnce) {
+  // 4 m x 2 m (80 x 40 cells, diagonal 4.5 m); the goal lies behind a closed wall, so only a
+  // cell on the start's side of the wall, nearest to the goal, can stand in for it.
+  const LayeredCostmap room = wallWithGap(0.0, 0.2);
+  const std::size_t cells = room.costmap().width() * room.costmap().height();
+  GlobalPlanner planner;
+  const Pose2D start{0.5, 1.0, 0.0}, goal{3.5, 1.0, 0.0};
+  for (const double tolerance_m : {5.0, 1e5, 1e300, std::numeric_limits<double>::infinity()}) {
+    const PlanResult r = planner.makePlan(room.costmap(), start, goal, tolerance_m);
+    ASSERT_TRUE(r.found()) << tolerance_m << ": " << r.reason;
+    EXPECT_EQ(r.tolerance_cells, cells) << tolerance_m;
+    EXPECT_LT(r.poses.back().x, 2.0) << tolerance_m;  // on the start's side of the wall
+    EXPECT_GT(r.poses.back().x, 1.4) << tolerance_m;  // as near to the goal as it gets there
+  }
+  // A tolerance within the map looks only at its square: 2 * ceil(0.3 / 0.05) + 1 cells a side.
+  const PlanResult near = planner.makePlan(room.costmap(), start, goal, 0.3);
+  EXPECT_EQ(near.tolerance_cells, 13u * 13u);
+  EXPECT_EQ(near.status, PlanStatus::kGoalUnreachable);
+  // Next to the map's corner the square is clipped to the map.
+  const PlanResult corner = planner.makePlan(room.costmap(), start, {0.01, 0.01, 0.0}, 0.3);
+  EXPECT_EQ(corner.tolerance_cells, 7u * 7u);
+}
+
 TEST(GlobalPlanner, SmoothingShortensWithoutLeavingFreeSpace) {
   const LayeredCostmap wide = wallWithGap(0.9, 0.2);
   GlobalPlannerParams raw_params;

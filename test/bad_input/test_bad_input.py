@@ -306,11 +306,20 @@ CLI_CASES = [
         2,
         "--resolution",
     ),
+    # a tolerance wider than the map is one (the search is bounded by the map), NaN is none
     Case(
-        "plan_path --tolerance 1e5",
+        "plan_path --tolerance 1e300",
         "shoring_nav",
         "plan_path",
-        [str(ROOM_MAP), *POSITIONS, "--tolerance", "1e5"],
+        [str(ROOM_MAP), *POSITIONS, "--tolerance", "1e300"],
+        0,
+        "path found",
+    ),
+    Case(
+        "plan_path --tolerance nan",
+        "shoring_nav",
+        "plan_path",
+        [str(ROOM_MAP), *POSITIONS, "--tolerance", "nan"],
         2,
         "--tolerance",
     ),

@@ -54,6 +54,8 @@ struct PlanResult {
   double grid_cost = 0.0;  // cost of the grid path (edge costs as above)
   double length_m = 0.0;   // length of the returned (smoothed) path
   std::size_t expanded_cells = 0;
+  // Cells looked at for a goal within the tolerance: at most the map's, whatever the tolerance.
+  std::size_t tolerance_cells = 0;
   bool found() const { return status == PlanStatus::kFound; }
 };
 
@@ -64,7 +66,8 @@ class GlobalPlanner {
   void setParams(const GlobalPlannerParams& params) { params_ = params; }
 
   // tolerance_m < 0 uses default_tolerance_m. With a tolerance, a goal cell that is blocked or
-  // unreachable is replaced by the reachable cell nearest to it within the tolerance.
+  // unreachable is replaced by the reachable cell nearest to it within the tolerance. A
+  // tolerance wider than the map (+inf included) searches the whole map, once.
   PlanResult makePlan(const Costmap2D& costmap, const Pose2D& start, const Pose2D& goal,
                       double tolerance_m = -1.0);
 

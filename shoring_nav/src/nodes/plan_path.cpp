@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -115,7 +116,8 @@ int main(int argc, char** argv) {
       } else if (a == "--resolution") {
         value(resolution, shoring_nav::kMinResolutionM, shoring_nav::kMaxResolutionM);
       } else if (a == "--tolerance") {
-        value(tolerance, 0.0, 100.0);
+        // Any finite tolerance: the planner's search is bounded by the map, not by it.
+        value(tolerance, 0.0, std::numeric_limits<double>::max());
       } else if (a == "-h" || a == "--help") {
         std::cout << kUsage;
         return 0;
