@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include "shoring_nav/ros/ros_glue.h"
 
@@ -244,8 +245,32 @@ void MoveBaseNode::onSimpleGoal(const geometry_msgs::PoseStamped::ConstPtr& msg)
   self_client_.sendGoal(goal);
 }
 
+namespace {
+// The pose's numbers, checked before anything is computed from them: "" or the reason, naming
+// the message field (`field` is its path, e.g. "target_pose.pose").
+std::string poseError(const geometry_msgs::Pose& pose, const std::string& field) {
+  const auto& p = pose.position;
+  const auto& q = pose.orientation;
+  char text[256];
+  if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+    std::snprintf(text, sizeof text, "%s.position (%g, %g, %g) is not finite", field.c_str(), p.x,
+                  p.y, p.z);
+    return text;
+  }
+  // Also true for NaN or infinite components.
+  if (!(std::abs(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w - 1.0) <= 1e-2)) {
+    std::snprintf(text, sizeof text, "%s.orientation (%g, %g, %g, %g) is not a unit quaternion",
+                  field.c_str(), q.x, q.y, q.z, q.w);
+    return text;
+  }
+  return "";
+}
+}  // namespace
+
 bool MoveBaseNode::goalInGlobalFrame(const geometry_msgs::PoseStamped& in, Pose2D& out,
-                                     std::string& error) {
+                                     std::string& error, const std::string& field) {
+  error = poseError(in.pose, field + ".pose");
+  if (!error.empty()) return false;
   if (in.header.frame_id.empty() || in.header.frame_id == global_frame_) {
     out = toPose2D(in.pose);
   } else {
@@ -256,23 +281,12 @@ bool MoveBaseNode::goalInGlobalFrame(const geometry_msgs::PoseStamped& in, Pose2
              frame.y + std::sin(frame.yaw) * p.x + std::cos(frame.yaw) * p.y,
              normalizeAngle(frame.yaw + p.yaw)};
     } catch (const tf2::TransformException& e) {
-      error = std::string("cannot transform the goal into ") + global_frame_ + ": " + e.what();
+      error = std::string("cannot transform ") + field + " into " + global_frame_ + ": " + e.what();
       return false;
     }
   }
-  const auto& q = in.pose.orientation;
-  const auto& p = in.pose.position;
-  if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
-    error = "the goal's position is not finite";
-    return false;
-  }
-  // Also false for NaN components.
-  if (!(std::abs(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w - 1.0) <= 1e-2)) {
-    error = "the goal's orientation is not a unit quaternion";
-    return false;
-  }
   if (!std::isfinite(out.x) || !std::isfinite(out.y) || !std::isfinite(out.yaw)) {
-    error = "the goal is not finite in " + global_frame_;
+    error = field + " is not finite in " + global_frame_;
     return false;
   }
   return true;
@@ -282,7 +296,7 @@ void MoveBaseNode::onGoal() {
   const auto goal = server_.acceptNewGoal();
   Pose2D target;
   std::string error;
-  if (!goalInGlobalFrame(goal->target_pose, target, error)) {
+  if (!goalInGlobalFrame(goal->target_pose, target, error, "target_pose")) {
     ROS_ERROR("move_base: goal rejected: %s", error.c_str());
     server_.setAborted(move_base_msgs::MoveBaseResult(), error);
     return;
@@ -348,16 +362,24 @@ nav_msgs::Path MoveBaseNode::toPath(const std::vector<Pose2D>& poses) const {
   return path;
 }
 
-namespace {
-// A make_plan tolerance beyond this is no tolerance but a request for any free cell.
-constexpr double kMaxPlanToleranceM = 100.0;
-}  // namespace
-
 bool MoveBaseNode::onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPlan::Response& res) {
   Pose2D start, goal;
   std::string error;
-  if (!goalInGlobalFrame(req.goal, goal, error)) {
-    ROS_ERROR("move_base: make_plan: goal: %s", error.c_str());
+  // Numbers that are no pose are the caller's error, not "no path": the call fails with the
+  // reason (roscpp sends an exception's text to the client as the service's error).
+  // An empty start frame means the robot's pose: the start's numbers are not read then.
+  error = poseError(req.goal.pose, "goal.pose");
+  if (error.empty() && !req.start.header.frame_id.empty())
+    error = poseError(req.start.pose, "start.pose");
+  // Any finite tolerance: the planner's search for a goal cell is bounded by the map.
+  if (error.empty() && !std::isfinite(req.tolerance))
+    error = "tolerance " + std::to_string(req.tolerance) + " m is not finite (< 0: the default)";
+  if (!error.empty()) {
+    ROS_ERROR("move_base: make_plan: %s", error.c_str());
+    throw std::invalid_argument("make_plan: " + error);
+  }
+  if (!goalInGlobalFrame(req.goal, goal, error, "goal")) {
+    ROS_ERROR("move_base: make_plan: %s", error.c_str());
     return true;  // an empty plan, as move_base answers
   }
   std::lock_guard<std::mutex> lock(mutex_);
@@ -367,13 +389,8 @@ bool MoveBaseNode::onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPlan
   }
   if (req.start.header.frame_id.empty()) {
     if (!robotPose(start)) return true;
-  } else if (!goalInGlobalFrame(req.start, start, error)) {
-    ROS_ERROR("move_base: make_plan: start: %s", error.c_str());
-    return true;
-  }
-  if (!std::isfinite(req.tolerance) || req.tolerance > kMaxPlanToleranceM) {
-    ROS_ERROR("move_base: make_plan: tolerance %g m is not finite or above %g (< 0: default)",
-              double(req.tolerance), kMaxPlanToleranceM);
+  } else if (!goalInGlobalFrame(req.start, start, error, "start")) {
+    ROS_ERROR("move_base: make_plan: %s", error.c_str());
     return true;
   }
   global_->update();

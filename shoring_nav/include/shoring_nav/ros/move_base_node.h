@@ -47,7 +47,9 @@ class MoveBaseNode {
   void onOdom(const nav_msgs::Odometry::ConstPtr& msg);
   void onKnownObjects(const visualization_msgs::MarkerArray::ConstPtr& msg);
   void onSimpleGoal(const geometry_msgs::PoseStamped::ConstPtr& msg);
-  bool goalInGlobalFrame(const geometry_msgs::PoseStamped& in, Pose2D& out, std::string& error);
+  // `field` names the message field in the error ("target_pose", "goal", "start").
+  bool goalInGlobalFrame(const geometry_msgs::PoseStamped& in, Pose2D& out, std::string& error,
+                         const std::string& field);
   void onGoal();
   void onPreempt();
   void controlCycle();
