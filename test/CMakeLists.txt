@@ -41,6 +41,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(bad_input/planner_server_abort.test)
   add_rostest(bad_input/planner_server_freeze.test)
   add_rostest(bad_input/planner_server_kill.test)
+  add_rostest(bad_input/move_base_frozen.test)
   # The whole mission in simulation (test/mission/): environment 1 of thesis 6.2 and the
   # block-slip and arm-goal faults, 1-4 minutes of wall time each on a 2-core machine (see
   # docs/BENCHMARKS.md, Mission). Not here, because they do not pass reliably yet (`make

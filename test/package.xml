@@ -12,6 +12,8 @@
 
   <test_depend>python3-yaml</test_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>rosnode</test_depend>
+  <test_depend>std_srvs</test_depend>
   <test_depend>shoring_can_driver</test_depend>
   <test_depend>shoring_description</test_depend>
   <test_depend>shoring_bringup</test_depend>

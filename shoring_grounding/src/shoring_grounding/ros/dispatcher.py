@@ -15,7 +15,7 @@ import threading
 import actionlib
 import rospy
 import tf2_ros
-from actionlib_msgs.msg import GoalStatus
+from actionlib_msgs.msg import GoalStatus, GoalStatusArray
 from geometry_msgs.msg import PoseStamped, Vector3
 from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 from nav_msgs.srv import GetPlan
@@ -118,6 +118,10 @@ class DispatcherNode:
         self.tf_timeout_s = _positive(params, "tf_timeout_s", 1.0)
         # A make_plan call that gets no answer (a frozen move_base) ends after this long.
         self.make_plan_timeout_s = _positive(params, "make_plan_timeout_s", 30.0)
+        # An action server sends its status several times a second while it lives; silent this
+        # long while a goal runs, it is taken as frozen or dead (actionlib alone would wait the
+        # whole move or arm timeout).
+        self.status_timeout_s = _positive(params, "status_timeout_s", 10.0)
         for name in ("server_wait_s", "arm_timeout_s"):
             _positive(params, name, 1.0)
         try:
@@ -144,6 +148,9 @@ class DispatcherNode:
         self.arm = actionlib.SimpleActionClient(self.pick_place_name, PlanPickPlaceAction)
         self.move_base = actionlib.SimpleActionClient(self.move_base_name, MoveBaseAction)
         self.move_arm = actionlib.SimpleActionClient(self.move_to_name, MoveArmToAction)
+        self._status_seen_s = {}
+        for name in (self.pick_place_name, self.move_base_name, self.move_to_name):
+            rospy.Subscriber(f"{name}/status", GoalStatusArray, self._on_status, name, queue_size=1)
         self._arm_positions = {}
         rospy.Subscriber("joint_states", JointState, self._on_joint_states, queue_size=5)
         self.tf_buffer = tf2_ros.Buffer()
@@ -301,6 +308,29 @@ class DispatcherNode:
             raise PlannerUnavailable(f"{what} failed: {outcome['error']}")
         return outcome["value"]
 
+    def _on_status(self, _msg, name):
+        self._status_seen_s[name] = rospy.get_time()
+
+    def _wait_for_result(self, client, name, timeout_s, parameter):
+        """True once ``client``'s goal is done, False after ``timeout_s``; PlannerUnavailable
+        naming the action server ``name`` when its status stops for ~status_timeout_s."""
+        deadline = rospy.get_time() + timeout_s
+        self._status_seen_s[name] = max(self._status_seen_s.get(name, 0.0), rospy.get_time())
+        while True:
+            remaining = deadline - rospy.get_time()
+            if wait_for_result(client, min(remaining, 0.5)):
+                return True
+            if remaining <= 0.5 or rospy.is_shutdown():
+                return False
+            silent_s = rospy.get_time() - self._status_seen_s[name]
+            if silent_s > self.status_timeout_s:
+                client.cancel_goal()
+                raise PlannerUnavailable(
+                    f"action server {name} sent no status for {silent_s:.1f} s "
+                    f"(~status_timeout_s {self.status_timeout_s:g}; frozen or dead) while "
+                    f"waiting up to {timeout_s:g} s (~{parameter}) for its result"
+                )
+
     # -- arm -----------------------------------------------------------------------------
 
     def named_configuration(self, name):
@@ -365,7 +395,8 @@ class DispatcherNode:
         goal = self._arm_goal(query, execute)
         timeout_s = self.arm_execute_timeout_s if execute else self.arm_timeout_s
         self.arm.send_goal(goal)
-        if not wait_for_result(self.arm, timeout_s):
+        parameter = "arm_execute_timeout_s" if execute else "arm_timeout_s"
+        if not self._wait_for_result(self.arm, self.pick_place_name, timeout_s, parameter):
             self.arm.cancel_goal()
             raise PlannerUnavailable(
                 f"arm planner action {self.pick_place_name} gave no answer within {timeout_s:g} s"
@@ -441,7 +472,9 @@ class DispatcherNode:
         goal = MoveArmToGoal(name=name, execute=True)
         goal.world_blocks = boxes
         self.move_arm.send_goal(goal)
-        if not wait_for_result(self.move_arm, self.arm_execute_timeout_s):
+        if not self._wait_for_result(
+            self.move_arm, self.move_to_name, self.arm_execute_timeout_s, "arm_execute_timeout_s"
+        ):
             self.move_arm.cancel_goal()
             return (
                 f"arm not stowed: no answer from {self.move_to_name} within "
@@ -469,7 +502,9 @@ class DispatcherNode:
             )
         start = rospy.Time.now()
         self.move_base.send_goal(goal)
-        if not wait_for_result(self.move_base, self.move_timeout_s):
+        if not self._wait_for_result(
+            self.move_base, self.move_base_name, self.move_timeout_s, "move_timeout_s"
+        ):
             self.move_base.cancel_goal()
             return GeometricCheckResult(
                 False,
