@@ -124,6 +124,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/arm_driver_replay.test)
   add_rostest(test/arm_driver_udp.test)
   add_rostest(test/gripper_driver.test)
+  add_rostest(test/gripper_homing.test)
   add_rostest(test/base_driver.test)
   add_rostest(test/python_canopen.test)
   # The launch files parse and name existing packages and nodes.

@@ -1,5 +1,6 @@
 #include "shoring_can_driver/sim_wsg_gripper.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace shoring_can_driver {
@@ -74,6 +75,12 @@ void SimWsgGripper::handle(const Packet& p) {
   switch (p.id) {
     case command::kHoming:
       if (n != 1) return reply(p.id, E_CMD_FORMAT_ERROR);
+      if (homing_failures_ > 0) {
+        --homing_failures_;
+        if (homing_failure_status_ == E_TIMEOUT) return;  // silent
+        reply(p.id, E_CMD_PENDING);
+        return reply(p.id, homing_failure_status_);
+      }
       return startMotion(p.id, Motion::kHoming, options_.stroke_mm, 100.0);
     case command::kPrePosition:
       if (n != 9) return reply(p.id, E_CMD_FORMAT_ERROR);
@@ -176,6 +183,12 @@ void SimWsgGripper::setPart(std::optional<double> width_mm) {
     grasping_ = GraspingState::kPartLost;
     force_n_ = 0.0;
   }
+}
+
+void SimWsgGripper::failHomings(int count, uint16_t status) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  homing_failures_ = std::max(0, count);
+  homing_failure_status_ = status;
 }
 
 double SimWsgGripper::widthMm() const {

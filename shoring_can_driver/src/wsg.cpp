@@ -202,7 +202,9 @@ Reply WsgGripper::require(uint8_t id, const std::vector<uint8_t>& payload, const
   return reply;
 }
 
-void WsgGripper::homing() { require(command::kHoming, {0}, "homing", std::chrono::seconds(10)); }
+void WsgGripper::homing(std::chrono::milliseconds timeout) {
+  require(command::kHoming, {0}, "homing", timeout);
+}
 
 void WsgGripper::setForceLimit(double force_n) {
   if (!(force_n > 0) || force_n > limits_.max_force_n) {

@@ -115,6 +115,28 @@ TEST_F(GripperTest, MotionBeforeHomingIsRefused) {
   }
 }
 
+TEST_F(GripperTest, FailedHomingsNameTheCauseAndALaterOneSucceeds) {
+  sim_.failHomings(1, E_AXIS_BLOCKED);
+  try {
+    gripper_.homing();
+    FAIL() << "homed although the fingers were blocked";
+  } catch (const WsgError& e) {
+    EXPECT_EQ(e.status, E_AXIS_BLOCKED);
+    EXPECT_NE(std::string(e.what()).find("homing failed: E_AXIS_BLOCKED"), std::string::npos);
+  }
+  EXPECT_FALSE(sim_.homed());
+  sim_.failHomings(1, E_TIMEOUT);  // no reply at all
+  try {
+    gripper_.homing(std::chrono::milliseconds(200));
+    FAIL() << "homed without a reply";
+  } catch (const WsgError& e) {
+    EXPECT_EQ(e.status, E_TIMEOUT);
+    EXPECT_NE(std::string(e.what()).find("no reply on the bus"), std::string::npos);
+  }
+  gripper_.homing();  // the faults are used up
+  EXPECT_TRUE(sim_.homed());
+}
+
 TEST_F(GripperTest, OpenAndCloseWithoutAPartReachTheThesisWidths) {
   gripper_.homing();
   EXPECT_TRUE(sim_.homed());

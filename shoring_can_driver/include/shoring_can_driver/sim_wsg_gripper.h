@@ -1,7 +1,7 @@
 // Simulated WSG gripper on a VirtualBus: decodes command packets (rejecting bad CRCs with
-// E_CHECKSUM_ERROR), needs homing after power-up, moves its fingers at the commanded speed
-// (call tick()), stops at a part placed between the fingers with the force limit, and replies
-// E_CMD_PENDING then the final status, like the real one.
+// E_CHECKSUM_ERROR), needs homing after power-up (and can be told to fail it), moves its fingers at
+// the commanded speed (call tick()), stops at a part placed between the fingers with the force
+// limit, and replies E_CMD_PENDING then the final status, like the real one.
 #pragma once
 
 #include <chrono>
@@ -31,6 +31,9 @@ class SimWsgGripper {
   void tick(Clock::time_point now);
   // A part of this width between the fingers (nullopt: none).
   void setPart(std::optional<double> width_mm);
+  // The next `count` homing commands fail: with `status` (e.g. E_AXIS_BLOCKED) after the
+  // pending reply, or, with E_TIMEOUT, without any reply (a gripper gone from the bus).
+  void failHomings(int count, uint16_t status);
 
   double widthMm() const;
   double forceN() const;
@@ -56,6 +59,8 @@ class SimWsgGripper {
   std::vector<CanFrame> outbox_;
   wsg::PacketDecoder decoder_;
   bool homed_ = false;
+  int homing_failures_ = 0;
+  uint16_t homing_failure_status_ = wsg::E_AXIS_BLOCKED;
   double width_mm_ = 0.0;
   double force_n_ = 0.0;
   double force_limit_n_ = 40.0;

@@ -139,8 +139,9 @@ class WsgGripper {
   // Sends a command and waits for its final reply (E_CMD_PENDING is skipped).
   Reply execute(uint8_t id, const std::vector<uint8_t>& payload, std::chrono::milliseconds timeout);
 
-  // Throw WsgError naming the command and the status.
-  void homing();
+  // Throw WsgError naming the command and the status. Homing waits up to `timeout` for its
+  // final reply (the WSG 50 takes a few seconds over its stroke).
+  void homing(std::chrono::milliseconds timeout = std::chrono::seconds(10));
   void setForceLimit(double force_n);  // above max_force_n: WsgError E_RANGE_ERROR
   void move(double width_mm, double speed_mm_s);
   // Closes on a part; true when it holds one, false when the fingers met nothing.

@@ -3,6 +3,9 @@
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <sensor_msgs/JointState.h>
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <sstream>
 
 namespace shoring_can_driver {
@@ -19,6 +22,10 @@ GripperDriverNode::GripperDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
   if (!(limits.closed_width_mm < limits.open_width_mm)) {
     throw std::invalid_argument("~closed_width_mm must be below ~open_width_mm");
   }
+  home_timeout_s_ = ros_glue::numberParameter(pnh_, "home_timeout_s", 10.0, 0.1, 600.0);
+  home_retry_s_ = ros_glue::numberParameter(pnh_, "home_retry_s", 1.0, 0.0, 3600.0);
+  home_retry_max_s_ =
+      ros_glue::numberParameter(pnh_, "home_retry_max_s", 30.0, home_retry_s_, 3600.0);
   // The URDF's two prismatic fingers; each moves half the opening width.
   finger_joints_ = {pnh_.param<std::string>("left_finger_joint", "gripper_finger_left_joint"),
                     pnh_.param<std::string>("right_finger_joint", "gripper_finger_right_joint")};
@@ -33,6 +40,14 @@ GripperDriverNode::GripperDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
     if (!bus.isVirtual())
       throw CanError("~simulate needs a virtual bus, ~bus is '" + bus.str() + "'");
     sim_ = std::make_unique<SimWsgGripper>(VirtualBus::get(bus.name), command_id, reply_id);
+    // Fault injection for tests: the first ~sim_homing_failures homings fail, "blocked"
+    // (E_AXIS_BLOCKED) or "silent" (no reply, as a gripper gone from the bus).
+    const int failures = int(ros_glue::numberParameter(pnh_, "sim_homing_failures", 0.0, 0.0, 1e6));
+    const std::string fault = pnh_.param<std::string>("sim_homing_fault", "blocked");
+    if (fault != "blocked" && fault != "silent")
+      throw CanError(pnh_.resolveName("sim_homing_fault") + " is '" + fault +
+                     "': give blocked or silent");
+    sim_->failHomings(failures, fault == "silent" ? wsg::E_TIMEOUT : wsg::E_AXIS_BLOCKED);
     sim_runner_.add([this](SimulationRunner::Clock::time_point now) { sim_->tick(now); });
     sim_runner_.start();
     auto add_sim = [&](const char* name, std::function<std::string()> action) {
@@ -62,7 +77,11 @@ GripperDriverNode::GripperDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
         name, [this, name, action](Request&, Response& res) { return run(name, action, res); }));
   };
   add("home", [this] {
-    gripper_->homing();
+    gripper_->homing(std::chrono::milliseconds(long(home_timeout_s_ * 1000)));
+    homed_ = true;
+    std::lock_guard<std::mutex> state(state_mutex_);
+    homing_failures_ = 0;
+    homing_error_.clear();
     return std::string("homed");
   });
   add("open", [this] {
@@ -86,24 +105,74 @@ GripperDriverNode::GripperDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
   });
   joint_states_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
   diagnostics_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
-  if (pnh_.param("home_on_start", true)) {
-    try {
-      std::lock_guard<std::mutex> lock(command_mutex_);
-      gripper_->homing();
-      ROS_INFO("gripper_driver: homed");
-    } catch (const std::exception& e) {
-      last_error_ = e.what();
-      ROS_ERROR("gripper_driver: %s (call ~home to retry)", e.what());
-    }
+  if (pnh_.param("home_on_start", true) && !home() && home_retry_s_ > 0.0) {
+    homing_thread_ = std::thread([this] { retryHoming(); });
+  } else if (!homed_) {
+    std::lock_guard<std::mutex> state(state_mutex_);
+    if (homing_error_.empty()) homing_error_ = "~home_on_start is false: call ~home";
   }
   poll_timer_ = nh_.createTimer(ros::Duration(1.0 / pnh_.param("publish_rate_hz", 10.0)),
                                 &GripperDriverNode::poll, this);
 }
 
 GripperDriverNode::~GripperDriverNode() {
+  {
+    std::lock_guard<std::mutex> lock(stop_mutex_);
+    stopping_ = true;
+  }
+  stop_cv_.notify_all();
+  if (homing_thread_.joinable()) homing_thread_.join();
   poll_timer_.stop();
   if (master_) master_->stop();
   sim_runner_.stop();
+}
+
+bool GripperDriverNode::home() {
+  std::lock_guard<std::mutex> lock(command_mutex_);
+  if (homed_) return true;  // through ~home meanwhile
+  try {
+    gripper_->homing(std::chrono::milliseconds(long(home_timeout_s_ * 1000)));
+    homed_ = true;
+    std::lock_guard<std::mutex> state(state_mutex_);
+    if (homing_failures_ > 0)
+      ROS_INFO("gripper_driver: homed after %d failed attempts", homing_failures_);
+    else
+      ROS_INFO("gripper_driver: homed");
+    homing_failures_ = 0;
+    homing_error_.clear();
+    return true;
+  } catch (const std::exception& e) {
+    std::lock_guard<std::mutex> state(state_mutex_);
+    ++homing_failures_;
+    // ~home_retry_s, doubled per failure after the first, at most ~home_retry_max_s.
+    next_homing_s_ = std::min(home_retry_max_s_,
+                              home_retry_s_ * std::pow(2.0, std::min(homing_failures_ - 1, 30)));
+    std::ostringstream text;
+    text << "not homed: attempt " << homing_failures_ << " failed: " << e.what();
+    if (home_retry_s_ > 0.0)
+      text << "; next attempt in " << next_homing_s_ << " s";
+    else
+      text << "; ~home_retry_s is 0: call ~home";
+    homing_error_ = text.str();
+    ROS_ERROR("gripper_driver: %s", homing_error_.c_str());
+    return false;
+  }
+}
+
+void GripperDriverNode::retryHoming() {
+  while (!homed_) {
+    double delay_s;
+    {
+      std::lock_guard<std::mutex> state(state_mutex_);
+      delay_s = next_homing_s_;
+    }
+    std::unique_lock<std::mutex> lock(stop_mutex_);
+    if (stop_cv_.wait_for(lock, std::chrono::duration<double>(delay_s),
+                          [this] { return stopping_; }))
+      return;
+    lock.unlock();
+    home();
+  }
 }
 
 bool GripperDriverNode::run(const char* what, const std::function<std::string()>& action,
@@ -153,10 +222,18 @@ void GripperDriverNode::poll(const ros::TimerEvent&) {
     diagnostic_msgs::DiagnosticStatus s;
     s.name = ros::this_node::getName() + ": WSG gripper";
     s.hardware_id = transport_->name();
-    s.level = last_error_.empty() ? diagnostic_msgs::DiagnosticStatus::OK
-                                  : diagnostic_msgs::DiagnosticStatus::ERROR;
-    s.message = last_error_.empty() ? grasping_ : last_error_;
+    // Not homed outranks a failed command: nothing moves until homing succeeds.
+    const std::string& error = !homed_ ? homing_error_ : last_error_;
+    s.level = error.empty() ? diagnostic_msgs::DiagnosticStatus::OK
+                            : diagnostic_msgs::DiagnosticStatus::ERROR;
+    s.message = error.empty() ? grasping_ : error;
     diagnostic_msgs::KeyValue kv;
+    kv.key = "homed";
+    kv.value = homed_ ? "true" : "false";
+    s.values.push_back(kv);
+    kv.key = "homing_failures";
+    kv.value = std::to_string(homing_failures_);
+    s.values.push_back(kv);
     kv.key = "width_mm";
     kv.value = std::to_string(width_mm_);
     s.values.push_back(kv);

@@ -1,13 +1,17 @@
 // gripper_driver: the WSG gripper on CAN (thesis 5.3.3): ~open, ~close, ~grasp (force from
 // ~grasp_force_n, at most ~max_force_n), ~home, ~stop; finger joint states and diagnostics.
+// Homing at start-up is retried with a back-off until it succeeds; diagnostics say why not.
 #pragma once
 
 #include <ros/ros.h>
 #include <std_srvs/Trigger.h>
 
+#include <atomic>
+#include <condition_variable>
 #include <memory>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "shoring_can_driver/ros/common.h"
@@ -27,6 +31,11 @@ class GripperDriverNode {
   using Response = std_srvs::Trigger::Response;
   bool run(const char* what, const std::function<std::string()>& action, Response& res);
   void poll(const ros::TimerEvent&);
+  // One homing attempt; false (the failure counted and logged) when it fails.
+  bool home();
+  // Retries homing after a failed one, waiting ~home_retry_s, doubled after each failure up
+  // to ~home_retry_max_s, until it succeeds (here or through ~home) or the node stops.
+  void retryHoming();
 
   ros::NodeHandle nh_, pnh_;
   std::unique_ptr<CanTransport> transport_;
@@ -41,6 +50,16 @@ class GripperDriverNode {
   std::string grasping_ = "unknown";
   std::string last_error_;
   std::vector<std::string> finger_joints_;  // left, right
+  // Homing: done, failures since the last success, what the last one said, the next delay.
+  std::atomic<bool> homed_{false};
+  int homing_failures_ = 0;
+  std::string homing_error_;
+  double next_homing_s_ = 0.0;
+  double home_timeout_s_ = 10.0, home_retry_s_ = 1.0, home_retry_max_s_ = 30.0;
+  std::thread homing_thread_;
+  std::mutex stop_mutex_;
+  std::condition_variable stop_cv_;
+  bool stopping_ = false;
   std::vector<ros::ServiceServer> services_;
   ros::Publisher joint_states_, diagnostics_;
   ros::Timer poll_timer_;
