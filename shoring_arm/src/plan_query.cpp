@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <iomanip>
+#include <limits>
 #include <optional>
 #include <sstream>
 
@@ -50,7 +51,10 @@ struct Query {
   bool json = false;
 };
 
-double number(const std::vector<std::string>& args, size_t& i, const std::string& option) {
+// A number of an option, finite and at most `limit` in magnitude (a block 1e300 m away is a
+// typo, not a query).
+double number(const std::vector<std::string>& args, size_t& i, const std::string& option,
+              double limit = std::numeric_limits<double>::max()) {
   if (i + 1 >= args.size()) throw ArgError(option + " needs more numbers");
   const std::string& text = args[++i];
   size_t used = 0;
@@ -63,8 +67,17 @@ double number(const std::vector<std::string>& args, size_t& i, const std::string
   if (used != text.size() || !std::isfinite(value)) {
     throw ArgError(option + ": '" + text + "' is not a number");
   }
+  if (std::abs(value) > limit) {
+    std::ostringstream message;
+    message << option << ": '" << text << "' is beyond +-" << limit;
+    throw ArgError(message.str());
+  }
   return value;
 }
+
+// Far beyond the arm's reach (about 1 m) and its joints' range, yet no typo passes them.
+constexpr double kMaxReachM = 100.0;
+constexpr double kMaxAngleRad = 100.0;
 
 Query parse(const std::vector<std::string>& args, const std::string& default_urdf,
             const std::string& default_config) {
@@ -77,10 +90,10 @@ Query parse(const std::vector<std::string>& args, const std::string& default_urd
       if (query.have_operation) throw ArgError("give one of --pick and --place, once");
       query.have_operation = true;
       query.pick = arg == "--pick";
-      query.x = number(args, i, arg);
-      query.y = number(args, i, arg);
-      query.z = number(args, i, arg);
-      query.yaw = number(args, i, arg);
+      query.x = number(args, i, arg, kMaxReachM);
+      query.y = number(args, i, arg, kMaxReachM);
+      query.z = number(args, i, arg, kMaxReachM);
+      query.yaw = number(args, i, arg, kMaxAngleRad);
     } else if (arg == "--obstacle-box") {
       Box box;
       box.id = "obstacle_" + std::to_string(query.obstacles.size() + 1);
@@ -91,15 +104,16 @@ Query parse(const std::vector<std::string>& args, const std::string& default_urd
     } else if (arg == "--block") {
       Box box;
       box.id = "block_" + std::to_string(query.blocks.size() + 1);
-      for (int k = 0; k < 3; ++k) box.pose.translation()[k] = number(args, i, arg);
-      box.pose.rotate(Eigen::AngleAxisd(number(args, i, arg), Eigen::Vector3d::UnitZ()));
+      for (int k = 0; k < 3; ++k) box.pose.translation()[k] = number(args, i, arg, kMaxReachM);
+      box.pose.rotate(
+          Eigen::AngleAxisd(number(args, i, arg, kMaxAngleRad), Eigen::Vector3d::UnitZ()));
       query.blocks.push_back(box);
     } else if (arg == "--block-size") {
-      for (int k = 0; k < 3; ++k) query.block_size[k] = number(args, i, arg);
+      for (int k = 0; k < 3; ++k) query.block_size[k] = number(args, i, arg, kMaxReachM);
       if (!(query.block_size.minCoeff() > 0.0)) throw ArgError("--block-size: sizes must be > 0");
     } else if (arg == "--start") {
       JointValues start;
-      for (int k = 0; k < kArmDof; ++k) start[k] = number(args, i, arg);
+      for (int k = 0; k < kArmDof; ++k) start[k] = number(args, i, arg, kMaxAngleRad);
       query.start = start;
     } else if (arg == "--planner") {
       if (i + 1 >= args.size()) throw ArgError("--planner needs a name");
@@ -235,6 +249,10 @@ int planQueryMain(const std::vector<std::string>& args, const std::string& defau
     printJson(out, query, result);
   } else {
     printText(out, query, result);
+  }
+  if (!out.flush()) {  // `plan_query ... >&-`: the result is lost, and that is no success
+    err << "plan_query: cannot write the result: standard output is closed\n";
+    return 2;
   }
   if (result.success) return 0;
   return result.failure == Failure::kInvalidInput ? 2 : 1;

@@ -5,6 +5,7 @@
 #include <fcl/geometry/shape/sphere.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -106,8 +107,11 @@ std::shared_ptr<const RobotModel> RobotModel::fromUrdfFile(const std::string& pa
                                                            const std::string& base_link,
                                                            const std::string& tip_link,
                                                            double acceleration_rad_s2) {
+  std::error_code code;
   std::ifstream file(path);
-  if (!file) throw InputError("cannot read the URDF file '" + path + "'");
+  if (!file || !std::filesystem::is_regular_file(path, code)) {
+    throw InputError("cannot read the URDF file '" + path + "' (missing or not a regular file)");
+  }
   std::stringstream text;
   text << file.rdbuf();
   return fromUrdfString(text.str(), base_link, tip_link, acceleration_rad_s2);

@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <filesystem>
 
 namespace shoring_arm {
 
@@ -52,10 +53,16 @@ JointValues checkNamedConfiguration(const std::string& where, const std::vector<
 }
 
 NamedConfigurations readNamedConfigurationsFile(const std::string& path, const RobotModel& model) {
+  // A directory opens as a stream and fails only when read, with an exception of its own.
+  std::error_code code;
+  if (!std::filesystem::is_regular_file(path, code)) {
+    throw InputError("cannot read named configurations from '" + path +
+                     "': not a regular file (missing or a directory)");
+  }
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& error) {
+  } catch (const std::exception& error) {
     throw InputError("cannot read named configurations from '" + path + "': " + error.what());
   }
   const YAML::Node named = root.IsMap() ? root["named_configurations"] : YAML::Node();
@@ -64,6 +71,10 @@ NamedConfigurations readNamedConfigurationsFile(const std::string& path, const R
   }
   NamedConfigurations out;
   for (const auto& entry : named) {
+    if (!entry.first.IsScalar()) {
+      throw InputError(path + ":" + std::to_string(entry.first.Mark().line + 1) +
+                       ": named_configurations: a name must be a text");
+    }
     const std::string name = entry.first.as<std::string>();
     const std::string where = path + ":" + std::to_string(entry.second.Mark().line + 1) +
                               ": named_configurations/" + name;

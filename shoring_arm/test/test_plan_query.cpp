@@ -79,5 +79,24 @@ TEST(PlanQuery, BadInputExitsWithTwo) {
   EXPECT_EQ(run({"--help"}).code, 0);
 }
 
+TEST(PlanQuery, DirectoriesAndFarNumbersAreBadInput) {
+  // A directory opens as a stream and used to throw out of the reader (abort).
+  QueryRun r = run({"--pick", "0.8", "0", "0.05", "0", "--config", "/tmp"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(has(r.err, "'/tmp': not a regular file")) << r.err;
+  r = run({"--pick", "0.8", "0", "0.05", "0", "--urdf", "/tmp"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(has(r.err, "'/tmp' (missing or not a regular file)")) << r.err;
+  for (const auto& args : std::vector<std::vector<std::string>>{
+           {"--pick", "1e300", "0", "0.05", "0"},
+           {"--pick", "0.8", "0", "0.05", "1e9"},
+           {"--pick", "0.8", "0", "0.05", "0", "--block-size", "1e6", "0.6", "0.1"},
+           {"--pick", "0.8", "0", "0.05", "0", "--start", "1e300", "0", "0", "0", "0", "0"}}) {
+    r = run(args);
+    EXPECT_EQ(r.code, 2) << r.out;
+    EXPECT_TRUE(has(r.err, "is beyond +-100")) << r.err;
+  }
+}
+
 }  // namespace
 }  // namespace shoring_arm::test

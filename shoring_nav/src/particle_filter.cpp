@@ -4,16 +4,49 @@
 #include <cmath>
 #include <numeric>
 #include <set>
+#include <sstream>
+#include <stdexcept>
 #include <tuple>
 
 namespace shoring_nav {
 
+namespace {
+void checkRange(const char* name, double value, double low, double high, bool open_low = false) {
+  if (!std::isfinite(value) || value < low || value > high || (open_low && value == low)) {
+    std::ostringstream text;
+    text << "particle filter: " << name << " is " << value << ", not a finite number in "
+         << (open_low ? "(" : "[") << low << ", " << high << "]";
+    throw std::invalid_argument(text.str());
+  }
+}
+}  // namespace
+
+void checkParticleFilterParams(const ParticleFilterParams& p) {
+  checkRange("min_particles", p.min_particles, 1, kMaxParticles);
+  checkRange("max_particles", p.max_particles, p.min_particles, kMaxParticles);
+  checkRange("kld_err", p.kld_err, 0.0, 1.0, true);
+  checkRange("kld_z", p.kld_z, 0.0, 1.0, true);
+  checkRange("update_min_d", p.update_min_d, 0.0, 100.0);
+  checkRange("update_min_a", p.update_min_a, 0.0, 2 * M_PI);
+  checkRange("resample_interval", p.resample_interval, 1, 1000);
+  checkRange("odom_alpha1", p.odom_alpha1, 0.0, 10.0);
+  checkRange("odom_alpha2", p.odom_alpha2, 0.0, 10.0);
+  checkRange("odom_alpha3", p.odom_alpha3, 0.0, 10.0);
+  checkRange("odom_alpha4", p.odom_alpha4, 0.0, 10.0);
+  checkRange("laser_z_hit", p.laser_z_hit, 0.0, 1.0);
+  checkRange("laser_z_rand", p.laser_z_rand, 0.0, 1.0);
+  checkRange("laser_z_hit + laser_z_rand", p.laser_z_hit + p.laser_z_rand, 0.0, 2.0, true);
+  checkRange("laser_sigma_hit", p.laser_sigma_hit, 0.0, 10.0, true);
+  checkRange("laser_likelihood_max_dist", p.laser_likelihood_max_dist, 0.0, 100.0, true);
+  checkRange("laser_max_beams", p.laser_max_beams, 1, 100000);
+  checkRange("bin_size_xy_m", p.bin_size_xy_m, 0.0, 100.0, true);
+  checkRange("bin_size_yaw_rad", p.bin_size_yaw_rad, 0.0, 2 * M_PI, true);
+}
+
 ParticleFilter::ParticleFilter(const OccupancyMap& map, const ParticleFilterParams& params,
                                unsigned seed)
     : map_(map), params_(params), rng_(seed) {
-  if (params_.min_particles < 1 || params_.max_particles < params_.min_particles) {
-    throw std::invalid_argument("particle filter: need 1 <= min_particles <= max_particles");
-  }
+  checkParticleFilterParams(params_);
   buildLikelihoodField();
 }
 
@@ -55,6 +88,12 @@ double ParticleFilter::likelihoodDistance(double x, double y) const {
 
 void ParticleFilter::initialize(const Pose2D& mean, double std_x_m, double std_y_m,
                                 double std_yaw_rad) {
+  checkRange("initial pose x", mean.x, -1e6, 1e6);
+  checkRange("initial pose y", mean.y, -1e6, 1e6);
+  checkRange("initial pose yaw", mean.yaw, -1e6, 1e6);
+  checkRange("initial standard deviation of x", std_x_m, 0.0, 1e6);
+  checkRange("initial standard deviation of y", std_y_m, 0.0, 1e6);
+  checkRange("initial standard deviation of yaw", std_yaw_rad, 0.0, 1e6);
   std::normal_distribution<double> nx(0.0, std_x_m), ny(0.0, std_y_m), nyaw(0.0, std_yaw_rad);
   const int n = params_.adaptive ? params_.max_particles / 2 : params_.max_particles;
   particles_.assign(std::max(n, params_.min_particles), Particle{});

@@ -2,6 +2,8 @@
 
 #include <std_srvs/Trigger.h>
 
+#include <cmath>
+
 #include "shoring_can_driver/candump_log.h"
 
 namespace shoring_can_driver {
@@ -12,6 +14,20 @@ DeviceSimulatorNode::DeviceSimulatorNode(ros::NodeHandle&, ros::NodeHandle& pnh)
   if (bus.isVirtual()) {
     throw CanError("~bus '" + bus.str() + "' is in-process: use the drivers' ~simulate instead");
   }
+  // Every number checked before anything starts, as the drivers check theirs (arm_driver's
+  // ~sim_speed_factor range; the gripper's 11-bit ids, two different ones; its stroke).
+  const double speed_factor = ros_glue::numberParameter(pnh_, "sim_speed_factor", 1.5, 0.1, 100);
+  const double command_value =
+      ros_glue::numberParameter(pnh_, "gripper_command_can_id", 0x300, 0, 0x7FF);
+  const double reply_value =
+      ros_glue::numberParameter(pnh_, "gripper_reply_can_id", 0x301, 0, 0x7FF);
+  const double part_width_mm =
+      ros_glue::numberParameter(pnh_, "sim_part_width_mm", 80.0, 0.0, 110.0);
+  if (command_value != std::floor(command_value) || reply_value != std::floor(reply_value) ||
+      command_value == reply_value) {
+    throw CanError(pnh_.resolveName("gripper_command_can_id") + " and " +
+                   pnh_.resolveName("gripper_reply_can_id") + " must be two different integers");
+  }
   internal_ = std::make_shared<VirtualBus>(ros::this_node::getName());
   outside_ = makeTransport(bus);
   bridge_ = std::make_unique<BusBridge>(internal_, *outside_);
@@ -19,24 +35,22 @@ DeviceSimulatorNode::DeviceSimulatorNode(ros::NodeHandle&, ros::NodeHandle& pnh)
   const std::string config_path = pnh_.param<std::string>("bus_config", "");
   if (!config_path.empty()) {
     config_ = loadBusConfig(config_path);
-    drives_ =
-        std::make_unique<SimulatedChain>(internal_, config_, pnh_.param("sim_speed_factor", 1.5));
+    drives_ = std::make_unique<SimulatedChain>(internal_, config_, speed_factor);
     drive_services_ = std::make_unique<ros_glue::SimulationServices>(pnh_, *drives_, config_);
     drives_->powerOn();
     ROS_INFO("device_simulator: %zu simulated drives of %s on %s", drives_->size(),
              config_path.c_str(), outside_->name().c_str());
   }
   if (pnh_.param("gripper", false)) {
-    gripper_ = std::make_unique<SimWsgGripper>(
-        internal_, uint32_t(pnh_.param("gripper_command_can_id", 0x300)),
-        uint32_t(pnh_.param("gripper_reply_can_id", 0x301)));
+    gripper_ =
+        std::make_unique<SimWsgGripper>(internal_, uint32_t(command_value), uint32_t(reply_value));
     gripper_runner_.add([this](SimulationRunner::Clock::time_point now) { gripper_->tick(now); });
     gripper_runner_.start();
     using Req = std_srvs::Trigger::Request;
     using Res = std_srvs::Trigger::Response;
     gripper_services_.push_back(
-        pnh_.advertiseService<Req, Res>("sim/insert_part", [this](Req&, Res& res) {
-          gripper_->setPart(pnh_.param("sim_part_width_mm", 80.0));
+        pnh_.advertiseService<Req, Res>("sim/insert_part", [this, part_width_mm](Req&, Res& res) {
+          gripper_->setPart(part_width_mm);
           res.success = true;
           return true;
         }));

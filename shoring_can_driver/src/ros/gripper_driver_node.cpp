@@ -12,16 +12,28 @@ namespace shoring_can_driver {
 
 GripperDriverNode::GripperDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
     : nh_(nh), pnh_(pnh) {
-  const uint32_t command_id = uint32_t(pnh_.param("command_can_id", 0x300));
-  const uint32_t reply_id = uint32_t(pnh_.param("reply_can_id", 0x301));
+  using ros_glue::numberParameter;
+  // 11-bit identifiers (checked as numbers before the narrowing), and two different ones.
+  const double command_value = numberParameter(pnh_, "command_can_id", 0x300, 0, 0x7FF);
+  const double reply_value = numberParameter(pnh_, "reply_can_id", 0x301, 0, 0x7FF);
+  const uint32_t command_id = uint32_t(command_value), reply_id = uint32_t(reply_value);
+  if (command_id != command_value || reply_id != reply_value || command_id == reply_id) {
+    throw CanError(pnh_.resolveName("command_can_id") + " and " + pnh_.resolveName("reply_can_id") +
+                   " must be two different integers");
+  }
+  // The WSG 50's stroke is 110 mm and its rating 80 N (the simulator's limits).
   wsg::GripperLimits limits;
-  limits.max_force_n = pnh_.param("max_force_n", limits.max_force_n);
-  limits.open_width_mm = pnh_.param("open_width_mm", limits.open_width_mm);
-  limits.closed_width_mm = pnh_.param("closed_width_mm", limits.closed_width_mm);
-  limits.speed_mm_s = pnh_.param("speed_mm_s", limits.speed_mm_s);
+  limits.max_force_n = numberParameter(pnh_, "max_force_n", limits.max_force_n, 1.0, 80.0);
+  limits.open_width_mm = numberParameter(pnh_, "open_width_mm", limits.open_width_mm, 0.0, 110.0);
+  limits.closed_width_mm =
+      numberParameter(pnh_, "closed_width_mm", limits.closed_width_mm, 0.0, 110.0);
+  limits.speed_mm_s = numberParameter(pnh_, "speed_mm_s", limits.speed_mm_s, 0.1, 420.0);
   if (!(limits.closed_width_mm < limits.open_width_mm)) {
     throw std::invalid_argument("~closed_width_mm must be below ~open_width_mm");
   }
+  const double publish_rate_hz = numberParameter(pnh_, "publish_rate_hz", 10.0, 0.1, 1000.0);
+  const double part_width_mm = numberParameter(pnh_, "sim_part_width_mm", 80.0, 0.0, 110.0);
+  numberParameter(pnh_, "grasp_force_n", limits.max_force_n, 1.0, limits.max_force_n);
   home_timeout_s_ = ros_glue::numberParameter(pnh_, "home_timeout_s", 10.0, 0.1, 600.0);
   home_retry_s_ = ros_glue::numberParameter(pnh_, "home_retry_s", 1.0, 0.0, 3600.0);
   home_retry_max_s_ =
@@ -58,8 +70,8 @@ GripperDriverNode::GripperDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
             return true;
           }));
     };
-    add_sim("sim/insert_part", [this] {
-      const double w = pnh_.param("sim_part_width_mm", 80.0);
+    add_sim("sim/insert_part", [this, part_width_mm] {
+      const double w = part_width_mm;
       sim_->setPart(w);
       return "simulated part of " + std::to_string(w) + " mm between the fingers";
     });
@@ -94,7 +106,9 @@ GripperDriverNode::GripperDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
            std::to_string(gripper_->openingWidthMm()) + " mm";
   });
   add("grasp", [this] {
-    const double force = pnh_.param("grasp_force_n", gripper_->limits().max_force_n);
+    // read at each call (the force for the next part); checked, a bad one fails the grasp
+    const double force = ros_glue::numberParameter(
+        pnh_, "grasp_force_n", gripper_->limits().max_force_n, 1.0, gripper_->limits().max_force_n);
     if (!gripper_->graspWithForce(force)) throw std::runtime_error("no part between the fingers");
     return "holding a part with " + std::to_string(gripper_->forceN()) + " N at " +
            std::to_string(gripper_->openingWidthMm()) + " mm";
@@ -111,8 +125,8 @@ GripperDriverNode::GripperDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
     std::lock_guard<std::mutex> state(state_mutex_);
     if (homing_error_.empty()) homing_error_ = "~home_on_start is false: call ~home";
   }
-  poll_timer_ = nh_.createTimer(ros::Duration(1.0 / pnh_.param("publish_rate_hz", 10.0)),
-                                &GripperDriverNode::poll, this);
+  poll_timer_ =
+      nh_.createTimer(ros::Duration(1.0 / publish_rate_hz), &GripperDriverNode::poll, this);
 }
 
 GripperDriverNode::~GripperDriverNode() {

@@ -6,8 +6,10 @@ Exit status: 0 success, 2 bad input (an unknown atom or frame, a bad world or st
 import argparse
 import json
 import math
+import os
 import sys
 
+from shoring_common.cli_output import stdout_closed, write_stdout
 from shoring_common.terms import TermSyntaxError, parse_atom
 from shoring_common.yamldoc import YamlDocument, YamlFileError, read_text
 
@@ -15,6 +17,7 @@ from .grounding import Grounding, GroundingError
 from .world import WorldFileError, load_world
 
 EXIT_OK, EXIT_BAD_INPUT = 0, 2
+DRAW_SUFFIXES = (".png", ".svg", ".pdf")
 
 
 class StateFileError(YamlFileError):
@@ -69,17 +72,16 @@ def pose_main(argv=None):
     except (WorldFileError, StateFileError, GroundingError) as error:
         return _fail("pose", error)
     summary = {"atom": args.atom, "frame": target, "relative_to": reference, **pose.as_dict()}
-    if args.json:
-        print(json.dumps(summary))
-        return EXIT_OK
     q = summary["quaternion"]
-    print(f"{args.atom} (frame {target}) in {reference}:")
-    print(
+    text = (
+        json.dumps(summary)
+        if args.json
+        else f"{args.atom} (frame {target}) in {reference}:\n"
         f"  x {pose.x:.4f} m  y {pose.y:.4f} m  z {pose.z:.4f} m  yaw {pose.yaw:.4f} rad"
-        f" ({math.degrees(pose.yaw):.1f} deg)"
+        f" ({math.degrees(pose.yaw):.1f} deg)\n"
+        f"  quaternion x {q['x']:.4f}  y {q['y']:.4f}  z {q['z']:.4f}  w {q['w']:.4f}"
     )
-    print(f"  quaternion x {q['x']:.4f}  y {q['y']:.4f}  z {q['z']:.4f}  w {q['w']:.4f}")
-    return EXIT_OK
+    return EXIT_OK if write_stdout(text + "\n") else stdout_closed("pose")
 
 
 def draw_main(argv=None):
@@ -88,6 +90,13 @@ def draw_main(argv=None):
     parser.add_argument("out", help="output image (PNG, SVG or PDF by its suffix)")
     parser.add_argument("--state", help="state file (YAML, key state: atoms): draw placed blocks")
     args = parser.parse_args(argv)
+    # matplotlib would add ".png" to a name without a suffix (a directory, ""): another file
+    suffix = os.path.splitext(args.out)[1].lower()
+    if os.path.isdir(args.out) or suffix not in DRAW_SUFFIXES:
+        return _fail(
+            "draw_world",
+            f"output {args.out!r}: give a file name ending in {', '.join(DRAW_SUFFIXES)}",
+        )
     try:
         grounding = Grounding(load_world(args.world))
         state = grounding.ground_state(load_state_atoms(args.state)) if args.state else None
@@ -99,5 +108,6 @@ def draw_main(argv=None):
         draw_world(grounding, args.out, state)
     except (OSError, ValueError) as error:
         return _fail("draw_world", f"cannot write {args.out}: {error}")
-    print(f"draw_world: wrote {args.out}")
+    # The picture is written; a closed standard output only loses this line.
+    write_stdout(f"draw_world: wrote {args.out}\n")
     return EXIT_OK

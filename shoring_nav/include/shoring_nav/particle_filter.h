@@ -41,12 +41,19 @@ struct Particle {
   double weight = 0.0;
 };
 
+// Throws std::invalid_argument naming the first parameter (by AMCL's name) that is not finite
+// or outside its range: counts 1..kMaxParticles, probabilities in (0, 1), noise factors 0..10,
+// distances 0..100 m, ...
+constexpr int kMaxParticles = 1000000;
+void checkParticleFilterParams(const ParticleFilterParams& params);
+
 class ParticleFilter {
  public:
   ParticleFilter(const OccupancyMap& map, const ParticleFilterParams& params = {},
                  unsigned seed = 1);
 
-  // Spreads max(min_particles, ...) particles around a pose (initialpose).
+  // Spreads max(min_particles, ...) particles around a pose (initialpose). A mean that is not
+  // finite or a standard deviation that is negative or not finite is std::invalid_argument.
   void initialize(const Pose2D& mean, double std_x_m, double std_y_m, double std_yaw_rad);
   // Odometry pose (odom frame) and a scan at the same time, its sensor_pose the laser's mount
   // in the base frame. Returns true when the filter

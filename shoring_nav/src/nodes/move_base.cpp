@@ -11,6 +11,9 @@
 int main(int argc, char** argv) {
   ros::init(argc, argv, "move_base");
   shoring_common::bridgeLogToRosout();
+  // Held for the whole run: when the node's own handles go (a bad parameter), roscpp would
+  // shut down, and its console with it, before the fatal line below is printed.
+  ros::NodeHandle keep_ros_up;
   try {
     shoring_nav::MoveBaseNode node;
     ros::spin();

@@ -191,7 +191,10 @@ int main(int argc, char** argv) {
     } else {
       out << "no path (" << shoring_nav::planStatusName(result.status) << "): " << result.reason;
     }
-    std::cout << out.str() << std::endl;
+    if (!(std::cout << out.str() << std::endl)) {  // `plan_path ... >&-`: the result is lost
+      std::cerr << "plan_path: cannot write the result: standard output is closed\n";
+      return 2;
+    }
     return result.found() ? 0 : 1;
   } catch (const shoring_nav::MapError& e) {
     return badInput(e.what(), json);

@@ -3,47 +3,87 @@
 #include <geometry_msgs/PoseArray.h>
 #include <tf2/LinearMath/Transform.h>
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 #include "shoring_nav/ros/ros_glue.h"
 
 namespace shoring_nav {
 
+namespace {
+// Typed reads: a parameter of the wrong type is an error naming it, never the default.
+std::string text(const ros::NodeHandle& pnh, const std::string& name, const std::string& fallback) {
+  std::string value = fallback;
+  if (pnh.hasParam(name) && (!pnh.getParam(name, value) || value.empty()))
+    throw std::invalid_argument(pnh.resolveName(name) + " must be a non-empty text");
+  return value;
+}
+
+double number(const ros::NodeHandle& pnh, const std::string& name, double fallback) {
+  double value = fallback;
+  if (pnh.hasParam(name) && !pnh.getParam(name, value))
+    throw std::invalid_argument(pnh.resolveName(name) + " must be a number");
+  return value;
+}
+
+// Read as a number first: roscpp would round a double into an int without a word.
+int integer(const ros::NodeHandle& pnh, const std::string& name, int fallback) {
+  const double value = number(pnh, name, fallback);
+  if (!(std::abs(value) <= 1e9) || value != std::floor(value))
+    throw std::invalid_argument(pnh.resolveName(name) + " is " + std::to_string(value) +
+                                ": give an integer");
+  return static_cast<int>(value);
+}
+}  // namespace
+
 LocalizationNode::LocalizationNode() : pnh_("~"), tf_listener_(tf_buffer_) {
-  pnh_.param<std::string>("global_frame_id", global_frame_, "map");
-  pnh_.param<std::string>("odom_frame_id", odom_frame_, "odom");
-  pnh_.param<std::string>("base_frame_id", base_frame_, "base_link");
-  pnh_.param("transform_tolerance", transform_tolerance_, 0.1);
-  pnh_.param("min_particles", params_.min_particles, params_.min_particles);
-  pnh_.param("max_particles", params_.max_particles, params_.max_particles);
-  pnh_.param("kld_err", params_.kld_err, params_.kld_err);
-  pnh_.param("kld_z", params_.kld_z, params_.kld_z);
-  pnh_.param("update_min_d", params_.update_min_d, params_.update_min_d);
-  pnh_.param("update_min_a", params_.update_min_a, params_.update_min_a);
-  pnh_.param("resample_interval", params_.resample_interval, params_.resample_interval);
-  pnh_.param("odom_alpha1", params_.odom_alpha1, params_.odom_alpha1);
-  pnh_.param("odom_alpha2", params_.odom_alpha2, params_.odom_alpha2);
-  pnh_.param("odom_alpha3", params_.odom_alpha3, params_.odom_alpha3);
-  pnh_.param("odom_alpha4", params_.odom_alpha4, params_.odom_alpha4);
-  pnh_.param("laser_z_hit", params_.laser_z_hit, params_.laser_z_hit);
-  pnh_.param("laser_z_rand", params_.laser_z_rand, params_.laser_z_rand);
-  pnh_.param("laser_sigma_hit", params_.laser_sigma_hit, params_.laser_sigma_hit);
-  pnh_.param("laser_likelihood_max_dist", params_.laser_likelihood_max_dist,
-             params_.laser_likelihood_max_dist);
-  pnh_.param("laser_max_beams", params_.laser_max_beams, params_.laser_max_beams);
-  std::string resampling;
-  pnh_.param<std::string>("resampling", resampling, "kld");
+  global_frame_ = text(pnh_, "global_frame_id", "map");
+  odom_frame_ = text(pnh_, "odom_frame_id", "odom");
+  base_frame_ = text(pnh_, "base_frame_id", "base_link");
+  transform_tolerance_ = number(pnh_, "transform_tolerance", 0.1);
+  if (!(transform_tolerance_ >= 0.0 && transform_tolerance_ <= 100.0))
+    throw std::invalid_argument(pnh_.resolveName("transform_tolerance") + " is " +
+                                std::to_string(transform_tolerance_) + ": give 0..100 s");
+  params_.min_particles = integer(pnh_, "min_particles", params_.min_particles);
+  params_.max_particles = integer(pnh_, "max_particles", params_.max_particles);
+  params_.kld_err = number(pnh_, "kld_err", params_.kld_err);
+  params_.kld_z = number(pnh_, "kld_z", params_.kld_z);
+  params_.update_min_d = number(pnh_, "update_min_d", params_.update_min_d);
+  params_.update_min_a = number(pnh_, "update_min_a", params_.update_min_a);
+  params_.resample_interval = integer(pnh_, "resample_interval", params_.resample_interval);
+  params_.odom_alpha1 = number(pnh_, "odom_alpha1", params_.odom_alpha1);
+  params_.odom_alpha2 = number(pnh_, "odom_alpha2", params_.odom_alpha2);
+  params_.odom_alpha3 = number(pnh_, "odom_alpha3", params_.odom_alpha3);
+  params_.odom_alpha4 = number(pnh_, "odom_alpha4", params_.odom_alpha4);
+  params_.laser_z_hit = number(pnh_, "laser_z_hit", params_.laser_z_hit);
+  params_.laser_z_rand = number(pnh_, "laser_z_rand", params_.laser_z_rand);
+  params_.laser_sigma_hit = number(pnh_, "laser_sigma_hit", params_.laser_sigma_hit);
+  params_.laser_likelihood_max_dist =
+      number(pnh_, "laser_likelihood_max_dist", params_.laser_likelihood_max_dist);
+  params_.laser_max_beams = integer(pnh_, "laser_max_beams", params_.laser_max_beams);
+  const std::string resampling = text(pnh_, "resampling", "kld");
   if (resampling != "kld" && resampling != "fixed") {
     throw std::invalid_argument("~resampling must be 'kld' or 'fixed', not '" + resampling + "'");
   }
   params_.adaptive = resampling == "kld";
-  pnh_.param("initial_pose_x", initial_.x, 0.0);
-  pnh_.param("initial_pose_y", initial_.y, 0.0);
-  pnh_.param("initial_pose_a", initial_.yaw, 0.0);
-  pnh_.param("initial_cov_xx", initial_cov_[0], 0.25);
-  pnh_.param("initial_cov_yy", initial_cov_[1], 0.25);
-  pnh_.param("initial_cov_aa", initial_cov_[2], std::pow(M_PI / 12, 2));
+  checkParticleFilterParams(params_);  // at start-up, not when the map arrives
+  initial_.x = number(pnh_, "initial_pose_x", 0.0);
+  initial_.y = number(pnh_, "initial_pose_y", 0.0);
+  initial_.yaw = number(pnh_, "initial_pose_a", 0.0);
+  initial_cov_[0] = number(pnh_, "initial_cov_xx", 0.25);
+  initial_cov_[1] = number(pnh_, "initial_cov_yy", 0.25);
+  initial_cov_[2] = number(pnh_, "initial_cov_aa", std::pow(M_PI / 12, 2));
+  const char* names[] = {"initial_pose_x", "initial_pose_y", "initial_pose_a",
+                         "initial_cov_xx", "initial_cov_yy", "initial_cov_aa"};
+  const double values[] = {initial_.x,      initial_.y,      initial_.yaw,
+                           initial_cov_[0], initial_cov_[1], initial_cov_[2]};
+  for (int k = 0; k < 6; ++k) {
+    if (!(std::abs(values[k]) <= 1e6) || (k >= 3 && values[k] < 0.0))
+      throw std::invalid_argument(pnh_.resolveName(names[k]) + " is " + std::to_string(values[k]) +
+                                  ": give a finite number" + (k >= 3 ? " >= 0" : ""));
+  }
   pose_pub_ = nh_.advertise<geometry_msgs::PoseWithCovarianceStamped>("amcl_pose", 2, true);
   cloud_pub_ = nh_.advertise<geometry_msgs::PoseArray>("particlecloud", 2, true);
   map_sub_ = nh_.subscribe("map", 1, &LocalizationNode::onMap, this);
@@ -52,7 +92,14 @@ LocalizationNode::LocalizationNode() : pnh_("~"), tf_listener_(tf_buffer_) {
 }
 
 void LocalizationNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
-  filter_ = std::make_unique<ParticleFilter>(fromGridMsg(*msg), params_);
+  const OccupancyMap map = fromGridMsg(*msg);
+  try {
+    checkMap(map);  // a grid whose size, resolution or origin is wrong would be read past its end
+  } catch (const std::invalid_argument& e) {
+    ROS_ERROR("localization: map ignored: %s", e.what());
+    return;
+  }
+  filter_ = std::make_unique<ParticleFilter>(map, params_);
   filter_->initialize(initial_, std::sqrt(initial_cov_[0]), std::sqrt(initial_cov_[1]),
                       std::sqrt(initial_cov_[2]));
   ROS_INFO("localization: map received; %zu particles around (%.2f, %.2f, %.2f)",
@@ -66,10 +113,21 @@ void LocalizationNode::onInitialPose(
              msg->header.frame_id.c_str(), global_frame_.c_str());
     return;
   }
-  initial_ = toPose2D(msg->pose.pose);
-  initial_cov_[0] = msg->pose.covariance[0];
-  initial_cov_[1] = msg->pose.covariance[7];
-  initial_cov_[2] = msg->pose.covariance[35];
+  const Pose2D pose = toPose2D(msg->pose.pose);
+  const double cov[3] = {msg->pose.covariance[0], msg->pose.covariance[7],
+                         msg->pose.covariance[35]};
+  // NaN or negative numbers would spread the particles to NaN: refused, the filter untouched.
+  if (!(std::isfinite(pose.x) && std::isfinite(pose.y) && std::isfinite(pose.yaw) &&
+        cov[0] >= 0.0 && cov[1] >= 0.0 && cov[2] >= 0.0 &&
+        std::isfinite(cov[0] + cov[1] + cov[2]))) {
+    ROS_ERROR(
+        "localization: initialpose ignored: pose (%g, %g, %g) or variances (%g, %g, %g) "
+        "not finite or negative",
+        pose.x, pose.y, pose.yaw, cov[0], cov[1], cov[2]);
+    return;
+  }
+  initial_ = pose;
+  std::copy(cov, cov + 3, initial_cov_);
   if (filter_) {
     filter_->initialize(initial_, std::sqrt(initial_cov_[0]), std::sqrt(initial_cov_[1]),
                         std::sqrt(initial_cov_[2]));

@@ -7,9 +7,9 @@ away or hit a cap), 2 bad input.
 import argparse
 import json
 import math
-import os
 import sys
 
+from shoring_common.cli_output import stdout_closed, write_stdout
 from shoring_common.terms import format_term
 
 from .problem_io import ProblemFileError, load_problem
@@ -232,10 +232,8 @@ def main(argv=None):
     if verifier is None:
         calls = 0
     summary = result_to_dict(problem, result, args.verifier, calls)
-    try:
-        print(json.dumps(summary) if args.json else format_report(summary), flush=True)
-    except BrokenPipeError:  # `plan ... | head`: the reader left; that is not an error of ours
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+    if not write_stdout((json.dumps(summary) if args.json else format_report(summary)) + "\n"):
+        return stdout_closed("plan")
     if not result.found and not args.json:
         print(f"plan: no plan: {result.message}", file=sys.stderr)
     return EXIT_FOUND if result.found else EXIT_NO_PLAN

@@ -3,6 +3,8 @@
 import argparse
 import sys
 
+from shoring_common.cli_output import stdout_closed, write_stdout
+
 from .cli import bounded_int
 from .generate import GRAB_POSITIONS, LEVELS, PER_LEVEL, TOWER_POSITIONS_MAX, make_problem_text
 
@@ -55,8 +57,7 @@ def main(argv=None):
         flag = "--infeasible" if "infeasible" in str(error) else "--tower-positions"
         parser.error(f"argument {flag}: {error}")
     if args.out == "-":
-        sys.stdout.write(text)
-        return 0
+        return 0 if write_stdout(text) else stdout_closed("make_problem")
     try:
         with open(args.out, "w", encoding="utf-8") as stream:
             stream.write(text)

@@ -114,6 +114,15 @@ def _shoring(doc, name):
         start = shoring.parse_robot_start(str(start_text))
     except (TermSyntaxError, ValueError) as error:
         raise doc.error(("tower", "robot_start"), str(error)) from None
+    # Only a place the problem has is a start; any other leaves the robot nowhere it can be.
+    places = {("tower", "n", i) for i in range(1, positions + 1)}
+    places |= {("heap", b, i) for b in blocks for i in range(1, grab + 1)}
+    if tuple(start[1:]) not in places:
+        raise doc.error(
+            ("tower", "robot_start"),
+            f"{format_term(start)} is no robot position of this problem: "
+            f"position(tower,n,1..{positions}) or position(heap,BLOCK,1..{grab})",
+        )
     if len(blocks) < height * per_level:
         raise doc.error(
             ("tower", "blocks"),
@@ -148,7 +157,9 @@ def load_problem_text(text, source="<string>"):
     if not isinstance(domain, str) or domain not in DOMAINS:
         raise doc.error(("domain",), f"unknown domain {domain!r} (known: {', '.join(DOMAINS)})")
     default_name = os.path.splitext(os.path.basename(source))[0]
-    name = str(doc.get(("name",), required=False, default=default_name))
+    name = doc.get(("name",), required=False, default=default_name)
+    if not isinstance(name, str) or not name:
+        raise doc.error(("name",), f"must be a non-empty text, got {name!r}")
     try:
         return DOMAINS[domain](doc, name)
     except DomainError as error:

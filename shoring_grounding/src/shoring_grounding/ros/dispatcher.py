@@ -103,8 +103,9 @@ class DispatcherNode:
         self.pick_place_name = str(params.get("pick_place_action", "arm_planner/pick_place"))
         self.server_wait_s = float(params.get("server_wait_s", 2.0))
         self.arm_timeout_s = float(params.get("arm_timeout_s", 30.0))
-        self.plan_tolerance_m = float(params.get("plan_tolerance_m", 0.0))
-        self.settle_s = float(params.get("known_objects_settle_s", 0.2))
+        # make_plan's tolerance: < 0 asks for move_base's default
+        self.plan_tolerance_m = _number(params, "plan_tolerance_m", 0.0, -1.0, 1e3, "metres")
+        self.settle_s = _number(params, "known_objects_settle_s", 0.2, 0.0, 60.0, "seconds")
         self.named_configurations_param = str(
             params.get("named_configurations_param", "/arm_planner/named_configurations")
         )
@@ -164,7 +165,7 @@ class DispatcherNode:
 
     @classmethod
     def from_parameters(cls):
-        return cls(rospy.get_param("~"))
+        return cls(rospy.get_param("~", {}))
 
     def start(self):
         self.server.start()
@@ -569,6 +570,15 @@ def checked_atoms(atoms):
         if any(isinstance(arg, str) and not arg for arg in atom[1:]):
             raise DispatchError(f"malformed state: {format_term(atom)} has an empty argument")
     return atoms
+
+
+def _number(params, name, default, low, high, unit):
+    value = params.get(name, default)
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not low <= value <= high:
+        raise DispatcherConfigError(
+            f"~{name}: a finite number of {unit} in [{low:g}, {high:g}], got {value!r}"
+        )
+    return float(value)
 
 
 def _positive(params, name, default):

@@ -155,7 +155,7 @@ class ExecutorNode:
 
     @classmethod
     def from_parameters(cls):
-        return cls(rospy.get_param("~"))
+        return cls(rospy.get_param("~", {}))
 
     # -- inputs --------------------------------------------------------------------------
 

@@ -10,6 +10,7 @@ Publishes: tf_static (every fixed frame), tf (block_<name> frames), ~markers
 Services: ~set_state (shoring_msgs/SetAbstractState), ~get_state (shoring_msgs/GetAbstractState).
 """
 
+import math
 import threading
 
 import rospy
@@ -37,7 +38,9 @@ class WorldModelConfigError(ValueError):
 
 
 def load_world_from_parameters(params):
-    world = load_from_parameters(params, "world", load_world, load_world_text)
+    world = load_from_parameters(
+        params, "world", load_world, load_world_text, WorldModelConfigError
+    )
     if world is None:
         raise WorldModelConfigError("set ~world_file (a world YAML) or ~world (the same inline)")
     return world
@@ -47,6 +50,8 @@ def initial_atoms(params, world):
     texts = params.get("initial_state")
     if texts is None:
         return [("block", b, "heap", 0, 0) for b in world.blocks]
+    if not isinstance(texts, list):
+        raise WorldModelConfigError(f"~initial_state: a list of atoms, got {texts!r}")
     try:
         return [parse_atom(str(t)) for t in texts]
     except TermSyntaxError as error:
@@ -56,7 +61,18 @@ def initial_atoms(params, world):
 class WorldModelNode:
     def __init__(self, params):
         world = load_world_from_parameters(params)
-        self.grounding = Grounding(world, params.get("gripper_frame", "gripper_tcp"))
+        gripper_frame = params.get("gripper_frame", "gripper_tcp")
+        if not isinstance(gripper_frame, str) or not gripper_frame:
+            raise WorldModelConfigError(f"~gripper_frame: a frame name, got {gripper_frame!r}")
+        rate_hz = params.get("publish_rate_hz", 10.0)
+        if isinstance(rate_hz, bool) or not isinstance(rate_hz, (int, float)):
+            rate_hz = math.nan
+        if not 0.01 <= rate_hz <= 1000.0:
+            raise WorldModelConfigError(
+                f"~publish_rate_hz: a finite number in [0.01, 1000], got "
+                f"{params.get('publish_rate_hz')!r}"
+            )
+        self.grounding = Grounding(world, gripper_frame)
         self._lock = threading.Lock()
         self.atoms = initial_atoms(params, world)
         try:
@@ -69,13 +85,13 @@ class WorldModelNode:
         self.state_pub = rospy.Publisher("~state", AbstractState, queue_size=1, latch=True)
         self.set_srv = rospy.Service("~set_state", SetAbstractState, self._on_set_state)
         self.get_srv = rospy.Service("~get_state", GetAbstractState, self._on_get_state)
-        self.period = rospy.Duration(1.0 / float(params.get("publish_rate_hz", 10.0)))
+        self.period = rospy.Duration(1.0 / rate_hz)
         with self._lock:
             self._render(self.grounded)
 
     @classmethod
     def from_parameters(cls):
-        return cls(rospy.get_param("~"))
+        return cls(rospy.get_param("~", {}))
 
     def start(self):
         self.static_broadcaster.sendTransform(static_transforms(self.grounding, rospy.Time.now()))

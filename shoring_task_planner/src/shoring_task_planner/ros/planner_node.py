@@ -38,7 +38,7 @@ from std_srvs.srv import Trigger, TriggerResponse
 from shoring_msgs.msg import Plan
 from shoring_msgs.srv import PlanFromState, PlanFromStateResponse
 
-from ..problem_io import ProblemFileError, load_problem, load_problem_text
+from ..problem_io import MAX_LENGTH_BOUND, ProblemFileError, load_problem, load_problem_text
 from ..search import (
     CHECK_MODES,
     HEURISTICS,
@@ -51,7 +51,7 @@ from ..search import (
 )
 from ..search.wastar import DEFAULT_WEIGHT, check_weight
 from ..strips import DomainError
-from ..verifiers import CachingVerifier, make_verifier
+from ..verifiers import VERIFIERS, CachingVerifier, make_verifier
 from .geometric_check import GeometricCheckUnavailable, GeometricCheckVerifier
 from .plan_message import result_to_plan_msg
 
@@ -61,7 +61,9 @@ class PlannerConfigError(ValueError):
 
 
 def load_problem_from_parameters(params):
-    problem = load_from_parameters(params, "problem", load_problem, load_problem_text)
+    problem = load_from_parameters(
+        params, "problem", load_problem, load_problem_text, PlannerConfigError
+    )
     if problem is None:
         raise PlannerConfigError("set ~problem_file (a problem YAML) or ~problem (the same inline)")
     return problem
@@ -89,14 +91,32 @@ class RejectingVerifier:
 class PlannerNode:
     def __init__(self, params):
         self.params = params
-        self.search = params.get("search", "dfs")
+        # Every parameter is read and checked here, so that a bad one stops the node at
+        # start-up naming it, not at the first plan.
+        self.search = _text(params, "search", "dfs")
+        self.max_length = _integer(params, "max_length", -1, -1, MAX_LENGTH_BOUND)
+        # 0: no limit (documented); NaN or a negative number is no way to say so.
+        self.max_seconds = _finite(params, "max_seconds", 0.0, 0.0, 1e6) or None
+        self.check_action = _text(params, "geometric_check_action", "")
+        self.offline_verifier = _text(params, "offline_verifier", "thesis")
+        if self.offline_verifier not in VERIFIERS:
+            raise PlannerConfigError(
+                f"~offline_verifier: unknown verifier {self.offline_verifier!r} "
+                f"(choose from {', '.join(VERIFIERS)})"
+            )
+        self.server_wait_s = _finite(params, "server_wait_s", 5.0, 0.0, 3600.0)
+        self.answer_timeout_s = _finite(params, "answer_timeout_s", 30.0, 1e-3, 3600.0)
+        self.fault_retry_s = _finite(params, "fault_retry_s", 0.0, 0.0, 3600.0)
+        self.cache_checks = _flag(params, "cache_checks", True)
+        self.plan_on_start = _flag(params, "plan_on_start", True)
         if self.search not in SEARCHES:
             raise PlannerConfigError(
                 f"~search: unknown search {self.search!r} ({', '.join(SEARCHES)})"
             )
         self.search_settings = self._search_settings(params)
+        optimizations = _text(params, "optimizations", "length,toggle,action")
         try:
-            self.options = SearchOptions.parse(params.get("optimizations", "length,toggle,action"))
+            self.options = SearchOptions.parse(optimizations)
         except ValueError as error:
             raise PlannerConfigError(f"~optimizations: {error}") from None
         self.problem = load_problem_from_parameters(params)
@@ -110,7 +130,7 @@ class PlannerNode:
 
     def _search_settings(self, params):
         """The heuristic and weight the search takes; PlannerConfigError names a bad one."""
-        heuristic = params.get("heuristic", "") or None
+        heuristic = _text(params, "heuristic", "") or None
         if heuristic is not None and heuristic not in HEURISTICS:
             raise PlannerConfigError(
                 f"~heuristic: unknown heuristic {heuristic!r} (choose from "
@@ -120,7 +140,7 @@ class PlannerNode:
             weight = check_weight(params.get("weight", DEFAULT_WEIGHT))
         except ValueError as error:
             raise PlannerConfigError(f"~weight: {error}") from None
-        checks = params.get("checks", "lazy")
+        checks = _text(params, "checks", "lazy")
         if checks not in CHECK_MODES:
             raise PlannerConfigError(
                 f"~checks: unknown check mode {checks!r} (choose from {', '.join(CHECK_MODES)})"
@@ -131,29 +151,27 @@ class PlannerNode:
 
     @classmethod
     def from_parameters(cls):
-        return cls(rospy.get_param("~"))
+        return cls(rospy.get_param("~", {}))
 
     def _verifier(self, problem):
         """The verifier and its name: the ROS server if configured, else the offline rule."""
-        action = self.params.get("geometric_check_action", "")
+        action = self.check_action
         if action:
             # One action client for the node's life: a client made anew for each plan (each
             # replan) can miss the answer to its first goal while its result subscriber is
             # still connecting.
             if self._check_client is None:
                 self._check_client = GeometricCheckVerifier(
-                    action,
-                    _finite(self.params, "answer_timeout_s", 30.0, 1e-3, 3600.0),
-                    _finite(self.params, "fault_retry_s", 0.0, 0.0, 3600.0),
+                    action, self.answer_timeout_s, self.fault_retry_s
                 )
             verifier = self._check_client
-            verifier.wait_for_server(float(self.params.get("server_wait_s", 5.0)))
-            if self.params.get("cache_checks", True):
+            verifier.wait_for_server(self.server_wait_s)
+            if self.cache_checks:
                 rospy.loginfo("planner: candidate actions go to %s, each distinct one once", action)
                 return CachingVerifier(verifier), "geometric_check"
             rospy.loginfo("planner: every candidate action goes to the geometric check %s", action)
             return verifier, "geometric_check"
-        name = self.params.get("offline_verifier", "thesis")
+        name = self.offline_verifier
         rospy.loginfo(
             "planner: no geometric check server configured (~geometric_check_action); "
             "planning offline with the %r verifier",
@@ -196,8 +214,8 @@ class PlannerNode:
                 " ".join(format_term(a) for a in rejected_actions),
             )
             verifier = RejectingVerifier(verifier, rejected_actions)
-        max_length = int(self.params.get("max_length", -1)) if problem is self.problem else -1
-        max_seconds = float(self.params.get("max_seconds", 0.0)) or None
+        max_length = self.max_length if problem is self.problem else -1
+        max_seconds = self.max_seconds
         try:
             result = run_search(
                 self.search,
@@ -263,11 +281,34 @@ class PlannerNode:
         return TriggerResponse(success=msg.found, message=msg.message or f"{msg.length} actions")
 
 
+def _text(params, name, default):
+    value = params.get(name, default)
+    if not isinstance(value, str):
+        raise PlannerConfigError(f"~{name} is {value!r}: give a text")
+    return value
+
+
+def _flag(params, name, default):
+    value = params.get(name, default)
+    if not isinstance(value, bool):
+        raise PlannerConfigError(f"~{name} is {value!r}: give true or false")
+    return value
+
+
+def _integer(params, name, default, low, high):
+    value = params.get(name, default)
+    if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
+        raise PlannerConfigError(f"~{name} is {value!r}: give an integer in [{low}, {high}]")
+    return value
+
+
 def _finite(params, name, default, low, high):
-    """~name as a finite number in [low, high]; ValueError naming the parameter otherwise."""
+    """~name as a finite number in [low, high]; PlannerConfigError naming it otherwise."""
     value = params.get(name, default)
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not low <= value <= high:
-        raise ValueError(f"~{name} is {value!r}: give a finite number in [{low:g}, {high:g}]")
+        raise PlannerConfigError(
+            f"~{name} is {value!r}: give a finite number in [{low:g}, {high:g}]"
+        )
     return float(value)
 
 
@@ -278,6 +319,6 @@ def main():
     except (PlannerConfigError, ProblemFileError) as error:
         rospy.logfatal("planner: %s", error)
         raise SystemExit(2) from None
-    if rospy.get_param("~plan_on_start", True):
+    if node.plan_on_start:
         node.plan()
     rospy.spin()

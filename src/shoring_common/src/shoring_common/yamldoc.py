@@ -193,13 +193,19 @@ def read_text(path, error_class=YamlFileError):
         ) from None
 
 
-def load_from_parameters(params, name, load_file, load_text):
+def load_from_parameters(params, name, load_file, load_text, config_error=ValueError):
     """A node's input from ``~<name>_file`` (a path) or ``~<name>`` (the same schema inline).
 
-    Returns None when neither parameter is set, so the node can name both in its error.
+    Returns None when neither parameter is set, so the node can name both in its error; both
+    set, or a path that is no text, is ``config_error`` naming the parameters.
     """
-    if params.get(f"{name}_file"):
-        return load_file(params[f"{name}_file"])
-    if params.get(name):
-        return load_text(yaml.safe_dump(params[name]), f"~{name}")
+    path, inline = params.get(f"{name}_file"), params.get(name)
+    if path and inline:
+        raise config_error(f"~{name}_file and ~{name} are both set: give one of them")
+    if path:
+        if not isinstance(path, str):
+            raise config_error(f"~{name}_file must be a file path, got {path!r}")
+        return load_file(path)
+    if inline:
+        return load_text(yaml.safe_dump(inline), f"~{name}")
     return None

@@ -11,7 +11,11 @@ namespace shoring_lms100 {
 namespace {
 
 double number(ros::NodeHandle& pnh, const char* name, double fallback, double min, double max) {
-  const double value = pnh.param<double>(name, fallback);
+  double value = fallback;
+  // A parameter of the wrong type is an error, never the default.
+  if (pnh.hasParam(name) && !pnh.getParam(name, value)) {
+    throw std::invalid_argument(pnh.resolveName(name) + " must be a number");
+  }
   if (!std::isfinite(value) || value < min || value > max) {
     throw std::invalid_argument(pnh.resolveName(name) + " is " + std::to_string(value) +
                                 ": give a finite number in [" + std::to_string(min) + ", " +
@@ -34,15 +38,21 @@ Lms100Node::Lms100Node(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
     throw std::invalid_argument(pnh.resolveName("host") +
                                 " is required: the scanner's address (no default)");
   }
-  const int port = pnh.param<int>("port", 2111);
-  if (port < 1 || port > 65535) {
-    throw std::invalid_argument(pnh.resolveName("port") + " is " + std::to_string(port) +
-                                ": give 1..65535");
+  // read as a number: roscpp would round 2111.7 into an int without a word
+  const double port_value = number(pnh, "port", 2111, 1, 65535);
+  const int port = static_cast<int>(port_value);
+  if (port != port_value) {
+    throw std::invalid_argument(pnh.resolveName("port") + " is " + std::to_string(port_value) +
+                                ": give an integer in 1..65535");
   }
   options_.port = static_cast<uint16_t>(port);
   // a parameter that holds the port, read before every connect (the simulator's bound_port)
-  port_param_ = pnh.param<std::string>("port_param", "");
-  frame_id_ = pnh.param<std::string>("frame_id", "laser_link");
+  frame_id_ = "laser_link";
+  if ((pnh.hasParam("port_param") && !pnh.getParam("port_param", port_param_)) ||
+      (pnh.hasParam("frame_id") && !pnh.getParam("frame_id", frame_id_))) {
+    throw std::invalid_argument(pnh.resolveName("port_param") + " and " +
+                                pnh.resolveName("frame_id") + " must be texts");
+  }
   if (frame_id_.empty()) throw std::invalid_argument(pnh.resolveName("frame_id") + " is empty");
   limits_.range_min_m = number(pnh, "range_min_m", 0.05, 0.0, 100.0);
   limits_.range_max_m = number(pnh, "range_max_m", 20.0, 0.0, 100.0);

@@ -25,7 +25,12 @@ class SimulatorNode:
         self._rospy = rospy
         self._response = trigger_response
         bind = rospy.get_param("~bind_address", "127.0.0.1")
-        port = int(_number(rospy, "~port", 2111, low=0, high=65535))
+        if not isinstance(bind, str) or not bind:
+            raise ValueError(f"{rospy.resolve_name('~bind_address')} is {bind!r}: give an address")
+        port_value = _number(rospy, "~port", 2111, low=0, high=65535)
+        port = int(port_value)
+        if port != port_value:
+            raise ValueError(f"{rospy.resolve_name('~port')} is {port_value}: give an integer")
         freq = _number(rospy, "~frequency_hz", 25.0, choices=FREQUENCIES)
         res = _number(rospy, "~resolution_deg", 0.5, choices=RESOLUTIONS)
         self.config = ScanConfig(FREQUENCIES[freq], RESOLUTIONS[res])
@@ -38,16 +43,23 @@ class SimulatorNode:
                 _number(rospy, "~pattern_range_m", 2.0, low=0.01, high=65.0),
                 _number(rospy, "~pattern_no_return_deg", 10.0, low=0.0, high=360.0),
             )
-            self.scanner = SimulatedScanner(lambda: values, self.config, bind, port)
+            readings, on_demand = (lambda: values), False
         elif source == "topic":
-            self.scanner = SimulatedScanner(
-                self._latest_values, self.config, bind, port, stream_on_demand=True
-            )
-            self._sub = rospy.Subscriber("scan_in", laser_scan_type, self._on_scan, queue_size=2)
+            readings, on_demand = self._latest_values, True
         else:
             raise ValueError(
                 f"{rospy.resolve_name('~source')} is {source!r}: give 'pattern' or 'topic'"
             )
+        try:
+            self.scanner = SimulatedScanner(
+                readings, self.config, bind, port, stream_on_demand=on_demand
+            )
+        except OSError as error:  # the port in use, an address that does not resolve
+            raise ValueError(
+                f"cannot listen on {bind}:{port} (~bind_address, ~port): {error.strerror or error}"
+            ) from None
+        if source == "topic":
+            self._sub = rospy.Subscriber("scan_in", laser_scan_type, self._on_scan, queue_size=2)
         # the port really bound (~port 0: any free one), for lms100's ~port_param
         rospy.set_param("~bound_port", self.scanner.port)
         self._services = [
