@@ -9,7 +9,7 @@ import rostest
 from actionlib_msgs.msg import GoalID, GoalStatus, GoalStatusArray
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Path
-from nav_msgs.srv import GetMap, GetPlan
+from nav_services import map_and_make_plan
 from std_srvs.srv import Empty
 from visualization_msgs.msg import Marker, MarkerArray
 
@@ -33,14 +33,10 @@ class MakePlanWillow(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("rostest_make_plan")
-        rospy.wait_for_service("/static_map", timeout=30)
-        rospy.wait_for_service("/move_base/make_plan", timeout=30)
-        cls.map = rospy.ServiceProxy("/static_map", GetMap)().map
-        cls.make_plan = rospy.ServiceProxy("/move_base/make_plan", GetPlan)
         # move_base subscribes to the latched map; wait until it answers with a plan.
-        deadline = rospy.Time.now() + rospy.Duration(30)
-        while rospy.Time.now() < deadline and not cls.plan(10, 10, 0, 20, 30, 0).poses:
-            rospy.sleep(0.5)
+        cls.map, cls.make_plan = map_and_make_plan(
+            lambda make_plan: make_plan(pose(10, 10, 0), pose(20, 30, 0), 0.0).plan
+        )
 
     @classmethod
     def plan(cls, sx, sy, syaw, gx, gy, gyaw, tolerance=0.0):

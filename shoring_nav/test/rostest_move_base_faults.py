@@ -10,7 +10,7 @@ import rostest
 from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import PoseStamped
 from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
-from nav_msgs.srv import GetMap, GetPlan
+from nav_services import map_and_make_plan
 from shoring_common.ros.action_client import wait_for_result
 
 NAN, INF = math.nan, math.inf
@@ -31,13 +31,9 @@ class MoveBaseFaults(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("rostest_move_base_faults")
-        rospy.wait_for_service("/static_map", timeout=60)
-        rospy.wait_for_service("/move_base/make_plan", timeout=60)
-        cls.map = rospy.ServiceProxy("/static_map", GetMap)().map
-        cls.make_plan = rospy.ServiceProxy("/move_base/make_plan", GetPlan)
-        deadline = rospy.Time.now() + rospy.Duration(30)
-        while rospy.Time.now() < deadline and not cls.plan_to(pose(3.0, 2.5)).poses:
-            rospy.sleep(0.5)
+        cls.map, cls.make_plan = map_and_make_plan(
+            lambda make_plan: make_plan(pose(1.5, 2.5), pose(3.0, 2.5), 0.0).plan, 60.0
+        )
         cls.client = actionlib.SimpleActionClient("move_base", MoveBaseAction)
         assert cls.client.wait_for_server(rospy.Duration(30)), "no move_base action"
         cls.patience_s = rospy.get_param("~planner_patience_s")

@@ -222,13 +222,14 @@ SimulationServices::SimulationServices(ros::NodeHandle& pnh, SimulatedChain& sim
 BootRetry::BootRetry(ros::NodeHandle& nh, ros::NodeHandle& private_nh, DriveChain& chain,
                      std::string node_name)
     : chain_(chain), node_name_(std::move(node_name)) {
+  // checked before the boot: NaN would switch the retries off, 1e300 make the timer throw
+  const double retry_s = numberParameter(private_nh, "init_retry_period_s", 2.0, 0.0, 3600.0);
   try {
     chain_.init();
   } catch (const std::exception& e) {
     pending_ = true;
     ROS_ERROR("%s: %s (retrying every ~init_retry_period_s)", node_name_.c_str(), e.what());
   }
-  const double retry_s = private_nh.param("init_retry_period_s", 2.0);
   if (pending_ && retry_s > 0) {
     timer_ = nh.createTimer(ros::Duration(retry_s), &BootRetry::retry, this);
   }

@@ -10,6 +10,7 @@ nodes, duplicate keys, and numbers that are not finite.
 """
 
 import math
+import os
 
 import yaml
 
@@ -182,6 +183,9 @@ class _Constructor(yaml.SafeLoader):
 
 def read_text(path, error_class=YamlFileError):
     """The text of ``path``; an unreadable file raises ``error_class`` naming it."""
+    # open() takes an int as a file descriptor: `~scenario: 5` would read whatever fd 5 is
+    if not isinstance(path, (str, os.PathLike)):
+        raise error_class(repr(path), "a file path must be a text")
     try:
         with open(path, encoding="utf-8") as stream:
             return stream.read()

@@ -44,6 +44,7 @@ from shoring_msgs.srv import (
 )
 from shoring_sim import checks
 from shoring_sim.base import BaseLimits, OdomDrift
+from shoring_sim.bullet import pybullet
 from shoring_sim.gripper import GripperLimits
 from shoring_sim.png import write_png
 from shoring_sim.scenario import ScenarioError, load_scenario
@@ -200,7 +201,11 @@ class SimNode:
         if not path:
             raise ParameterError("parameter ~scenario (path of a scenario YAML) is not set")
         self.scenario = load_scenario(path)
-        self.world = SimWorld(self.scenario, self._urdf_file(), world_params())
+        urdf = self._urdf_file()
+        try:
+            self.world = SimWorld(self.scenario, urdf, world_params())
+        except pybullet.error as error:  # a file Bullet cannot read as a robot
+            raise ParameterError(f"the robot's URDF {urdf}: {error}") from None
         self.rtf = _number("~real_time_factor", 1.0, 0.0, 1000.0)
         dt = self.world.params.time_step_s
         rate = 1.0 / dt
@@ -240,6 +245,12 @@ class SimNode:
     def _urdf_file():
         given = rospy.get_param("~urdf_file", "")
         if given:
+            # Bullet aborts the process (bad_alloc) on a directory and says no more than
+            # "Cannot load URDF file" on a missing one: both are checked here first.
+            if not isinstance(given, str) or not os.path.isfile(given):
+                raise ParameterError(
+                    f"parameter ~urdf_file is {given!r}: not a file (missing or a directory)"
+                )
             return given
         text = rospy.get_param("robot_description", "")
         if not text:
