@@ -891,6 +891,15 @@ NODE_CASES = [
         "50000 x 50000",
     ),
     Case(
+        "map_server frame a number",
+        "shoring_nav",
+        "map_server",
+        [str(ROOM_MAP)],
+        1,
+        "frame_id must be a non-empty frame name",
+        {"frame_id": 5},
+    ),
+    Case(
         "map_server NaN origin",
         "shoring_nav",
         "map_server",

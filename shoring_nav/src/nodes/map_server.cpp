@@ -14,8 +14,12 @@ int main(int argc, char** argv) {
     ROS_FATAL("map_server: no map; usage: map_server MAP.yaml (or set ~yaml_filename)");
     return 1;
   }
-  std::string frame_id;
-  pnh.param<std::string>("frame_id", frame_id, "map");
+  std::string frame_id = "map";
+  // a frame of the wrong type or an empty one is an error, never silently "map" or ""
+  if (pnh.hasParam("frame_id") && (!pnh.getParam("frame_id", frame_id) || frame_id.empty())) {
+    ROS_FATAL("map_server: %s must be a non-empty frame name", pnh.resolveName("frame_id").c_str());
+    return 1;
+  }
   nav_msgs::GetMap::Response map_response;
   try {
     map_response.map = shoring_nav::toGridMsg(shoring_nav::loadMap(yaml), frame_id);
