@@ -9,6 +9,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <set>
 #include <sstream>
 
 #include "shoring_arm/log.h"
@@ -75,6 +76,38 @@ ArmPlannerNode::ArmPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
       nh_.resolveName(text(p, "gripper_open_service", "gripper_driver/open"));
   gripper_services_[GripperCommand::kGrasp] =
       nh_.resolveName(text(p, "gripper_grasp_service", "gripper_driver/grasp"));
+
+  // Every key read above, and the ones other nodes or the actions put here.
+  const std::set<std::string> known = {"acceleration_limit_rad_s2",
+                                       "planner",
+                                       "planning_timeout_s",
+                                       "motion_resolution_rad",
+                                       "approach_distance_m",
+                                       "retreat_distance_m",
+                                       "gripper_open_m",
+                                       "gripper_closed_m",
+                                       "grasp_height_offset_m",
+                                       "block_size_m",
+                                       "octree_resolution_m",
+                                       "same_block_m",
+                                       "named_configurations",
+                                       "tf_timeout_s",
+                                       "controller_wait_s",
+                                       "gripper_wait_s",
+                                       "joint_states_timeout_s",
+                                       "joint_states_max_age_s",
+                                       "cloud_timeout_s",
+                                       "cloud_self_filter_m",
+                                       "controller_action",
+                                       "gripper_open_service",
+                                       "gripper_grasp_service",
+                                       "urdf_path",
+                                       "pick_place",
+                                       "move_to"};
+  for (const std::string& name : ros_parameters::unknownParameters(private_nh_, known)) {
+    ROS_WARN("arm_planner: %s is not a parameter of the arm planner; ignored (a typo?)",
+             name.c_str());
+  }
 
   joint_state_sub_ = nh_.subscribe("joint_states", 10, &ArmPlannerNode::onJointStates, this);
   cloud_sub_ = nh_.subscribe("cloud", 1, &ArmPlannerNode::onCloud, this);

@@ -3,6 +3,7 @@
 #include <ros/package.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -11,13 +12,17 @@ namespace shoring_arm::ros_parameters {
 std::string robotDescription(ros::NodeHandle& nh, ros::NodeHandle& private_nh) {
   std::string urdf;
   if (nh.getParam("robot_description", urdf) && !urdf.empty()) return urdf;
-  std::string path;
   const std::string package = ros::package::getPath("shoring_description");
-  private_nh.param<std::string>("urdf_path", path,
-                                package.empty() ? "" : package + "/urdf/shoring_robot.urdf");
+  std::string path = package.empty() ? "" : package + "/urdf/shoring_robot.urdf";
+  // a path of the wrong type is an error, not the package's URDF in its place
+  if (private_nh.hasParam("urdf_path") && !private_nh.getParam("urdf_path", path)) {
+    throw InputError("~urdf_path must be a file path");
+  }
+  std::error_code code;
   std::ifstream file(path);
-  if (!file) {
-    throw InputError("no robot_description parameter and cannot read the URDF '" + path + "'");
+  if (!file || !std::filesystem::is_regular_file(path, code)) {
+    throw InputError("no robot_description parameter and cannot read the URDF '" + path +
+                     "' (missing or not a regular file)");
   }
   std::stringstream text;
   text << file.rdbuf();
@@ -38,6 +43,19 @@ double number(const ros::NodeHandle& nh, const std::string& name, double fallbac
     throw InputError(text.str());
   }
   return value;
+}
+
+std::vector<std::string> unknownParameters(const ros::NodeHandle& nh,
+                                           const std::set<std::string>& known) {
+  std::vector<std::string> names, unknown;
+  ros::param::getParamNames(names);
+  const std::string prefix = nh.getNamespace() + "/";
+  for (const std::string& name : names) {
+    if (name.rfind(prefix, 0) != 0) continue;
+    const std::string key = name.substr(prefix.size());
+    if (!known.count(key.substr(0, key.find('/')))) unknown.push_back("~" + key);
+  }
+  return unknown;
 }
 
 std::string text(const ros::NodeHandle& nh, const std::string& name, const std::string& fallback) {

@@ -4,7 +4,9 @@
 
 #include <ros/ros.h>
 
+#include <set>
 #include <string>
+#include <vector>
 
 #include "shoring_arm/scene.h"
 
@@ -20,6 +22,11 @@ double number(const ros::NodeHandle& nh, const std::string& name, double fallbac
 
 // ~name (fallback when unset): a non-empty string; InputError naming it.
 std::string text(const ros::NodeHandle& nh, const std::string& name, const std::string& fallback);
+
+// The private parameters under `nh` whose first name is not in `known` (a typo such as
+// ~planning_timeout would otherwise be ignored without a word), as "~name".
+std::vector<std::string> unknownParameters(const ros::NodeHandle& nh,
+                                           const std::set<std::string>& known);
 
 // ~named_configurations: a dict name -> six joint positions, checked against the model. Without
 // it, the package's config/arm_planner.yaml (where they are defined), also put on the
