@@ -149,3 +149,41 @@ TEST(ParticleFilter, FixedSizeResamplingKeepsTheCount) {
   ASSERT_TRUE(pf.update({0, 0, 0}, scanOf(sim)));
   EXPECT_EQ(pf.particles().size(), 800u);
 }
+
+TEST(ParticleFilter, BadParametersAndInitialPosesAreNamed) {
+  const OccupancyMap map = makeMap(40, 40, 0.05);
+  auto message = [&](const ParticleFilterParams& params) -> std::string {
+    try {
+      ParticleFilter filter(map, params);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "accepted";
+  };
+  ParticleFilterParams p;
+  EXPECT_EQ(message(p), "accepted");
+  p.odom_alpha1 = std::nan("");
+  EXPECT_NE(message(p).find("odom_alpha1 is nan"), std::string::npos) << message(p);
+  p = {};
+  p.min_particles = 0;
+  EXPECT_NE(message(p).find("min_particles"), std::string::npos) << message(p);
+  p = {};
+  p.max_particles = kMaxParticles + 1;
+  EXPECT_NE(message(p).find("max_particles"), std::string::npos) << message(p);
+  p = {};
+  p.laser_sigma_hit = 0.0;  // the open end of (0, 10]
+  EXPECT_NE(message(p).find("laser_sigma_hit"), std::string::npos) << message(p);
+  p = {};
+  p.laser_z_hit = p.laser_z_rand = 0.0;
+  EXPECT_NE(message(p).find("laser_z_hit + laser_z_rand"), std::string::npos) << message(p);
+  // initialize() refuses what would make NaN particles, and keeps the ones it had
+  ParticleFilter filter(map, ParticleFilterParams{});
+  filter.initialize({1.0, 1.0, 0.0}, 0.1, 0.1, 0.1);
+  const std::size_t count = filter.particles().size();
+  EXPECT_THROW(filter.initialize({std::nan(""), 1.0, 0.0}, 0.1, 0.1, 0.1), std::invalid_argument);
+  EXPECT_THROW(filter.initialize({1.0, 1.0, 0.0}, -0.1, 0.1, 0.1), std::invalid_argument);
+  ASSERT_EQ(filter.particles().size(), count);
+  for (const Particle& particle : filter.particles()) {
+    EXPECT_TRUE(std::isfinite(particle.pose.x) && std::isfinite(particle.pose.yaw));
+  }
+}
