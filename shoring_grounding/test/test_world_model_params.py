@@ -9,7 +9,9 @@ def test_publish_rate_defaults_to_10_hz():
     assert publish_rate_hz({}) == 10.0
 
 
-@pytest.mark.parametrize("value", [0, -1.0, math.nan, math.inf, 1e6, "abc", True, None])
+@pytest.mark.parametrize(
+    "value", [0, -1.0, 0.001, math.nan, math.inf, 1e6, "abc", "10", True, None]
+)
 def test_publish_rate_out_of_range_is_named(value):
     with pytest.raises(WorldModelConfigError, match="~publish_rate_hz"):
         publish_rate_hz({"publish_rate_hz": value})

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -115,7 +116,8 @@ int main(int argc, char** argv) {
       } else if (a == "--resolution") {
         value(resolution, shoring_nav::kMinResolutionM, shoring_nav::kMaxResolutionM);
       } else if (a == "--tolerance") {
-        value(tolerance, 0.0, 100.0);
+        // Any finite tolerance: the planner's search is bounded by the map, not by it.
+        value(tolerance, 0.0, std::numeric_limits<double>::max());
       } else if (a == "-h" || a == "--help") {
         std::cout << kUsage;
         return 0;
@@ -189,7 +191,10 @@ int main(int argc, char** argv) {
     } else {
       out << "no path (" << shoring_nav::planStatusName(result.status) << "): " << result.reason;
     }
-    std::cout << out.str() << std::endl;
+    if (!(std::cout << out.str() << std::endl)) {  // `plan_path ... >&-`: the result is lost
+      std::cerr << "plan_path: cannot write the result: standard output is closed\n";
+      return 2;
+    }
     return result.found() ? 0 : 1;
   } catch (const shoring_nav::MapError& e) {
     return badInput(e.what(), json);

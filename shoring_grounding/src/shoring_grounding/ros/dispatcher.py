@@ -15,7 +15,7 @@ import threading
 import actionlib
 import rospy
 import tf2_ros
-from actionlib_msgs.msg import GoalStatus
+from actionlib_msgs.msg import GoalStatus, GoalStatusArray
 from geometry_msgs.msg import PoseStamped, Vector3
 from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 from nav_msgs.srv import GetPlan
@@ -103,8 +103,9 @@ class DispatcherNode:
         self.pick_place_name = str(params.get("pick_place_action", "arm_planner/pick_place"))
         self.server_wait_s = float(params.get("server_wait_s", 2.0))
         self.arm_timeout_s = float(params.get("arm_timeout_s", 30.0))
-        self.plan_tolerance_m = float(params.get("plan_tolerance_m", 0.0))
-        self.settle_s = float(params.get("known_objects_settle_s", 0.2))
+        # make_plan's tolerance: < 0 asks for move_base's default
+        self.plan_tolerance_m = _number(params, "plan_tolerance_m", 0.0, -1.0, 1e3, "metres")
+        self.settle_s = _number(params, "known_objects_settle_s", 0.2, 0.0, 60.0, "seconds")
         self.named_configurations_param = str(
             params.get("named_configurations_param", "/arm_planner/named_configurations")
         )
@@ -118,6 +119,10 @@ class DispatcherNode:
         self.tf_timeout_s = _positive(params, "tf_timeout_s", 1.0)
         # A make_plan call that gets no answer (a frozen move_base) ends after this long.
         self.make_plan_timeout_s = _positive(params, "make_plan_timeout_s", 30.0)
+        # An action server sends its status several times a second while it lives; silent this
+        # long while a goal runs, it is taken as frozen or dead (actionlib alone would wait the
+        # whole move or arm timeout).
+        self.status_timeout_s = _positive(params, "status_timeout_s", 10.0)
         for name in ("server_wait_s", "arm_timeout_s"):
             _positive(params, name, 1.0)
         try:
@@ -144,6 +149,9 @@ class DispatcherNode:
         self.arm = actionlib.SimpleActionClient(self.pick_place_name, PlanPickPlaceAction)
         self.move_base = actionlib.SimpleActionClient(self.move_base_name, MoveBaseAction)
         self.move_arm = actionlib.SimpleActionClient(self.move_to_name, MoveArmToAction)
+        self._status_seen_s = {}
+        for name in (self.pick_place_name, self.move_base_name, self.move_to_name):
+            rospy.Subscriber(f"{name}/status", GoalStatusArray, self._on_status, name, queue_size=1)
         self._arm_positions = {}
         rospy.Subscriber("joint_states", JointState, self._on_joint_states, queue_size=5)
         self.tf_buffer = tf2_ros.Buffer()
@@ -157,7 +165,7 @@ class DispatcherNode:
 
     @classmethod
     def from_parameters(cls):
-        return cls(rospy.get_param("~"))
+        return cls(rospy.get_param("~", {}))
 
     def start(self):
         self.server.start()
@@ -301,6 +309,29 @@ class DispatcherNode:
             raise PlannerUnavailable(f"{what} failed: {outcome['error']}")
         return outcome["value"]
 
+    def _on_status(self, _msg, name):
+        self._status_seen_s[name] = rospy.get_time()
+
+    def _wait_for_result(self, client, name, timeout_s, parameter):
+        """True once ``client``'s goal is done, False after ``timeout_s``; PlannerUnavailable
+        naming the action server ``name`` when its status stops for ~status_timeout_s."""
+        deadline = rospy.get_time() + timeout_s
+        self._status_seen_s[name] = max(self._status_seen_s.get(name, 0.0), rospy.get_time())
+        while True:
+            remaining = deadline - rospy.get_time()
+            if wait_for_result(client, min(remaining, 0.5)):
+                return True
+            if remaining <= 0.5 or rospy.is_shutdown():
+                return False
+            silent_s = rospy.get_time() - self._status_seen_s[name]
+            if silent_s > self.status_timeout_s:
+                client.cancel_goal()
+                raise PlannerUnavailable(
+                    f"action server {name} sent no status for {silent_s:.1f} s "
+                    f"(~status_timeout_s {self.status_timeout_s:g}; frozen or dead) while "
+                    f"waiting up to {timeout_s:g} s (~{parameter}) for its result"
+                )
+
     # -- arm -----------------------------------------------------------------------------
 
     def named_configuration(self, name):
@@ -365,7 +396,8 @@ class DispatcherNode:
         goal = self._arm_goal(query, execute)
         timeout_s = self.arm_execute_timeout_s if execute else self.arm_timeout_s
         self.arm.send_goal(goal)
-        if not wait_for_result(self.arm, timeout_s):
+        parameter = "arm_execute_timeout_s" if execute else "arm_timeout_s"
+        if not self._wait_for_result(self.arm, self.pick_place_name, timeout_s, parameter):
             self.arm.cancel_goal()
             raise PlannerUnavailable(
                 f"arm planner action {self.pick_place_name} gave no answer within {timeout_s:g} s"
@@ -441,7 +473,9 @@ class DispatcherNode:
         goal = MoveArmToGoal(name=name, execute=True)
         goal.world_blocks = boxes
         self.move_arm.send_goal(goal)
-        if not wait_for_result(self.move_arm, self.arm_execute_timeout_s):
+        if not self._wait_for_result(
+            self.move_arm, self.move_to_name, self.arm_execute_timeout_s, "arm_execute_timeout_s"
+        ):
             self.move_arm.cancel_goal()
             return (
                 f"arm not stowed: no answer from {self.move_to_name} within "
@@ -469,7 +503,9 @@ class DispatcherNode:
             )
         start = rospy.Time.now()
         self.move_base.send_goal(goal)
-        if not wait_for_result(self.move_base, self.move_timeout_s):
+        if not self._wait_for_result(
+            self.move_base, self.move_base_name, self.move_timeout_s, "move_timeout_s"
+        ):
             self.move_base.cancel_goal()
             return GeometricCheckResult(
                 False,
@@ -534,6 +570,15 @@ def checked_atoms(atoms):
         if any(isinstance(arg, str) and not arg for arg in atom[1:]):
             raise DispatchError(f"malformed state: {format_term(atom)} has an empty argument")
     return atoms
+
+
+def _number(params, name, default, low, high, unit):
+    value = params.get(name, default)
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not low <= value <= high:
+        raise DispatcherConfigError(
+            f"~{name}: a finite number of {unit} in [{low:g}, {high:g}], got {value!r}"
+        )
+    return float(value)
 
 
 def _positive(params, name, default):

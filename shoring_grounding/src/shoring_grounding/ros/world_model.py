@@ -38,7 +38,9 @@ class WorldModelConfigError(ValueError):
 
 
 def load_world_from_parameters(params):
-    world = load_from_parameters(params, "world", load_world, load_world_text)
+    world = load_from_parameters(
+        params, "world", load_world, load_world_text, WorldModelConfigError
+    )
     if world is None:
         raise WorldModelConfigError("set ~world_file (a world YAML) or ~world (the same inline)")
     return world
@@ -48,6 +50,8 @@ def initial_atoms(params, world):
     texts = params.get("initial_state")
     if texts is None:
         return [("block", b, "heap", 0, 0) for b in world.blocks]
+    if not isinstance(texts, list):
+        raise WorldModelConfigError(f"~initial_state: a list of atoms, got {texts!r}")
     try:
         return [parse_atom(str(t)) for t in texts]
     except TermSyntaxError as error:
@@ -55,21 +59,24 @@ def initial_atoms(params, world):
 
 
 def publish_rate_hz(params):
-    """~publish_rate_hz: finite, in (0, 1000] Hz."""
+    """~publish_rate_hz: a number (not a string or bool), finite, in [0.01, 1000] Hz."""
     value = params.get("publish_rate_hz", 10.0)
-    try:
-        rate = float(value)
-    except (TypeError, ValueError):
-        rate = math.nan
-    if isinstance(value, bool) or not (math.isfinite(rate) and 0.0 < rate <= 1000.0):
-        raise WorldModelConfigError(f"~publish_rate_hz: a number of Hz in (0, 1000], got {value!r}")
-    return rate
+    rate = value if isinstance(value, (int, float)) and not isinstance(value, bool) else math.nan
+    if not 0.01 <= rate <= 1000.0:
+        raise WorldModelConfigError(
+            f"~publish_rate_hz: a finite number in [0.01, 1000], got {value!r}"
+        )
+    return float(rate)
 
 
 class WorldModelNode:
     def __init__(self, params):
         world = load_world_from_parameters(params)
-        self.grounding = Grounding(world, params.get("gripper_frame", "gripper_tcp"))
+        gripper_frame = params.get("gripper_frame", "gripper_tcp")
+        if not isinstance(gripper_frame, str) or not gripper_frame:
+            raise WorldModelConfigError(f"~gripper_frame: a frame name, got {gripper_frame!r}")
+        rate_hz = publish_rate_hz(params)
+        self.grounding = Grounding(world, gripper_frame)
         self._lock = threading.Lock()
         self.atoms = initial_atoms(params, world)
         try:
@@ -82,14 +89,14 @@ class WorldModelNode:
         self.state_pub = rospy.Publisher("~state", AbstractState, queue_size=1, latch=True)
         self.set_srv = rospy.Service("~set_state", SetAbstractState, self._on_set_state)
         self.get_srv = rospy.Service("~get_state", GetAbstractState, self._on_get_state)
-        self.period = rospy.Duration(1.0 / publish_rate_hz(params))
+        self.period = rospy.Duration(1.0 / rate_hz)
         self._last_block_stamp = rospy.Time(0)
         with self._lock:
             self._render(self.grounded)
 
     @classmethod
     def from_parameters(cls):
-        return cls(rospy.get_param("~"))
+        return cls(rospy.get_param("~", {}))
 
     def start(self):
         self.static_broadcaster.sendTransform(static_transforms(self.grounding, rospy.Time.now()))

@@ -10,6 +10,7 @@ nodes, duplicate keys, and numbers that are not finite.
 """
 
 import math
+import os
 
 import yaml
 
@@ -182,6 +183,9 @@ class _Constructor(yaml.SafeLoader):
 
 def read_text(path, error_class=YamlFileError):
     """The text of ``path``; an unreadable file raises ``error_class`` naming it."""
+    # open() takes an int as a file descriptor: `~scenario: 5` would read whatever fd 5 is
+    if not isinstance(path, (str, os.PathLike)):
+        raise error_class(repr(path), "a file path must be a text")
     try:
         with open(path, encoding="utf-8") as stream:
             return stream.read()
@@ -193,13 +197,19 @@ def read_text(path, error_class=YamlFileError):
         ) from None
 
 
-def load_from_parameters(params, name, load_file, load_text):
+def load_from_parameters(params, name, load_file, load_text, config_error=ValueError):
     """A node's input from ``~<name>_file`` (a path) or ``~<name>`` (the same schema inline).
 
-    Returns None when neither parameter is set, so the node can name both in its error.
+    Returns None when neither parameter is set, so the node can name both in its error; both
+    set, or a path that is no text, is ``config_error`` naming the parameters.
     """
-    if params.get(f"{name}_file"):
-        return load_file(params[f"{name}_file"])
-    if params.get(name):
-        return load_text(yaml.safe_dump(params[name]), f"~{name}")
+    path, inline = params.get(f"{name}_file"), params.get(name)
+    if path and inline:
+        raise config_error(f"~{name}_file and ~{name} are both set: give one of them")
+    if path:
+        if not isinstance(path, str):
+            raise config_error(f"~{name}_file must be a file path, got {path!r}")
+        return load_file(path)
+    if inline:
+        return load_text(yaml.safe_dump(inline), f"~{name}")
     return None
