@@ -374,6 +374,13 @@ def symmetry_classes(problem, facts):
     kept, owner = [], {}
     for members in (c for c in classes if len(c) > 1):
         member_set = set(members)
+        shapes = {}
+        for fact in facts:
+            for i, x in enumerate(fact):
+                if i and x in member_set:
+                    shapes.setdefault(x, set()).add((i, fact[:i] + fact[i + 1 :]))
+        if len({frozenset(v) for v in shapes.values()}) > 1 or len(shapes) < len(members):
+            continue  # the reachable facts are not symmetric (cannot happen when init is)
         clash = any(sum(1 for x in fact[1:] if x in member_set or x in owner) > 1 for fact in facts)
         if not clash:
             kept.append(tuple(members))
