@@ -102,6 +102,7 @@ class IntOperator:
         "head",
         "conditions",
         "task",
+        "object",
     )
 
     def applicable(self, state):
@@ -434,7 +435,7 @@ class IntTask:
     def _layout(self, reference_order):
         """Bit positions: facts of no class first, then per class one equal block per object
         (the same template at the same offset), so a canonical state is a sort of blocks."""
-        member = {}
+        member = self._member = {}
         for c_index, members in enumerate(self.classes):
             for o_index, value in enumerate(members):
                 member[value] = (c_index, o_index)
@@ -609,6 +610,8 @@ class IntTask:
         operator.head = tuple(head)
         operator.conditions = tuple(conditions)
         operator.task = self
+        objects = [self._member[v] for v in binding.values() if v in self._member]
+        operator.object = objects[0] if len(objects) == 1 else None
         self.operators.append(operator)
 
     def mask_existing(self, atoms):
@@ -663,12 +666,15 @@ class IntTask:
             self._index_mask |= 1 << key
         return index, tuple(unindexed)
 
-    def applicable(self, state):
-        """The operators applicable in ``state``, in grounding order."""
+    def applicable(self, state, skip=()):
+        """The operators applicable in ``state``, in grounding order (``skip``: objects
+        whose operators need not be tested)."""
         found = [op for op in self._unindexed if op.applicable(state)]
         index = self._index
         for fact in _bits(state & self._index_mask):
             for op in index[fact]:
+                if op.object in skip:
+                    continue
                 if (
                     state & op.pre == op.pre
                     and not state & op.neg
@@ -678,6 +684,26 @@ class IntTask:
                     found.append(op)
         found.sort(key=lambda op: op.index)
         return found
+
+    def expansion_ops(self, state):
+        """The operators applicable in ``state`` less those symmetric to one kept: an
+        operator whose only interchangeable object ``o`` (of its effect variables) has
+        the same facts in ``state`` as an earlier object ``o'`` of its class is the image
+        of the operator with ``o'`` under the swap of ``o`` and ``o'``, which leaves
+        ``state`` unchanged; their successors lie in one orbit."""
+        if not self.symmetry:
+            return self.applicable(state)
+        shadowed = set()
+        for c_index, (base, width, count, block) in enumerate(self.symmetry):
+            chunk = state >> base
+            first = set()
+            for i in range(count):
+                sig = (chunk >> (i * width)) & block
+                if sig in first:
+                    shadowed.add((c_index, i))
+                else:
+                    first.add(sig)
+        return [op for op in self.applicable(state, shadowed) if op.object not in shadowed]
 
     def describe(self, op, state):
         return format_term(op.action(state))

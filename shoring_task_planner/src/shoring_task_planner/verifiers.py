@@ -48,6 +48,8 @@ class CachingVerifier:
         self._lock = threading.Lock()
         if hasattr(verifier, "query_key"):
             self.query_key = verifier.query_key
+        if getattr(verifier, "symmetric", False):
+            self.symmetric = True
 
     def _key(self, state, action):
         if hasattr(self.verifier, "query_key"):

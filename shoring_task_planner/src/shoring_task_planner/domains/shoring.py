@@ -157,6 +157,10 @@ class ThesisPlacementRule:
     Every other action is feasible. Thread-safe: it keeps no state.
     """
 
+    # Verdicts depend on the robot's position and the slot, never on a block's name, so the
+    # heuristic searches may treat blocks as interchangeable (search/best_first.py).
+    symmetric = True
+
     def query_key(self, state, action):
         """What the verdict depends on: for a put, the robot's tower position and the
         (direction, slot) put to; every other action is feasible."""

@@ -1,10 +1,26 @@
 """Best-first search over the ground task, the one loop behind A*, weighted A* and GBFS.
 
-States are frozensets of atoms (:mod:`..grounding`); a state is expanded once
-(duplicate detection on the state as a set), unless a cheaper path to it is
-found later by A* or weighted A* (then it is reopened). The priority of a node
-decides the algorithm: ``g + h`` (A*), ``g + W h`` (weighted A*), ``h``
-(greedy best-first); ties go to the smaller ``h``, then to the older node.
+States are ints (:mod:`..int_task`: bit i set when fact i holds); a state is expanded once
+(duplicate detection on the state as a set), unless a cheaper path to it is found later
+by A* or weighted A* (then it is reopened). The priority of a node decides the algorithm:
+``g + h`` (A*), ``g + W h`` (weighted A*), ``h`` (greedy best-first); ties go to the
+smaller ``h``, then to the older node.
+
+Symmetry: when the problem has interchangeable objects (the blocks of a shoring problem)
+and the verifier's verdicts do not depend on their names (no verifier, or one that says
+``symmetric = True`` and names its grounded query), the search runs over orbits: every
+state is replaced by the canonical member of its orbit (:meth:`IntTask.canonical`).
+Why that keeps plans optimal: a permutation ``p`` of interchangeable objects maps the
+initial state, the goal and the set of ground operators onto themselves, so ``p`` maps
+every path from a state ``s`` to a goal onto a path of the same length from ``p(s)`` to
+a goal, and verdicts along it are the same. The distance to the goal is therefore the
+same for all states of an orbit, and the orbit graph (an edge from orbit A to orbit B
+when some operator leads from A's representative into B) has the same shortest distances
+as the state graph. A* with an admissible heuristic on it (h of the representative,
+admissible for every member) returns a shortest orbit path; it is turned into a plan by
+replaying it from the real initial state, picking at each step an operator whose
+successor lies in the next orbit (one exists because the current state lies in the
+current orbit). The counts (expansions, checks) are of the orbit search.
 
 Geometric checks: every action that the search would add to its open list
 (a new state, or a shorter path to one, that the heuristic does not rule out)
@@ -22,8 +38,8 @@ import itertools
 import math
 import time
 
-from ..grounding import ground
 from ..heuristics import ADMISSIBLE, make_heuristic
+from ..int_task import IntTask
 from .common import Clock, SearchOptions, SearchResult, Stop
 
 CHECK_MODES = ("lazy", "eager")
@@ -31,6 +47,15 @@ CHECK_MODES = ("lazy", "eager")
 
 def _feasible(verdict):
     return verdict.feasible if hasattr(verdict, "feasible") else bool(verdict)
+
+
+def symmetric_verifier(verifier):
+    """Whether the search may treat states that differ by a renaming of interchangeable
+    objects as one: no verifier, or one that declares ``symmetric`` and keys its verdicts
+    by a grounded query (so that a rejection learnt on one state holds for its orbit)."""
+    if verifier is None:
+        return True
+    return bool(getattr(verifier, "symmetric", False)) and hasattr(verifier, "query_key")
 
 
 def best_first(
@@ -60,7 +85,7 @@ def best_first(
     if not options.length:
         bound = None
     used = SearchOptions(length=bound is not None, toggle=False, action=False)
-    task = task or ground(problem)
+    task = task or IntTask(problem, symmetric=symmetric_verifier(verifier))
     h_function = make_heuristic(heuristic, task)
     clock = Clock(limits, progress)
     counts = {
@@ -77,17 +102,17 @@ def best_first(
     if verifier is None:
 
         def check_edge(state, op):
-            if op.action[0] in checked:
+            if op.name in checked:
                 counts["checks"] += 1
             return True
     elif checks == "eager":
 
         def check_edge(state, op):
-            return op.action[0] not in checked or verdicts.ask(state, op.action)
+            return op.name not in checked or verdicts.ask(state, op.action(state))
     else:
 
         def check_edge(state, op):
-            return op.action[0] not in checked or verdicts.known(state, op.action) is not False
+            return op.name not in checked or verdicts.known(state, op) is not False
 
     search = _Search(task, h_function, priority, reopen, bound, heuristic, limits, clock, counts)
     status, message, plan = "exhausted", "", ()
@@ -127,6 +152,7 @@ def best_first(
             "evaluations": counts["evaluations"],
             "ground_operators": len(task.operators),
             "grounding_seconds": task.seconds,
+            "symmetric_objects": sum(len(c) for c in task.classes),
         },
     )
 
@@ -160,11 +186,11 @@ class _Verdicts:
             self._last = (state, self.task.to_state(state))
         return self._last[1]
 
-    def known(self, state, action):
+    def known(self, state, op):
         """False when the same query was rejected before, else None (no call is made)."""
-        if action[0] not in self.rejected_names:
+        if op.name not in self.rejected_names:
             return None
-        return self.by_key.get(self._key(state, action))
+        return self.by_key.get(self._key(state, op.action(state)))
 
     def ask(self, state, action):
         """Ask the verifier (counted as one check) unless the same query was answered."""
@@ -184,7 +210,7 @@ class _Verdicts:
         """Check ``plan``'s actions in order; the index of the first rejected one, or None."""
         state = self.task.initial
         for index, (action, op) in enumerate(plan.steps):
-            if action[0] in checked and not self.ask(state, action):
+            if op.name in checked and not self.ask(state, action):
                 return index
             state = op.apply(state)
         return None
@@ -227,7 +253,8 @@ class _Search:
         task, counts, priority = self.task, self.counts, self.priority
         max_length, admissible, reopen = self.max_length, self.admissible, self.reopen
         order = itertools.count()
-        start = task.initial
+        canonical = task.canonical
+        start = canonical(task.initial)
         g_of = {start: 0}
         parent = {start: None}
         closed = set()
@@ -239,7 +266,7 @@ class _Search:
                 continue
             g = g_of[state]
             if task.goal_reached(state):
-                return "found", self._plan(parent, state)
+                return "found", self._plan(task, parent, state)
             closed.add(state)
             counts["expansions"] += 1
             self.clock.check(counts["expansions"], counts["checks"], g)
@@ -250,8 +277,8 @@ class _Search:
                     "runaway",
                     f"plan length reached {self.limits.max_depth} (the --max-depth limit)",
                 )
-            for op in task.applicable(state):
-                successor = op.apply(state)
+            for op in task.expansion_ops(state):
+                successor = canonical(op.apply(state))
                 counts["generated"] += 1
                 if successor in closed and not reopen:
                     continue
@@ -274,12 +301,24 @@ class _Search:
         return "exhausted", _Plan()
 
     @staticmethod
-    def _plan(parent, state):
-        steps = []
+    def _plan(task, parent, state):
+        path = [state]
         while parent[state] is not None:
-            state, op = parent[state]
-            steps.append((op.action, op))
-        steps.reverse()
+            state, _ = parent[state]
+            path.append(state)
+        path.reverse()
+        # Replay the orbit path from the real initial state (identity without symmetry).
+        steps = []
+        real = task.initial
+        for target in path[1:]:
+            for op in task.applicable(real):
+                successor = op.apply(real)
+                if task.canonical(successor) == target:
+                    break
+            else:  # cannot happen: the real state lies in the orbit of the path's state
+                raise AssertionError("the orbit path cannot be replayed")
+            steps.append((op.action(real), op))
+            real = successor
         plan = _Plan(action for action, _ in steps)
         plan.steps = tuple(steps)
         return plan
