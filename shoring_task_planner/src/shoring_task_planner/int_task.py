@@ -30,6 +30,7 @@ sort the blocks and return the one state of each orbit; see ``search/best_first.
 why searching the orbits keeps plans optimal.
 """
 
+import random
 import time
 
 from shoring_common.terms import Var, format_term
@@ -83,6 +84,15 @@ class Alternative:
             and not state & self.neg
             and all(state & m for m in self.any)
         )
+
+
+class _Node:
+    """A node of the successor generator: operators whose facts are the path to it."""
+
+    __slots__ = ("mask", "children", "ops")
+
+    def __init__(self):
+        self.mask, self.children, self.ops = 0, {}, []
 
 
 class IntOperator:
@@ -427,7 +437,8 @@ class IntTask:
         for schema in schemas:
             self._ground_schema(schema, by_pred, resolve, number_cap, group_cache)
         self.operators = tuple(self.operators)
-        self._index, self._unindexed = self._build_index()
+        self._build_generator()
+        self._learn_generator()
         self.seconds = time.perf_counter() - began
 
     # -- facts ------------------------------------------------------------------------
@@ -649,39 +660,80 @@ class IntTask:
             out.append(Alternative(pre, neg, tuple(any_masks), tuple(parts), own))
         return tuple(out)
 
-    def _build_index(self):
-        """Each operator under one of its ground precondition facts: one false in the initial
-        state if it has one (it is more often false later too), else the least loaded one."""
-        index, unindexed, load = {}, [], {}
+    def _build_generator(self, rate=None):
+        """The successor generator: a trie over the operators' ground precondition facts,
+        the rarest first (``rate``: fact -> how often such facts held on sample walks); an
+        expansion descends only into true facts, so it tests only operators whose facts
+        all hold."""
+        if rate is None:
+            rate = {f: 1.0 for f in _bits(self.initial)}
+        root = _Node()
         for op in self.operators:
-            keys = _bits(op.pre)
-            if not keys:
-                unindexed.append(op)
-                continue
-            key = min(keys, key=lambda f: (self.initial >> f & 1, load.get(f, 0), f))
-            load[key] = load.get(key, 0) + 1
-            index.setdefault(key, []).append(op)
-        self._index_mask = 0
-        for key in index:
-            self._index_mask |= 1 << key
-        return index, tuple(unindexed)
+            node = root
+            for fact in sorted(_bits(op.pre), key=lambda f: (rate.get(f, 0.0), f)):
+                child = node.children.get(fact)
+                if child is None:
+                    child = node.children[fact] = _Node()
+                    node.mask |= 1 << fact
+                node = child
+            node.ops.append(op)
+        self._root = root
+
+    def _learn_generator(self, walks=8, length=60):
+        """Rebuild the generator from how often facts of each kind (a predicate with its
+        numbers and interchangeable objects left open) hold on a few random walks; seeded,
+        so the order of successors is the same on every run."""
+        rng = random.Random(0)
+        kind_of = [
+            None
+            if fact is None
+            else (fact[0],)
+            + tuple(None if type(a) is int or a in self._member else a for a in fact[1:])
+            for fact in self.facts
+        ]
+        seen, size = {}, {}
+        for kind in kind_of:
+            size[kind] = size.get(kind, 0) + 1
+        samples = 0
+        for _ in range(walks):
+            state = self.initial
+            for _ in range(length):
+                samples += 1
+                for f in _bits(state):
+                    seen[kind_of[f]] = seen.get(kind_of[f], 0) + 1
+                ops = self.applicable(state)
+                if not ops:
+                    break
+                state = rng.choice(ops).apply(state)
+        rate = {
+            f: seen.get(kind, 0) / (samples * size[kind])
+            for f, kind in enumerate(kind_of)
+            if kind is not None
+        }
+        self._build_generator(rate)
 
     def applicable(self, state, skip=()):
         """The operators applicable in ``state``, in grounding order (``skip``: objects
         whose operators need not be tested)."""
-        found = [op for op in self._unindexed if op.applicable(state)]
-        index = self._index
-        for fact in _bits(state & self._index_mask):
-            for op in index[fact]:
+        found = []
+        stack = [self._root]
+        while stack:
+            node = stack.pop()
+            for op in node.ops:
                 if op.object in skip:
                     continue
                 if (
-                    state & op.pre == op.pre
-                    and not state & op.neg
+                    not state & op.neg
                     and all(state & m for m in op.any)
                     and (not op.groups or all(any(a.holds(state) for a in g) for g in op.groups))
                 ):
                     found.append(op)
+            mask = state & node.mask
+            children = node.children
+            while mask:
+                low = mask & -mask
+                stack.append(children[low.bit_length() - 1])
+                mask ^= low
         found.sort(key=lambda op: op.index)
         return found
 
