@@ -237,6 +237,14 @@ class _Search:
         self.clock = clock
         self.counts = counts
         self.h_cache = {}
+        # Lazy checks plan again after a rejection; A* with an admissible heuristic then
+        # learns from the last search (Koenig and Likhachev's Adaptive A*): if that search
+        # found cost C and reached s with g(s) (never below the distance d(s) from the
+        # start), every path through s costs at least C, so h*(s) >= C - d(s) >= C - g(s).
+        # Rejections only remove edges, so distances to the goal can only grow and the
+        # bound stays admissible in every later search.
+        self.learn = self.admissible and priority(0, 1) == 1 and priority(1, 0) == 1
+        self.learned = {}
 
     def evaluate(self, state):
         h = self.h_cache.get(state)
@@ -246,6 +254,8 @@ class _Search:
             if counts["evaluations"] % 8 == 0:
                 self.clock.check(counts["expansions"], counts["checks"], 0)
             h = self.h_cache[state] = self.h_function(state)
+        if self.learned:
+            return max(h, self.learned.get(state, 0))
         return h
 
     def run(self, check_edge):
@@ -266,6 +276,11 @@ class _Search:
                 continue
             g = g_of[state]
             if task.goal_reached(state):
+                if self.learn:
+                    learned = self.learned
+                    for seen, g_seen in g_of.items():
+                        if g - g_seen > learned.get(seen, 0):
+                            learned[seen] = g - g_seen
                 return "found", self._plan(task, parent, state)
             closed.add(state)
             counts["expansions"] += 1
