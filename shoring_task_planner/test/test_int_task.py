@@ -240,3 +240,29 @@ def test_lmcut_is_offered_by_name_and_proves_optimal_plans():
     assert result.found and len(result.plan) == 10 and reaches_goal(problem, result.plan)
     with pytest.raises(ValueError, match="lmcut needs the int task"):
         make_heuristic("lmcut", ground(problem))
+
+
+@pytest.mark.parametrize("problem", [tower(3), load_problem(problem_path("jenga_two_levels.yaml"))])
+def test_the_successor_generator_and_the_symmetric_pruning_lose_no_orbit(problem):
+    reference, task = ground(problem), IntTask(problem)
+    assert task.classes
+    for state in _random_states(reference, 150, seed=4):
+        bits = task.canonical(task.mask(state))
+        every = [op for op in task.operators if op.applicable(bits)]
+        assert task.applicable(bits) == every
+        kept = task.expansion_ops(bits)
+        assert set(kept) <= set(every)
+        orbits = {task.canonical(op.apply(bits)) for op in every}
+        assert {task.canonical(op.apply(bits)) for op in kept} == orbits
+
+
+def test_lazy_astar_learns_from_the_last_search_and_stays_optimal():
+    problem = tower(3)
+    eager = run_search("astar", problem, NONE, RULE, heuristic="blind", checks="eager")
+    lazy = run_search("astar", problem, NONE, RULE, heuristic="blind", checks="lazy")
+    assert len(lazy.plan) == len(eager.plan) == 27 and reaches_goal(problem, lazy.plan)
+    assert lazy.extra["plans"] == lazy.rejected + 1 > 2
+    # Each search after the first is guided by C - g of the last one: the later searches
+    # together expand fewer states than the first one did.
+    first = run_search("astar", problem, NONE, None, heuristic="blind")
+    assert lazy.expansions < 2 * first.expansions
