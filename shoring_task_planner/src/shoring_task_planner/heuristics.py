@@ -322,10 +322,58 @@ class _IntRelaxation:
 
 
 class IntHMax(_IntRelaxation):
+    """hmax with unit costs as a breadth-first sweep over layers: conditions are met in
+    order of cost, so an operator whose last condition is met in layer k costs k, and its
+    effects form layer k + 1 (no priority queue needed)."""
+
     name = "hmax"
 
+    def __init__(self, task):
+        super().__init__(task)
+        self.counter = [len(ids) for ids in self.op_conditions]
+        self.free_adds = [f for i in self.free_ops for f in self.op_add[i]]
+
     def __call__(self, state):
-        return self.explore(state, True)[0]
+        if self.goal_unreachable:
+            return math.inf
+        goal = self.goal
+        if not self.counter[goal]:
+            return 0
+        counter = self.counter[:]
+        condition_done = bytearray(len(self.condition_facts))
+        reached = bytearray(self.n_facts)
+        layer = _bit_list(state)
+        for f in layer:
+            reached[f] = 1
+        following = []
+        for f in self.free_adds:
+            if not reached[f]:
+                reached[f] = 1
+                following.append(f)
+        fact_conditions, condition_ops, op_add = (
+            self.fact_conditions,
+            self.condition_ops,
+            self.op_add,
+        )
+        cost = 0
+        while layer:
+            for fact in layer:
+                for cid in fact_conditions[fact]:
+                    if condition_done[cid]:
+                        continue
+                    condition_done[cid] = 1
+                    for op_index in condition_ops[cid]:
+                        counter[op_index] -= 1
+                        if not counter[op_index]:
+                            if op_index == goal:
+                                return cost
+                            for e in op_add[op_index]:
+                                if not reached[e]:
+                                    reached[e] = 1
+                                    following.append(e)
+            layer, following = following, []
+            cost += 1
+        return math.inf
 
 
 class IntHAdd(_IntRelaxation):
