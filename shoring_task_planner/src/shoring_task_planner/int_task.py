@@ -70,6 +70,27 @@ def _bits(mask):
     return out
 
 
+def _instantiator(pattern, bound):
+    """A function ``binding -> atom`` for ``pattern``: the variables in ``bound`` replaced by
+    their values (plus their ``succ`` depth), every other variable made ``_``; and whether
+    the atom is ground."""
+    head, parts = pattern[0], []
+    for arg in pattern[1:]:
+        base, depth = _unwrap(arg)
+        if isinstance(base, Var) and base.name in bound:
+            parts.append((base.name, depth))
+        else:
+            parts.append((None, ANY if isinstance(base, Var) else arg))
+
+    def build(binding):
+        return (head,) + tuple(
+            value if name is None else binding[name] + value if value else binding[name]
+            for name, value in parts
+        )
+
+    return build, all(name is not None or value != ANY for name, value in parts)
+
+
 class Alternative:
     """One ground instance of a variable group: ``pre`` and ``any`` must hold, ``neg`` not."""
 
@@ -222,6 +243,11 @@ class _Schema:
                 "positive precondition"
             )
         self.join, self.join_names = compile_join(self.named) if self.named else (None, ())
+
+        self.inst = {
+            pattern: _instantiator(pattern, effect)
+            for pattern in op.positive + op.negative + op.delete + op.add
+        }
 
     def component_index(self, name):
         return next(i for i, c in enumerate(self.components) if name in c)
@@ -539,9 +565,9 @@ class IntTask:
         ]
         for values in schema.join(tables) if schema.named else [()]:
             binding = dict(zip(schema.join_names, values))
-            if not all(resolve(_project(_partial(p, binding), ())) for p in schema.checks):
+            if not all(resolve(_partial(p, binding)) for p in schema.checks):
                 continue
-            add = [_partial(p, binding) for p in op.add]
+            add = [schema.inst[p][0](binding) for p in op.add]
             if any(type(a) is int and a > number_cap for atom in add for a in atom[1:]):
                 continue
             self._ground_one(schema, binding, add, resolve, groups_by, comp_params, group_cache)
@@ -549,18 +575,19 @@ class IntTask:
     def _ground_one(self, schema, binding, add, resolve, groups_by, comp_params, group_cache):
         op = schema.op
         effect = schema.effect
+        inst = schema.inst
         neg = 0
         for pattern, role in zip(op.negative, schema.neg_roles):
             if role is None:
-                neg |= resolve(_project(_partial(pattern, binding), ()))
+                neg |= resolve(inst[pattern][0](binding))
         pre, any_masks, conditions, witness_of = 0, [], [], {}
         for pattern, role in zip(op.positive, schema.roles):
             if role is not None:
                 conditions.append(None)  # the union over the group's alternatives, below
                 continue
-            atom = _project(_partial(pattern, binding), effect)
-            mask = resolve(_project(atom, ()))
-            if _is_ground(atom):
+            build, is_ground = inst[pattern]
+            mask = resolve(build(binding))
+            if is_ground:
                 if not mask:
                     return
                 pre |= mask
@@ -615,7 +642,7 @@ class IntTask:
         operator.name = op.name
         operator.pre, operator.neg = pre, neg
         operator.any, operator.groups = tuple(any_masks), tuple(groups)
-        operator.delete = self.mask_existing(_partial(p, binding) for p in op.delete)
+        operator.delete = self.mask_existing(inst[p][0](binding) for p in op.delete)
         operator.keep = ~operator.delete
         operator.add = self.mask(add)
         operator.head = tuple(head)
