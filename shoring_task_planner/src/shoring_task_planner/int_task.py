@@ -266,10 +266,10 @@ class _Resolver:
         """``pattern``: constants and ``_`` only (no named variable, no ``succ``)."""
         mask = self.cache.get(pattern)
         if mask is None:
+            index = self.bit.get(pattern)
+            if index is not None:
+                return 1 << index
             fixed = tuple(i for i, a in enumerate(pattern) if i and a != ANY)
-            if len(fixed) == len(pattern) - 1:
-                index = self.bit.get(pattern)
-                return 0 if index is None else 1 << index
             table = self.tables.get((pattern[0], fixed))
             if table is None:
                 table = self.tables[(pattern[0], fixed)] = {}
