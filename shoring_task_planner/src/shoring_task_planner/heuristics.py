@@ -11,12 +11,20 @@ alternatives; it is reached with its cheapest alternative.
 - ``hadd``: an operator costs the sum of its preconditions, plus 1.
 - ``hff``: the number of operators of a relaxed plan extracted from the
   ``hadd`` best supporters (Hoffmann and Nebel's FF heuristic).
+- ``lmcut``: Helmert and Domshlak's landmark-cut heuristic (int task only); admissible
+  and at least ``hmax``.
+- ``blind``: 0 in a goal state, else 1; admissible, and costs nothing to evaluate.
 
-A state from which the goal cannot be reached even relaxed gets ``math.inf``.
+Each works on the set-based task of :mod:`.grounding` (the reference) and on the int task
+of :mod:`.int_task` (what the searches use; a test checks that the two give the same
+``hmax`` and ``hadd``). A state from which the goal cannot be reached even relaxed gets
+``math.inf``.
 """
 
 import heapq
 import math
+
+from .int_task import _bits
 
 HEURISTICS = ("hadd", "hff", "hmax", "lmcut", "blind")
 ADMISSIBLE = ("hmax", "lmcut", "blind")
@@ -25,19 +33,24 @@ ADMISSIBLE = ("hmax", "lmcut", "blind")
 class _Relaxation:
     """The structures every relaxed heuristic shares: conditions, and who waits for them."""
 
-    def __init__(self, task):
+    def __init__(self, task, relaxed_ops=None, goal=None):
+        """``relaxed_ops``: (conditions, add) pairs, each condition a set of alternative
+        facts (default: the merged operators of a set-based task); ``goal``: conditions."""
         self.task = task
         condition_id = {}
         self.condition_ops = []  # condition -> operators waiting for it
+        self.condition_options = []  # condition -> its facts
         self.fact_conditions = {}  # fact -> conditions it satisfies
         op_conditions = []
-        relaxed_ops = _merge_alternatives(task.operators)
-        for items in [conditions for conditions, _ in relaxed_ops] + [task.goal_any]:
+        if relaxed_ops is None:
+            relaxed_ops, goal = _merge_alternatives(task.operators), task.goal_any
+        for items in [conditions for conditions, _ in relaxed_ops] + [goal]:
             ids = []
             for options in items:
                 if options not in condition_id:
                     condition_id[options] = len(self.condition_ops)
                     self.condition_ops.append([])
+                    self.condition_options.append(tuple(options))
                     for fact in options:
                         self.fact_conditions.setdefault(fact, []).append(condition_id[options])
                 ids.append(condition_id[options])
@@ -51,9 +64,12 @@ class _Relaxation:
         self.n_conditions = len(self.condition_ops)
         self.free_ops = [i for i, ids in enumerate(op_conditions) if not ids]
 
-    def explore(self, state, combine_max):
-        """Costs of facts from ``state``; returns (goal cost, fact costs, achievers, supports)."""
+    def explore(self, state, combine_max, left_out=()):
+        """Costs of facts from ``state``; returns (goal cost, fact costs, achievers, supports).
+        Operators in ``left_out`` never fire."""
         counter = [len(ids) for ids in self.op_conditions]
+        for op_index in left_out:
+            counter[op_index] = -1
         op_cost = [0] * len(counter)
         condition_cost = [None] * self.n_conditions
         support = [None] * self.n_conditions
@@ -78,7 +94,8 @@ class _Relaxation:
         if not self.op_conditions[self.goal]:
             return 0, cost, achiever, support
         for op_index in self.free_ops:
-            fire(op_index)
+            if counter[op_index] == 0:
+                fire(op_index)
         fact_conditions = self.fact_conditions
         condition_ops = self.condition_ops
         goal = self.goal
@@ -198,127 +215,80 @@ def make_heuristic(name, task):
 
 
 def _relaxed_operators(task):
-    """(conditions, add) of the relaxed operators of an :class:`~.int_task.IntTask`: each
-    condition a mask of alternative facts. Operators of one schema with the same add
+    """(conditions, add, object) of the relaxed operators of an :class:`~.int_task.IntTask`:
+    each condition a mask of alternative facts, ``object`` the interchangeable object the
+    operator is about (or None). Operators of one schema and object with the same add
     effects that differ in one condition only are merged into one whose condition is the
     union of theirs (as :func:`_merge_alternatives` does; hmax, hadd and hff do not change)."""
-    items = [(op.name, op.conditions, op.add) for op in task.operators]
+    items = [(op.name, op.object, op.conditions, op.add) for op in task.operators]
     sizes, keys = {}, []
-    for name, conditions, add in items:
+    for name, thing, conditions, add in items:
         op_keys = []
         for j in range(len(conditions)):
-            key = (name, add, j, conditions[:j] + conditions[j + 1 :])
+            key = (name, thing, add, j, conditions[:j] + conditions[j + 1 :])
             sizes[key] = sizes.get(key, 0) + 1
             op_keys.append(key)
         keys.append(op_keys)
     merged, out = {}, []
-    for (_, conditions, add), op_keys in zip(items, keys):
+    for (_, thing, conditions, add), op_keys in zip(items, keys):
         best = max(op_keys, key=sizes.__getitem__, default=None)
         if best is None or sizes[best] < 2:
-            out.append((tuple(dict.fromkeys(conditions)), add))
+            out.append((tuple(dict.fromkeys(conditions)), add, thing))
             continue
-        merged[best] = merged.get(best, 0) | conditions[best[2]]
-    for (_, add, j, rest), union in merged.items():
-        out.append((tuple(dict.fromkeys(rest[:j] + (union,) + rest[j:])), add))
+        merged[best] = merged.get(best, 0) | conditions[best[3]]
+    for (_, thing, add, j, rest), union in merged.items():
+        out.append((tuple(dict.fromkeys(rest[:j] + (union,) + rest[j:])), add, thing))
     return out
 
 
-def _bit_list(mask):
-    out = []
-    while mask:
-        low = mask & -mask
-        out.append(low.bit_length() - 1)
-        mask ^= low
-    return out
+class _IntRelaxation(_Relaxation):
+    """The relaxation of an int task: facts are bit indices, a condition the set of bits of
+    its mask, and a state is handed to :meth:`explore` as the list of its bits.
 
-
-class _IntRelaxation:
-    """The relaxed task of an int task: conditions (masks of alternative facts) and the
-    relaxed operators waiting for them; the goal is the last operator."""
+    Twins collapse: objects that are interchangeable and have the same facts in the state
+    (the blocks still on the heap) keep one representative, the first; the operators and
+    facts of the others are left out of the evaluation. When no operator names two such
+    objects this changes neither hmax nor hadd nor h+: mapping every twin onto its
+    representative maps each relaxed operator onto one of the representative that is no
+    more expensive (the state's facts of twins are the same), so no fact gets dearer,
+    and leaving operators out makes none cheaper. ``lmcut`` stays admissible (it is at
+    most h+ of the smaller task, which is h+).
+    """
 
     def __init__(self, task):
-        self.task = task
         relaxed = _relaxed_operators(task)
-        condition_id = {}
-        self.condition_facts = []
-        op_conditions = []
-        for conditions in [c for c, _ in relaxed] + [task.goal_masks]:
-            ids = []
-            for mask in conditions:
-                if mask not in condition_id:
-                    condition_id[mask] = len(self.condition_facts)
-                    self.condition_facts.append(_bit_list(mask))
-                ids.append(condition_id[mask])
-            op_conditions.append(tuple(dict.fromkeys(ids)))
-        self.op_conditions = op_conditions
-        self.op_add = [tuple(_bit_list(add)) for _, add in relaxed] + [()]
-        self.goal = len(relaxed)
-        self.n_facts = len(task.facts)
-        self.fact_conditions = [[] for _ in range(self.n_facts)]
-        for cid, facts in enumerate(self.condition_facts):
-            for f in facts:
-                self.fact_conditions[f].append(cid)
-        self.condition_ops = [[] for _ in self.condition_facts]
-        for op_index, ids in enumerate(op_conditions):
-            for cid in ids:
-                self.condition_ops[cid].append(op_index)
-        self.free_ops = [i for i, ids in enumerate(op_conditions) if not ids and i != self.goal]
-        self.goal_unreachable = any(not m for m in task.goal_masks)
+        # A condition met by an initial fact that no operator deletes (done(0), possibleDir)
+        # holds in every reachable state: it is left out rather than met again and again.
+        deleted = 0
+        for op in task.operators:
+            deleted |= op.delete
+        always = task.initial & ~deleted
 
-    def explore(self, state, combine_max):
-        """Generalised Dijkstra from ``state``: (goal cost, achiever per fact, condition
-        supports); an operator fires when its counter of unmet conditions reaches 0."""
-        if self.goal_unreachable:
-            return math.inf, None, None
-        op_conditions = self.op_conditions
-        counter = [len(ids) for ids in op_conditions]
-        op_cost = [0] * len(counter)
-        condition_done = [False] * len(self.condition_facts)
-        support = [None] * len(self.condition_facts)
-        best = {}
-        achiever = {}
-        heap = [(0, f) for f in _bit_list(state)]
-        for _, f in heap:
-            best[f] = 0
-        op_add, goal = self.op_add, self.goal
-        if not op_conditions[goal]:
-            return 0, achiever, support
-        fact_conditions, condition_ops = self.fact_conditions, self.condition_ops
-        push, pop = heapq.heappush, heapq.heappop
-        for op_index in self.free_ops:
-            for f in op_add[op_index]:
-                if 1 < best.get(f, math.inf):
-                    best[f] = 1
-                    achiever[f] = op_index
-                    push(heap, (1, f))
-        done = set()
-        while heap:
-            value, fact = pop(heap)
-            if fact in done:
-                continue
-            done.add(fact)
-            for cid in fact_conditions[fact]:
-                if condition_done[cid]:
-                    continue
-                condition_done[cid] = True
-                support[cid] = fact
-                for op_index in condition_ops[cid]:
-                    if combine_max:
-                        if value > op_cost[op_index]:
-                            op_cost[op_index] = value
-                    else:
-                        op_cost[op_index] += value
-                    counter[op_index] -= 1
-                    if counter[op_index] == 0:
-                        if op_index == goal:
-                            return op_cost[goal], achiever, support
-                        cost = op_cost[op_index] + 1
-                        for f in op_add[op_index]:
-                            if cost < best.get(f, math.inf):
-                                best[f] = cost
-                                achiever[f] = op_index
-                                push(heap, (cost, f))
-        return math.inf, achiever, support
+        def conditions(masks):
+            return tuple(frozenset(_bits(m)) for m in masks if not m & always)
+
+        super().__init__(
+            task,
+            [(conditions(c), tuple(_bits(add))) for c, add, _ in relaxed],
+            conditions(task.goal_masks),
+        )
+        self.n_facts = len(task.facts)
+        self.goal_unreachable = any(not m for m in task.goal_masks)
+        self.collapse = bool(task.symmetry) and task.single_object
+        self.ops_of_object = {}
+        for op_index, (_, _, thing) in enumerate(relaxed):
+            if thing is not None:
+                self.ops_of_object.setdefault(thing, []).append(op_index)
+
+    def _reduced(self, state):
+        """The state without the facts of twins, and the relaxed operators to leave out."""
+        if not self.collapse:
+            return state, ()
+        left_out = []
+        for thing in self.task.twins(state):
+            state &= ~self.task.object_mask(*thing)
+            left_out.extend(self.ops_of_object.get(thing, ()))
+        return state, left_out
 
 
 class IntHMax(_IntRelaxation):
@@ -331,7 +301,6 @@ class IntHMax(_IntRelaxation):
     def __init__(self, task):
         super().__init__(task)
         self.counter = [len(ids) for ids in self.op_conditions]
-        self.free_adds = [f for i in self.free_ops for f in self.op_add[i]]
 
     def __call__(self, state):
         if self.goal_unreachable:
@@ -340,16 +309,22 @@ class IntHMax(_IntRelaxation):
         if not self.counter[goal]:
             return 0
         counter = self.counter[:]
-        condition_done = bytearray(len(self.condition_facts))
+        state, left_out = self._reduced(state)
+        for op_index in left_out:
+            counter[op_index] = -1  # never reaches 0
+        condition_done = bytearray(self.n_conditions)
         reached = bytearray(self.n_facts)
-        layer = _bit_list(state)
+        layer = _bits(state)
         for f in layer:
             reached[f] = 1
         following = []
-        for f in self.free_adds:
-            if not reached[f]:
-                reached[f] = 1
-                following.append(f)
+        for op_index in self.free_ops:
+            if op_index == goal or counter[op_index] < 0:
+                continue
+            for f in self.op_add[op_index]:
+                if not reached[f]:
+                    reached[f] = 1
+                    following.append(f)
         fact_conditions, condition_ops, op_add = (
             self.fact_conditions,
             self.condition_ops,
@@ -358,7 +333,7 @@ class IntHMax(_IntRelaxation):
         cost = 0
         while layer:
             for fact in layer:
-                for cid in fact_conditions[fact]:
+                for cid in fact_conditions.get(fact, ()):
                     if condition_done[cid]:
                         continue
                     condition_done[cid] = 1
@@ -380,29 +355,20 @@ class IntHAdd(_IntRelaxation):
     name = "hadd"
 
     def __call__(self, state):
-        return self.explore(state, False)[0]
+        state, left_out = self._reduced(state)
+        return self.explore(_bits(state), False, left_out)[0]
 
 
 class IntHFF(_IntRelaxation):
     name = "hff"
 
     def __call__(self, state):
-        value, achiever, support = self.explore(state, False)
+        state, left_out = self._reduced(state)
+        facts = _bits(state)
+        value, _, achiever, support = self.explore(facts, False, left_out)
         if value == math.inf:
             return value
-        chosen = set()
-        stack = [support[cid] for cid in self.op_conditions[self.goal]]
-        seen = set()
-        while stack:
-            fact = stack.pop()
-            if fact in seen or state >> fact & 1:
-                continue
-            seen.add(fact)
-            op_index = achiever[fact]
-            if op_index not in chosen:
-                chosen.add(op_index)
-                stack.extend(support[cid] for cid in self.op_conditions[op_index])
-        return len(chosen)
+        return len(HFF.relaxed_plan(self, frozenset(facts), achiever, support))
 
 
 class LMCut(_IntRelaxation):
@@ -425,7 +391,7 @@ class LMCut(_IntRelaxation):
         node_of_condition = []
         link_ops = []  # (pre node, add node) of cost 0
         extra = n
-        for facts in self.condition_facts:
+        for facts in self.condition_options:
             if len(facts) == 1:
                 node_of_condition.append(facts[0])
             else:
@@ -455,11 +421,13 @@ class LMCut(_IntRelaxation):
             for node in nodes:
                 self.node_ops[node].append(op_index)
 
-    def _hmax(self, state_nodes, cost):
-        """hmax of every node under ``cost``, and each operator's hmax-cost precondition."""
+    def _hmax(self, state_nodes, cost, left_out):
+        """hmax of every node under ``cost``, and the unmet conditions of each operator."""
         INF = math.inf
         value = [INF] * self.n_nodes
         counter = [len(p) for p in self.pre]
+        for op_index in left_out:
+            counter[op_index] = -1
         op_value = [0] * len(self.pre)
         heap = [(0, node) for node in state_nodes]
         for node in state_nodes:
@@ -488,11 +456,12 @@ class LMCut(_IntRelaxation):
         if self.goal_unreachable:
             return math.inf
         cost = list(self.base_cost)
-        state_nodes = _bit_list(state) + [self.start_node]
+        state, left_out = self._reduced(state)
+        state_nodes = _bits(state) + [self.start_node]
         pre, add = self.pre, self.add
         total = 0
         while True:
-            value, counter = self._hmax(state_nodes, cost)
+            value, counter = self._hmax(state_nodes, cost, left_out)
             if value[self.goal_node] == math.inf:
                 return math.inf
             if value[self.goal_node] == 0:

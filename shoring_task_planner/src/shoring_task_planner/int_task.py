@@ -459,6 +459,7 @@ class IntTask:
         for pattern in problem.goal_negative:
             self.goal_negative |= resolve(_project(pattern, ()))
         self.operators = []
+        self.single_object = True  # no operator names two interchangeable objects
         group_cache = {}
         for schema in schemas:
             self._ground_schema(schema, by_pred, resolve, number_cap, group_cache)
@@ -650,6 +651,8 @@ class IntTask:
         operator.task = self
         objects = [self._member[v] for v in binding.values() if v in self._member]
         operator.object = objects[0] if len(objects) == 1 else None
+        if len(objects) > 1:
+            self.single_object = False
         self.operators.append(operator)
 
     def mask_existing(self, atoms):
@@ -764,14 +767,9 @@ class IntTask:
         found.sort(key=lambda op: op.index)
         return found
 
-    def expansion_ops(self, state):
-        """The operators applicable in ``state`` less those symmetric to one kept: an
-        operator whose only interchangeable object ``o`` (of its effect variables) has
-        the same facts in ``state`` as an earlier object ``o'`` of its class is the image
-        of the operator with ``o'`` under the swap of ``o`` and ``o'``, which leaves
-        ``state`` unchanged; their successors lie in one orbit."""
-        if not self.symmetry:
-            return self.applicable(state)
+    def twins(self, state):
+        """The interchangeable objects whose facts in ``state`` are those of an earlier
+        object of their class, as (class, object) pairs."""
         shadowed = set()
         for c_index, (base, width, count, block) in enumerate(self.symmetry):
             chunk = state >> base
@@ -782,6 +780,22 @@ class IntTask:
                     shadowed.add((c_index, i))
                 else:
                     first.add(sig)
+        return shadowed
+
+    def object_mask(self, c_index, o_index):
+        """The facts of object ``o_index`` of class ``c_index``."""
+        base, width, _, block = self.symmetry[c_index]
+        return block << (base + o_index * width)
+
+    def expansion_ops(self, state):
+        """The operators applicable in ``state`` less those symmetric to one kept: an
+        operator whose only interchangeable object ``o`` (of its effect variables) has
+        the same facts in ``state`` as an earlier object ``o'`` of its class is the image
+        of the operator with ``o'`` under the swap of ``o`` and ``o'``, which leaves
+        ``state`` unchanged; their successors lie in one orbit."""
+        if not self.symmetry:
+            return self.applicable(state)
+        shadowed = self.twins(state)
         return [op for op in self.applicable(state, shadowed) if op.object not in shadowed]
 
     def describe(self, op, state):
