@@ -301,6 +301,10 @@ class IntHMax(_IntRelaxation):
     def __init__(self, task):
         super().__init__(task)
         self.counter = [len(ids) for ids in self.op_conditions]
+        # Lists and tuples indexed by fact and condition: the inner loop's lookups.
+        self.by_fact = [tuple(self.fact_conditions.get(f, ())) for f in range(self.n_facts)]
+        self.ops_by_condition = [tuple(ops) for ops in self.condition_ops]
+        self.adds = [tuple(add) for add in self.op_add]
 
     def __call__(self, state):
         if self.goal_unreachable:
@@ -325,24 +329,21 @@ class IntHMax(_IntRelaxation):
                 if not reached[f]:
                     reached[f] = 1
                     following.append(f)
-        fact_conditions, condition_ops, op_add = (
-            self.fact_conditions,
-            self.condition_ops,
-            self.op_add,
-        )
+        by_fact, ops_by_condition, adds = self.by_fact, self.ops_by_condition, self.adds
         cost = 0
         while layer:
             for fact in layer:
-                for cid in fact_conditions.get(fact, ()):
+                for cid in by_fact[fact]:
                     if condition_done[cid]:
                         continue
                     condition_done[cid] = 1
-                    for op_index in condition_ops[cid]:
-                        counter[op_index] -= 1
-                        if not counter[op_index]:
+                    for op_index in ops_by_condition[cid]:
+                        left = counter[op_index] - 1
+                        counter[op_index] = left
+                        if not left:
                             if op_index == goal:
                                 return cost
-                            for e in op_add[op_index]:
+                            for e in adds[op_index]:
                                 if not reached[e]:
                                     reached[e] = 1
                                     following.append(e)
