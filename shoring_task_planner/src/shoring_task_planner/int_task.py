@@ -33,7 +33,7 @@ why searching the orbits keeps plans optimal.
 import random
 import time
 
-from shoring_common.terms import Var, format_term
+from shoring_common.terms import Var
 
 from .grounding import _is_ground, _partial
 from .matching import _unify, _unwrap, compile_join
@@ -426,7 +426,8 @@ def symmetry_classes(problem, facts):
 
 
 class IntTask:
-    """A problem as a ground task over int states; see the module text."""
+    """A problem as a ground task over int states; see the module text. ``symmetric``:
+    look for interchangeable objects (off when the verifier tells them apart)."""
 
     def __init__(self, problem, symmetric=True):
         began = time.perf_counter()
@@ -797,6 +798,3 @@ class IntTask:
             return self.applicable(state)
         shadowed = self.twins(state)
         return [op for op in self.applicable(state, shadowed) if op.object not in shadowed]
-
-    def describe(self, op, state):
-        return format_term(op.action(state))
