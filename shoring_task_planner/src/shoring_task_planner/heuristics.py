@@ -294,23 +294,39 @@ class _IntRelaxation(_Relaxation):
 class IntHMax(_IntRelaxation):
     """hmax with unit costs as a breadth-first sweep over layers: conditions are met in
     order of cost, so an operator whose last condition is met in layer k costs k, and its
-    effects form layer k + 1 (no priority queue needed)."""
+    effects form layer k + 1 (no priority queue needed).
+
+    A condition that many operators wait for (``position(tower,_,_)``, met in nearly every
+    state) is a gate: it is not counted down in each of them; an operator whose other
+    conditions are met waits at its first open gate and fires when the last one opens.
+    """
 
     name = "hmax"
+    GATE_FAN_OUT = 100
 
     def __init__(self, task):
         super().__init__(task)
-        self.counter = [len(ids) for ids in self.op_conditions]
+        gates = {cid for cid, ops in enumerate(self.condition_ops) if len(ops) >= self.GATE_FAN_OUT}
+        self.gates_of = [tuple(c for c in ids if c in gates) for ids in self.op_conditions]
+        self.counter = [
+            len(ids) - len(self.gates_of[i]) for i, ids in enumerate(self.op_conditions)
+        ]
+        self.gated_from_start = [
+            i for i, gated in enumerate(self.gates_of) if gated and not self.counter[i]
+        ]
         # Lists and tuples indexed by fact and condition: the inner loop's lookups.
         self.by_fact = [tuple(self.fact_conditions.get(f, ())) for f in range(self.n_facts)]
-        self.ops_by_condition = [tuple(ops) for ops in self.condition_ops]
+        self.ops_by_condition = [
+            () if cid in gates else tuple(ops) for cid, ops in enumerate(self.condition_ops)
+        ]
+        self.is_gate = bytearray(cid in gates for cid in range(self.n_conditions))
         self.adds = [tuple(add) for add in self.op_add]
 
     def __call__(self, state):
         if self.goal_unreachable:
             return math.inf
         goal = self.goal
-        if not self.counter[goal]:
+        if not self.op_conditions[goal]:
             return 0
         counter = self.counter[:]
         state, left_out = self._reduced(state)
@@ -329,7 +345,13 @@ class IntHMax(_IntRelaxation):
                 if not reached[f]:
                     reached[f] = 1
                     following.append(f)
+        waiting = {}  # gate -> operators whose other conditions are met
+        gates_of = self.gates_of
+        for op_index in self.gated_from_start:
+            if not counter[op_index]:
+                waiting.setdefault(gates_of[op_index][0], []).append(op_index)
         by_fact, ops_by_condition, adds = self.by_fact, self.ops_by_condition, self.adds
+        is_gate = self.is_gate
         cost = 0
         while layer:
             for fact in layer:
@@ -337,16 +359,26 @@ class IntHMax(_IntRelaxation):
                     if condition_done[cid]:
                         continue
                     condition_done[cid] = 1
-                    for op_index in ops_by_condition[cid]:
-                        left = counter[op_index] - 1
-                        counter[op_index] = left
-                        if not left:
-                            if op_index == goal:
-                                return cost
-                            for e in adds[op_index]:
-                                if not reached[e]:
-                                    reached[e] = 1
-                                    following.append(e)
+                    if is_gate[cid]:
+                        ready = waiting.pop(cid, ())
+                    else:
+                        ready = []
+                        for op_index in ops_by_condition[cid]:
+                            left = counter[op_index] - 1
+                            counter[op_index] = left
+                            if not left:
+                                ready.append(op_index)
+                    for op_index in ready:
+                        gate = next((g for g in gates_of[op_index] if not condition_done[g]), None)
+                        if gate is not None:
+                            waiting.setdefault(gate, []).append(op_index)
+                            continue
+                        if op_index == goal:
+                            return cost
+                        for e in adds[op_index]:
+                            if not reached[e]:
+                                reached[e] = 1
+                                following.append(e)
             layer, following = following, []
             cost += 1
         return math.inf
