@@ -11,33 +11,46 @@ alternatives; it is reached with its cheapest alternative.
 - ``hadd``: an operator costs the sum of its preconditions, plus 1.
 - ``hff``: the number of operators of a relaxed plan extracted from the
   ``hadd`` best supporters (Hoffmann and Nebel's FF heuristic).
+- ``lmcut``: Helmert and Domshlak's landmark-cut heuristic (int task only); admissible
+  and at least ``hmax``.
+- ``blind``: 0 in a goal state, else 1; admissible, and costs nothing to evaluate.
 
-A state from which the goal cannot be reached even relaxed gets ``math.inf``.
+Each works on the set-based task of :mod:`.grounding` (the reference) and on the int task
+of :mod:`.int_task` (what the searches use; a test checks that the two give the same
+``hmax`` and ``hadd``). A state from which the goal cannot be reached even relaxed gets
+``math.inf``.
 """
 
 import heapq
 import math
 
-HEURISTICS = ("hadd", "hff", "hmax")
-ADMISSIBLE = ("hmax",)
+from .int_task import _bits
+
+HEURISTICS = ("hadd", "hff", "hmax", "lmcut", "blind")
+ADMISSIBLE = ("hmax", "lmcut", "blind")
 
 
 class _Relaxation:
     """The structures every relaxed heuristic shares: conditions, and who waits for them."""
 
-    def __init__(self, task):
+    def __init__(self, task, relaxed_ops=None, goal=None):
+        """``relaxed_ops``: (conditions, add) pairs, each condition a set of alternative
+        facts (default: the merged operators of a set-based task); ``goal``: conditions."""
         self.task = task
         condition_id = {}
         self.condition_ops = []  # condition -> operators waiting for it
+        self.condition_options = []  # condition -> its facts
         self.fact_conditions = {}  # fact -> conditions it satisfies
         op_conditions = []
-        relaxed_ops = _merge_alternatives(task.operators)
-        for items in [conditions for conditions, _ in relaxed_ops] + [task.goal_any]:
+        if relaxed_ops is None:
+            relaxed_ops, goal = _merge_alternatives(task.operators), task.goal_any
+        for items in [conditions for conditions, _ in relaxed_ops] + [goal]:
             ids = []
             for options in items:
                 if options not in condition_id:
                     condition_id[options] = len(self.condition_ops)
                     self.condition_ops.append([])
+                    self.condition_options.append(tuple(options))
                     for fact in options:
                         self.fact_conditions.setdefault(fact, []).append(condition_id[options])
                 ids.append(condition_id[options])
@@ -51,9 +64,12 @@ class _Relaxation:
         self.n_conditions = len(self.condition_ops)
         self.free_ops = [i for i, ids in enumerate(op_conditions) if not ids]
 
-    def explore(self, state, combine_max):
-        """Costs of facts from ``state``; returns (goal cost, fact costs, achievers, supports)."""
+    def explore(self, state, combine_max, left_out=()):
+        """Costs of facts from ``state``; returns (goal cost, fact costs, achievers, supports).
+        Operators in ``left_out`` never fire."""
         counter = [len(ids) for ids in self.op_conditions]
+        for op_index in left_out:
+            counter[op_index] = -1
         op_cost = [0] * len(counter)
         condition_cost = [None] * self.n_conditions
         support = [None] * self.n_conditions
@@ -78,7 +94,8 @@ class _Relaxation:
         if not self.op_conditions[self.goal]:
             return 0, cost, achiever, support
         for op_index in self.free_ops:
-            fire(op_index)
+            if counter[op_index] == 0:
+                fire(op_index)
         fact_conditions = self.fact_conditions
         condition_ops = self.condition_ops
         goal = self.goal
@@ -183,7 +200,354 @@ def _merge_alternatives(operators):
 
 def make_heuristic(name, task):
     """The heuristic called ``name`` over ``task``; ValueError naming the choices."""
-    classes = {"hadd": HAdd, "hff": HFF, "hmax": HMax}
-    if name not in classes:
+    if name not in HEURISTICS:
         raise ValueError(f"unknown heuristic {name!r} (choose from {', '.join(HEURISTICS)})")
-    return classes[name](task)
+    if name == "blind":
+        return Blind(task)
+    if hasattr(task, "goal_masks"):  # an int_task.IntTask
+        return {"hadd": IntHAdd, "hff": IntHFF, "hmax": IntHMax, "lmcut": LMCut}[name](task)
+    if name == "lmcut":
+        raise ValueError("lmcut needs the int task (int_task.IntTask)")
+    return {"hadd": HAdd, "hff": HFF, "hmax": HMax}[name](task)
+
+
+# -- the same heuristics over the int task (int_task.IntTask), and LM-cut -----------------
+
+
+def _relaxed_operators(task):
+    """(conditions, add, object) of the relaxed operators of an :class:`~.int_task.IntTask`:
+    each condition a mask of alternative facts, ``object`` the interchangeable object the
+    operator is about (or None). Operators of one schema and object with the same add
+    effects that differ in one condition only are merged into one whose condition is the
+    union of theirs (as :func:`_merge_alternatives` does; hmax, hadd and hff do not change)."""
+    items = [(op.name, op.object, op.conditions, op.add) for op in task.operators]
+    sizes, keys = {}, []
+    for name, thing, conditions, add in items:
+        op_keys = []
+        for j in range(len(conditions)):
+            key = (name, thing, add, j, conditions[:j] + conditions[j + 1 :])
+            sizes[key] = sizes.get(key, 0) + 1
+            op_keys.append(key)
+        keys.append(op_keys)
+    merged, out = {}, []
+    for (_, thing, conditions, add), op_keys in zip(items, keys):
+        best = max(op_keys, key=sizes.__getitem__, default=None)
+        if best is None or sizes[best] < 2:
+            out.append((tuple(dict.fromkeys(conditions)), add, thing))
+            continue
+        merged[best] = merged.get(best, 0) | conditions[best[3]]
+    for (_, thing, add, j, rest), union in merged.items():
+        out.append((tuple(dict.fromkeys(rest[:j] + (union,) + rest[j:])), add, thing))
+    return out
+
+
+class _IntRelaxation(_Relaxation):
+    """The relaxation of an int task: facts are bit indices, a condition the set of bits of
+    its mask, and a state is handed to :meth:`explore` as the list of its bits.
+
+    Twins collapse: objects that are interchangeable and have the same facts in the state
+    (the blocks still on the heap) keep one representative, the first; the operators and
+    facts of the others are left out of the evaluation. When no operator names two such
+    objects this changes neither hmax nor hadd nor h+: mapping every twin onto its
+    representative maps each relaxed operator onto one of the representative that is no
+    more expensive (the state's facts of twins are the same), so no fact gets dearer,
+    and leaving operators out makes none cheaper. ``lmcut`` stays admissible (it is at
+    most h+ of the smaller task, which is h+).
+    """
+
+    def __init__(self, task):
+        relaxed = _relaxed_operators(task)
+        # A condition met by an initial fact that no operator deletes (done(0), possibleDir)
+        # holds in every reachable state: it is left out rather than met again and again.
+        deleted = 0
+        for op in task.operators:
+            deleted |= op.delete
+        always = task.initial & ~deleted
+
+        def conditions(masks):
+            return tuple(frozenset(_bits(m)) for m in masks if not m & always)
+
+        super().__init__(
+            task,
+            [(conditions(c), tuple(_bits(add))) for c, add, _ in relaxed],
+            conditions(task.goal_masks),
+        )
+        self.n_facts = len(task.facts)
+        self.goal_unreachable = any(not m for m in task.goal_masks)
+        self.collapse = bool(task.symmetry) and task.single_object
+        self.ops_of_object = {}
+        for op_index, (_, _, thing) in enumerate(relaxed):
+            if thing is not None:
+                self.ops_of_object.setdefault(thing, []).append(op_index)
+
+    def _reduced(self, state):
+        """The state without the facts of twins, and the relaxed operators to leave out."""
+        if not self.collapse:
+            return state, ()
+        left_out = []
+        for thing in self.task.twins(state):
+            state &= ~self.task.object_mask(*thing)
+            left_out.extend(self.ops_of_object.get(thing, ()))
+        return state, left_out
+
+
+class IntHMax(_IntRelaxation):
+    """hmax with unit costs as a breadth-first sweep over layers: conditions are met in
+    order of cost, so an operator whose last condition is met in layer k costs k, and its
+    effects form layer k + 1 (no priority queue needed).
+
+    A condition that many operators wait for (``position(tower,_,_)``, met in nearly every
+    state) is a gate: it is not counted down in each of them; an operator whose other
+    conditions are met waits at its first open gate and fires when the last one opens.
+    """
+
+    name = "hmax"
+    GATE_FAN_OUT = 100
+
+    def __init__(self, task):
+        super().__init__(task)
+        gates = {cid for cid, ops in enumerate(self.condition_ops) if len(ops) >= self.GATE_FAN_OUT}
+        self.gates_of = [tuple(c for c in ids if c in gates) for ids in self.op_conditions]
+        self.counter = [
+            len(ids) - len(self.gates_of[i]) for i, ids in enumerate(self.op_conditions)
+        ]
+        self.gated_from_start = [
+            i for i, gated in enumerate(self.gates_of) if gated and not self.counter[i]
+        ]
+        # Lists and tuples indexed by fact and condition: the inner loop's lookups.
+        self.by_fact = [tuple(self.fact_conditions.get(f, ())) for f in range(self.n_facts)]
+        self.ops_by_condition = [
+            () if cid in gates else tuple(ops) for cid, ops in enumerate(self.condition_ops)
+        ]
+        self.is_gate = bytearray(cid in gates for cid in range(self.n_conditions))
+        self.adds = [tuple(add) for add in self.op_add]
+
+    def __call__(self, state):
+        if self.goal_unreachable:
+            return math.inf
+        goal = self.goal
+        if not self.op_conditions[goal]:
+            return 0
+        counter = self.counter[:]
+        state, left_out = self._reduced(state)
+        for op_index in left_out:
+            counter[op_index] = -1  # never reaches 0
+        condition_done = bytearray(self.n_conditions)
+        reached = bytearray(self.n_facts)
+        layer = _bits(state)
+        for f in layer:
+            reached[f] = 1
+        following = []
+        for op_index in self.free_ops:
+            if op_index == goal or counter[op_index] < 0:
+                continue
+            for f in self.op_add[op_index]:
+                if not reached[f]:
+                    reached[f] = 1
+                    following.append(f)
+        waiting = {}  # gate -> operators whose other conditions are met
+        gates_of = self.gates_of
+        for op_index in self.gated_from_start:
+            if not counter[op_index]:
+                waiting.setdefault(gates_of[op_index][0], []).append(op_index)
+        by_fact, ops_by_condition, adds = self.by_fact, self.ops_by_condition, self.adds
+        is_gate = self.is_gate
+        cost = 0
+        while layer:
+            for fact in layer:
+                for cid in by_fact[fact]:
+                    if condition_done[cid]:
+                        continue
+                    condition_done[cid] = 1
+                    if is_gate[cid]:
+                        ready = waiting.pop(cid, ())
+                    else:
+                        ready = []
+                        for op_index in ops_by_condition[cid]:
+                            left = counter[op_index] - 1
+                            counter[op_index] = left
+                            if not left:
+                                ready.append(op_index)
+                    for op_index in ready:
+                        gate = next((g for g in gates_of[op_index] if not condition_done[g]), None)
+                        if gate is not None:
+                            waiting.setdefault(gate, []).append(op_index)
+                            continue
+                        if op_index == goal:
+                            return cost
+                        for e in adds[op_index]:
+                            if not reached[e]:
+                                reached[e] = 1
+                                following.append(e)
+            layer, following = following, []
+            cost += 1
+        return math.inf
+
+
+class IntHAdd(_IntRelaxation):
+    name = "hadd"
+
+    def __call__(self, state):
+        state, left_out = self._reduced(state)
+        return self.explore(_bits(state), False, left_out)[0]
+
+
+class IntHFF(_IntRelaxation):
+    name = "hff"
+
+    def __call__(self, state):
+        state, left_out = self._reduced(state)
+        facts = _bits(state)
+        value, _, achiever, support = self.explore(facts, False, left_out)
+        if value == math.inf:
+            return value
+        return len(HFF.relaxed_plan(self, frozenset(facts), achiever, support))
+
+
+class LMCut(_IntRelaxation):
+    """Helmert and Domshlak's LM-cut: repeatedly compute hmax, take the cut of the
+    justification graph between the state and the goal zone (the facts from which the goal
+    is reached by operators of cost 0), add its cheapest cost and make its operators that
+    much cheaper. Admissible and at least hmax.
+
+    A condition with several alternative facts is a node of its own, reached from each of
+    them by an operator of cost 0 (never in a cut, as it lies in the goal zone with its
+    effect). The goal is an operator of cost 0 adding a goal node.
+    """
+
+    name = "lmcut"
+
+    def __init__(self, task):
+        super().__init__(task)
+        n = self.n_facts
+        # Nodes: facts 0..n-1, then one node per condition of several facts, then the goal.
+        node_of_condition = []
+        link_ops = []  # (pre node, add node) of cost 0
+        extra = n
+        for facts in self.condition_options:
+            if len(facts) == 1:
+                node_of_condition.append(facts[0])
+            else:
+                node_of_condition.append(extra)
+                link_ops.extend((f, extra) for f in facts)
+                extra += 1
+        self.goal_node = extra
+        self.start_node = extra + 1
+        self.n_nodes = extra + 2
+        pre, add, base_cost = [], [], []
+        for op_index, ids in enumerate(self.op_conditions):
+            nodes = tuple(dict.fromkeys(node_of_condition[c] for c in ids)) or (self.start_node,)
+            pre.append(nodes)
+            if op_index == self.goal:
+                add.append((self.goal_node,))
+                base_cost.append(0)
+            else:
+                add.append(self.op_add[op_index])
+                base_cost.append(1)
+        for f, node in link_ops:
+            pre.append((f,))
+            add.append((node,))
+            base_cost.append(0)
+        self.pre, self.add, self.base_cost = pre, add, base_cost
+        self.node_ops = [[] for _ in range(self.n_nodes)]
+        for op_index, nodes in enumerate(pre):
+            for node in nodes:
+                self.node_ops[node].append(op_index)
+
+    def _hmax(self, state_nodes, cost, left_out):
+        """hmax of every node under ``cost``, and the unmet conditions of each operator."""
+        INF = math.inf
+        value = [INF] * self.n_nodes
+        counter = [len(p) for p in self.pre]
+        for op_index in left_out:
+            counter[op_index] = -1
+        op_value = [0] * len(self.pre)
+        heap = [(0, node) for node in state_nodes]
+        for node in state_nodes:
+            value[node] = 0
+        done = [False] * self.n_nodes
+        add, node_ops = self.add, self.node_ops
+        push, pop = heapq.heappush, heapq.heappop
+        while heap:
+            v, node = pop(heap)
+            if done[node]:
+                continue
+            done[node] = True
+            for op_index in node_ops[node]:
+                if v > op_value[op_index]:
+                    op_value[op_index] = v
+                counter[op_index] -= 1
+                if counter[op_index] == 0:
+                    reached = op_value[op_index] + cost[op_index]
+                    for e in add[op_index]:
+                        if reached < value[e]:
+                            value[e] = reached
+                            push(heap, (reached, e))
+        return value, counter
+
+    def __call__(self, state):
+        if self.goal_unreachable:
+            return math.inf
+        cost = list(self.base_cost)
+        state, left_out = self._reduced(state)
+        state_nodes = _bits(state) + [self.start_node]
+        pre, add = self.pre, self.add
+        total = 0
+        while True:
+            value, counter = self._hmax(state_nodes, cost, left_out)
+            if value[self.goal_node] == math.inf:
+                return math.inf
+            if value[self.goal_node] == 0:
+                return total
+            # Precondition choice: the precondition of highest hmax of each reached operator.
+            pcf = [
+                max(p, key=value.__getitem__) if counter[i] == 0 else None
+                for i, p in enumerate(pre)
+            ]
+            by_pcf = [[] for _ in range(self.n_nodes)]
+            for i, node in enumerate(pcf):
+                if node is not None:
+                    by_pcf[node].append(i)
+            # Goal zone: backwards from the goal over operators of cost 0.
+            goal_zone = {self.goal_node}
+            achievers = {}
+            for i, node in enumerate(pcf):
+                if node is not None:
+                    for e in add[i]:
+                        achievers.setdefault(e, []).append(i)
+            stack = [self.goal_node]
+            while stack:
+                e = stack.pop()
+                for i in achievers.get(e, ()):
+                    if cost[i] == 0 and pcf[i] not in goal_zone:
+                        goal_zone.add(pcf[i])
+                        stack.append(pcf[i])
+            # Before the cut: forwards from the state without entering the goal zone.
+            before = set(state_nodes)
+            stack = list(state_nodes)
+            cut = set()
+            while stack:
+                node = stack.pop()
+                for i in by_pcf[node]:
+                    for e in add[i]:
+                        if e in goal_zone:
+                            cut.add(i)
+                        elif e not in before:
+                            before.add(e)
+                            stack.append(e)
+            m = min(cost[i] for i in cut)
+            total += m
+            for i in cut:
+                cost[i] -= m
+
+
+class Blind:
+    """0 in a goal state, else 1 (every action costs 1): admissible, and costs nothing."""
+
+    name = "blind"
+
+    def __init__(self, task):
+        self.task = task
+
+    def __call__(self, state):
+        return 0 if self.task.goal_reached(state) else 1
