@@ -12,6 +12,8 @@ import sys
 
 from shoring_common.terms import format_term
 
+from .pddl_export import write_pddl
+from .pddl_import import PddlError, load_pddl
 from .problem_io import ProblemFileError, load_problem
 from .search import (
     CHECK_MODES,
@@ -22,6 +24,7 @@ from .search import (
     SearchOptions,
     run_search,
 )
+from .strips import DomainError
 from .verifiers import VERIFIERS, CachingVerifier, make_verifier
 
 EXIT_FOUND, EXIT_NO_PLAN, EXIT_BAD_INPUT = 0, 1, 2
@@ -72,13 +75,17 @@ def build_parser():
         description="Plan a STRIPS problem: the thesis's Prolog search (dfs, id) or a heuristic "
         "search over the ground task (astar, gbfs, wastar).",
     )
-    parser.add_argument("problem", help="problem file (YAML)")
+    parser.add_argument(
+        "files",
+        nargs="+",
+        metavar="PROBLEM.yaml | DOMAIN.pddl PROBLEM.pddl",
+        help="a problem file (YAML), or a STRIPS domain and problem in PDDL",
+    )
     parser.add_argument(
         "--search",
         choices=list(SEARCHES),
-        default="dfs",
         help="dfs and id: the thesis's searches; astar, gbfs, wastar: heuristic searches "
-        "over the ground task (default: dfs)",
+        "over the ground task (default: dfs for YAML, gbfs for PDDL, which has no length bound)",
     )
     parser.add_argument(
         "--heuristic",
@@ -120,6 +127,12 @@ def build_parser():
         "--cache-checks",
         action="store_true",
         help="answer a repeated (state, action) check from memory (counts stay the thesis's)",
+    )
+    parser.add_argument(
+        "--pddl-out",
+        metavar="DIR",
+        help="write the problem as DIR/domain.pddl and DIR/problem.pddl (STRIPS, typing, "
+        "negative preconditions) instead of planning",
     )
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     return parser
@@ -187,9 +200,38 @@ def format_report(summary):
     return "\n".join(lines)
 
 
+def _write_pddl(problem, directory, as_json):
+    try:
+        paths = write_pddl(problem, directory)
+    except DomainError as error:
+        print(f"plan: cannot write {problem.name} as PDDL: {error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except OSError as error:
+        print(f"plan: --pddl-out {directory}: {error.strerror or error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    if as_json:
+        print(json.dumps({"problem": problem.name, "pddl": list(paths)}))
+    else:
+        print("\n".join(paths))
+    return EXIT_FOUND
+
+
+def _load(parser, files):
+    """The problem of the positional arguments (one YAML file or a PDDL pair)."""
+    if len(files) > 2:
+        parser.error("give one PROBLEM.yaml or DOMAIN.pddl PROBLEM.pddl")
+    if len(files) == 2:
+        return load_pddl(*files)
+    if files[0].lower().endswith(".pddl"):
+        parser.error(f"{files[0]}: a PDDL problem needs its domain: plan DOMAIN.pddl PROBLEM.pddl")
+    return load_problem(files[0])
+
+
 def main(argv=None):
     parser = build_parser()
     args = parser.parse_args(argv)
+    if args.search is None:
+        args.search = "gbfs" if len(args.files) == 2 else "dfs"
     for flag, value in (
         ("heuristic", args.heuristic),
         ("weight", args.weight),
@@ -202,14 +244,16 @@ def main(argv=None):
             )
     try:
         options = SearchOptions.parse(args.opt)
-        problem = load_problem(args.problem)
+        problem = _load(parser, args.files)
         verifier = make_verifier(args.verifier, problem)
-    except ProblemFileError as error:
+    except (ProblemFileError, PddlError) as error:
         print(f"plan: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except ValueError as error:
         print(f"plan: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    if args.pddl_out is not None:
+        return _write_pddl(problem, args.pddl_out, args.json)
     limits = SearchLimits(max_depth=args.max_depth, max_seconds=args.max_seconds)
     if args.cache_checks and verifier is not None:
         verifier = CachingVerifier(verifier)

@@ -78,8 +78,23 @@ class Domain:
     # Operators whose actions move nothing and need no geometric check (the heuristic
     # searches do not ask about them; the thesis's searches ask about every action).
     unchecked: tuple[str, ...] = ()
+    # PDDL typing (``pddl_export``): predicate -> the type of each argument, and
+    # type -> its parent type ("object" at the top); None: every argument is an "object".
+    arg_types: Mapping[str, tuple] | None = None
+    type_parents: Mapping[str, str] | None = None
 
     def __post_init__(self):
+        if self.arg_types is not None:
+            parents = dict(self.type_parents or {})
+            for name, arity in self.predicates.items():
+                types = self.arg_types.get(name)
+                if types is None or len(types) != arity:
+                    raise DomainError(f"domain {self.name}: predicate {name} needs {arity} types")
+                for type_name in types:
+                    if type_name != "object" and type_name not in parents:
+                        raise DomainError(
+                            f"domain {self.name}: type {type_name!r} of {name} is not declared"
+                        )
         for op in self.operators:
             for pattern in op.positive + op.negative + op.delete + op.add:
                 self.check_atom(pattern, f"operator {op.name}")

@@ -18,6 +18,24 @@ PREDICATES = {
     "airport": 2,  # airport(City, Id)
 }
 
+# PDDL types of the arguments (pddl_export); integers are "num".
+ARG_TYPES = {
+    "package": ("parcel", "holder", "num"),
+    "truck": ("lorry", "city", "num"),
+    "pos": ("city", "num"),
+    "plane": ("aircraft", "city", "num"),
+    "airport": ("city", "num"),
+}
+TYPE_PARENTS = {
+    "parcel": "object",
+    "holder": "object",  # where a package is: a city or a vehicle
+    "city": "holder",
+    "vehicle": "holder",
+    "lorry": "vehicle",
+    "aircraft": "vehicle",
+    "num": "object",
+}
+
 
 def operators():
     return (
@@ -67,4 +85,10 @@ def operators():
 
 
 def domain():
-    return Domain(name="logistics", operators=operators(), predicates=PREDICATES)
+    return Domain(
+        name="logistics",
+        operators=operators(),
+        predicates=PREDICATES,
+        arg_types=ARG_TYPES,
+        type_parents=TYPE_PARENTS,
+    )

@@ -24,6 +24,25 @@ PREDICATES = {
     "done": 1,
 }
 
+# PDDL types of the arguments (pddl_export): integers are "num"; "n" (no block) is a thing.
+ARG_TYPES = {
+    "position": ("area", "thing", "num"),
+    "possiblePos": ("area", "thing", "num"),
+    "block": ("block", "location", "num", "num"),
+    "free": ("num", "num"),
+    "direction": ("num", "num"),
+    "possibleDir": ("num",),
+    "constructing": ("num",),
+    "done": ("num",),
+}
+TYPE_PARENTS = {
+    "location": "object",  # heap, tower, grab
+    "area": "location",  # heap, tower: where the robot can stand
+    "thing": "object",
+    "block": "thing",
+    "num": "object",
+}
+
 
 @dataclass(frozen=True)
 class TowerSpec:
@@ -113,6 +132,8 @@ def domain(blocks_per_level=2, grab_positions=2):
         operators=operators(blocks_per_level, grab_positions),
         predicates=PREDICATES,
         unchecked=("finishLevel",),
+        arg_types=ARG_TYPES,
+        type_parents=TYPE_PARENTS,
     )
 
 
