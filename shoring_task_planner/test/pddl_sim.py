@@ -8,9 +8,17 @@ leads to the goal. Used to check exported files and plans against what they say.
 
 import itertools
 
-import pddl
 from pddl.logic.base import And, Not
 from pddl.logic.predicates import Predicate
+from pddl.parser.domain import DomainParser
+from pddl.parser.problem import ProblemParser
+
+
+def _read_lower(path):
+    # PDDL is case-insensitive; the pddl package's grammar wants lower-case keywords (IPC 2000
+    # files write :INIT).
+    with open(path, encoding="utf-8") as stream:
+        return stream.read().lower()
 
 
 def _atom(predicate):
@@ -45,8 +53,8 @@ class PddlWorld:
     """A parsed domain and problem, with successor generation and plan validation."""
 
     def __init__(self, domain_path, problem_path):
-        self.domain = pddl.parse_domain(domain_path)
-        self.problem = pddl.parse_problem(problem_path)
+        self.domain = DomainParser()(_read_lower(domain_path))
+        self.problem = ProblemParser()(_read_lower(problem_path))
         self.parents = {
             name.lower(): (parent.lower() if parent else "object")
             for name, parent in self.domain.types.items()
