@@ -158,3 +158,41 @@ def test_cli_pddl_out_into_a_file_exits_2(tmp_path, capsys):
     status = main([problem_path("jenga_two_levels.yaml"), "--pddl-out", str(blocker)])
     assert status == 2
     assert str(blocker) in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    "name", ["shoring_table6_1_variant4.yaml", "logistics_table6_3_variant3.yaml"]
+)
+def test_positive_export_keeps_the_semantics(name, tmp_path):
+    """Without :negative-preconditions (for pyperplan) a complement not-P stands for the
+    negation: the successors equal ours on random walks, and not-P(x) never holds with P(x)."""
+    problem = load_problem(problem_path(name))
+    paths = write_pddl(problem, str(tmp_path), negative_preconditions=False)
+    domain_text = open(paths[0]).read()
+    assert ":negative-preconditions" not in domain_text and "(not-" in domain_text
+    world = PddlWorld(*paths)
+    task = ground(problem)
+    arity = {op.name.lower(): len(op.head) - 1 for op in problem.domain.operators}
+    static = frozenset(a for a in world.init if a[0] == "succ")
+    rng = random.Random(7)
+    for _ in range(4):
+        state, pddl_state = task.initial, world.init
+        for _ in range(20):
+            ours = _ours(task, state)
+            theirs = world.successors(pddl_state, arity)
+            assert {
+                (h, frozenset(a for a in s if not a[0].startswith("not-")) - static)
+                for h, s in theirs
+            } == ours
+            complements = [a for a in pddl_state if a[0].startswith("not-")]
+            assert all((a[0][4:],) + a[1:] not in pddl_state for a in complements)
+            if not theirs:
+                break
+            head, pddl_state = rng.choice(sorted(theirs, key=repr))
+            state = next(
+                op.apply(state)
+                for op in task.applicable(state)
+                if _mapped(op.action) == head
+                and frozenset(_mapped(a) for a in op.apply(state))
+                == frozenset(a for a in pddl_state if not a[0].startswith("not-")) - static
+            )

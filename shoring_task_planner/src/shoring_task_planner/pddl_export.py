@@ -18,6 +18,7 @@ plan step ``(putFirst a num-1 num-1 num-2 ...)`` begins with the arguments of
 ``putFirst(a,1,1,2)``; the parameters after them are bound by the preconditions.
 """
 
+import itertools
 import os
 import re
 
@@ -71,7 +72,7 @@ class _Types:
     def ancestors(self, type_name):
         chain = [type_name]
         while chain[-1] != "object":
-            chain.append(self.parents[chain[-1]])
+            chain.append(self.parents.get(chain[-1], "object"))
         return chain
 
     def most_specific(self, types, what):
@@ -219,12 +220,21 @@ class _ActionWriter:
                     out.append(text)
         return out
 
-    def text(self):
+    def text(self, complemented=()):
+        """The action; predicates in ``complemented`` have their negation as ``not-P`` atoms."""
         op = self.op
         positives = [self.literal(p) for p in op.positive]
         negatives = [lit for p in op.negative for lit in self.negative(p)]
         effects = ["(not " + self.literal(p) + ")" for p in op.delete]
         effects += [self.literal(p) for p in op.add]
+        if complemented:
+            negatives = [_complement(lit) for lit in negatives]
+            effects += [_complement(e) for e in effects if _negated(e) in complemented]
+            effects += [
+                f"(not {_complement('(not ' + e + ')')})"
+                for e in effects
+                if not e.startswith("(not") and e[1:].split(" ")[0].rstrip(")") in complemented
+            ]
         pre = positives + self.pre + negatives
         params = []
         for pddl in self.params:
@@ -242,8 +252,27 @@ class _ActionWriter:
         return "\n".join(lines)
 
 
-def export_problem(problem):
+def _negated(literal):
+    """The predicate of ``(not (P ...))``; None for a positive literal."""
+    match = re.match(r"^\(not \(([^ ()]+)", literal)
+    return match.group(1) if match else None
+
+
+def _complement(literal):
+    """``(not (P a b))`` -> ``(not-P a b)``."""
+    inner = literal[len("(not (") : -2]
+    return f"(not-{inner})"
+
+
+def export_problem(problem, negative_preconditions=True):
     """The PDDL text of ``problem``'s domain and of the problem: ``(domain_text, problem_text)``.
+
+    ``negative_preconditions=False`` writes plain ``:strips :typing`` for planners that read
+    no negative preconditions (pyperplan): a predicate P used negatively gets a complement
+    ``not-P`` (``-`` is never part of our names), true in the initial state for every
+    type-correct atom that is not, added where P is deleted and deleted where P is added.
+    That is exact as long as no action deletes and adds the same atom (none of ours does:
+    each such pair is kept apart by a negative precondition).
 
     DomainError when something cannot be written (a goal with variables, a name that is not
     a PDDL name, a variable used as two unrelated types).
@@ -269,8 +298,14 @@ def export_problem(problem):
         facts.setdefault(fact[0], []).append(fact)
 
     writers = [_ActionWriter(op, types, facts) for op in domain.operators]
-    actions = [w.text() for w in writers]
-    negative = any(w.negative_used for w in writers) or bool(problem.goal_negative)
+    complemented = ()
+    if not negative_preconditions:
+        complemented = {p[0] for op in domain.operators for p in op.negative}
+        complemented |= {a[0] for a in problem.goal_negative}
+    actions = [w.text(complemented) for w in writers]
+    negative = not complemented and (
+        any(w.negative_used for w in writers) or bool(problem.goal_negative)
+    )
 
     cap = _number_cap(problem)
     numbers = set(range(cap + 1)) if any(w.succ_of for w in writers) else set()
@@ -322,6 +357,9 @@ def export_problem(problem):
     uses_succ = any(w.succ_of for w in writers)
     if uses_succ:
         predicate_lines.append(f"    ({SUCC} ?x0 - {NUM_TYPE} ?x1 - {NUM_TYPE})")
+    for name in sorted(complemented):
+        args = [f"?x{i} - {types.of_arg(name, i)}" for i in range(domain.predicates[name])]
+        predicate_lines.append("    (" + " ".join([f"not-{name}"] + args) + ")")
     domain_text = "\n".join(
         [
             f"; domain of problem {problem.name}, written by shoring_task_planner's pddl_export",
@@ -347,7 +385,11 @@ def export_problem(problem):
     if uses_succ:
         init += [f"({SUCC} {number_name(i)} {number_name(i + 1)})" for i in range(cap)]
     goal = [_ground_literal(a) for a in problem.goal]
-    goal += [f"(not {_ground_literal(a)})" for a in problem.goal_negative]
+    if complemented:
+        init += _complement_facts(complemented, domain, types, typed_objects, numbers, problem)
+        goal += [_complement(f"(not {_ground_literal(a)})") for a in problem.goal_negative]
+    else:
+        goal += [f"(not {_ground_literal(a)})" for a in problem.goal_negative]
     problem_text = "\n".join(
         [
             f"; problem {problem.name}, written by shoring_task_planner's pddl_export",
@@ -369,13 +411,31 @@ def export_problem(problem):
     return domain_text, problem_text
 
 
+def _complement_facts(complemented, domain, types, typed_objects, numbers, problem):
+    """``not-P`` for every type-correct atom of P that the initial state does not hold."""
+    present = set(problem.init)
+    out = []
+    for name in sorted(complemented):
+        pools = []
+        for i in range(domain.predicates[name]):
+            want = types.of_arg(name, i)
+            pool = [o for o, t in sorted(typed_objects.items()) if want in types.ancestors(t)]
+            if want in types.ancestors(NUM_TYPE):
+                pool += sorted(numbers)
+            pools.append(pool)
+        for values in itertools.product(*pools):
+            if (name,) + values not in present:
+                out.append(_ground_literal((f"not-{name}",) + values))
+    return out
+
+
 def _ground_literal(atom):
     return "(" + " ".join([atom[0]] + [pddl_object(a) for a in atom[1:]]) + ")"
 
 
-def write_pddl(problem, directory):
+def write_pddl(problem, directory, negative_preconditions=True):
     """Write ``domain.pddl`` and ``problem.pddl`` into ``directory`` (made if missing)."""
-    domain_text, problem_text = export_problem(problem)
+    domain_text, problem_text = export_problem(problem, negative_preconditions)
     os.makedirs(directory, exist_ok=True)
     paths = os.path.join(directory, "domain.pddl"), os.path.join(directory, "problem.pddl")
     for path, text in zip(paths, (domain_text, problem_text)):
