@@ -102,6 +102,12 @@ def build_parser():
         "--weight", type=weight_type, metavar="W", help="weight of wastar, >= 1 (default: 2)"
     )
     parser.add_argument(
+        "--workers",
+        type=bounded_int(1, 64),
+        metavar="N",
+        help="pid: processes, each deepening one bound (default: the number of cores, <= 8)",
+    )
+    parser.add_argument(
         "--opt",
         default="length,toggle,action",
         help="comma-separated optimizations: length, toggle, action; 'none' for none "
@@ -236,6 +242,7 @@ def main(argv=None):
         ("heuristic", args.heuristic),
         ("weight", args.weight),
         ("checks", args.checks),
+        ("workers", args.workers),
     ):
         if value is not None and flag not in SEARCH_SETTINGS[args.search]:
             takes = [name for name, keys in SEARCH_SETTINGS.items() if flag in keys]
@@ -268,6 +275,7 @@ def main(argv=None):
             heuristic=args.heuristic,
             weight=args.weight,
             checks=args.checks,
+            workers=args.workers,
         )
     except ValueError as error:  # e.g. a goal the ground task cannot express
         print(f"plan: {error}", file=sys.stderr)

@@ -94,6 +94,11 @@ class PlannerNode:
             raise PlannerConfigError(
                 f"~search: unknown search {self.search!r} ({', '.join(SEARCHES)})"
             )
+        if self.search == "pid":
+            raise PlannerConfigError(
+                "~search: pid runs its bounds in forked processes, which cannot share the "
+                "node's GeometricCheck client; use id"
+            )
         self.search_settings = self._search_settings(params)
         try:
             self.options = SearchOptions.parse(params.get("optimizations", "length,toggle,action"))

@@ -1,6 +1,7 @@
 """Search algorithms behind one registry: ``SEARCHES[name](problem, options, verifier, ...)``.
 
-``dfs`` and ``id`` are the thesis's searches (their counts are the thesis's tables);
+``dfs`` and ``id`` are the thesis's searches (their counts are the thesis's tables), ``pid``
+runs the bounds of ``id`` in parallel processes (``workers=``);
 ``astar``, ``gbfs`` and ``wastar`` search the ground task with a heuristic
 (``heuristic=``, ``checks=`` lazy or eager; ``wastar`` also ``weight=``).
 :func:`run_search` passes each search only the settings it takes.
@@ -21,11 +22,13 @@ from .common import (
 from .dfs import depth_first
 from .gbfs import greedy_best_first
 from .iterative_deepening import iterative_deepening
+from .parallel_deepening import parallel_iterative_deepening
 from .wastar import check_weight, weighted_astar
 
 SEARCHES = {
     "dfs": depth_first,
     "id": iterative_deepening,
+    "pid": parallel_iterative_deepening,
     "astar": astar,
     "gbfs": greedy_best_first,
     "wastar": weighted_astar,
@@ -35,6 +38,7 @@ SEARCHES = {
 SEARCH_SETTINGS = {
     "dfs": (),
     "id": (),
+    "pid": ("workers",),
     "astar": ("heuristic", "checks"),
     "gbfs": ("heuristic", "checks"),
     "wastar": ("heuristic", "weight", "checks"),
@@ -52,6 +56,7 @@ def run_search(
     heuristic=None,
     weight=None,
     checks=None,
+    workers=None,
 ):
     """Run ``SEARCHES[name]``; ``heuristic``/``weight`` None means the search's default.
 
@@ -59,7 +64,7 @@ def run_search(
     """
     if name not in SEARCHES:
         raise ValueError(f"unknown search {name!r} (choose from {', '.join(SEARCHES)})")
-    settings = {"heuristic": heuristic, "weight": weight, "checks": checks}
+    settings = {"heuristic": heuristic, "weight": weight, "checks": checks, "workers": workers}
     given = {key: value for key, value in settings.items() if value is not None}
     for key in given:
         if key not in SEARCH_SETTINGS[name]:
@@ -93,6 +98,7 @@ __all__ = [
     "depth_first",
     "greedy_best_first",
     "iterative_deepening",
+    "parallel_iterative_deepening",
     "run_search",
     "weighted_astar",
 ]
