@@ -19,7 +19,11 @@ PROBLEMS = [
     "logistics_table6_3_variant2.yaml",
 ]
 ALL = SearchOptions.parse("length,toggle,action")
-THESIS_SEARCHES = ("dfs", "id")
+THESIS_SEARCHES = ("dfs", "id", "pid")
+# pid calls the verifier in its worker processes, so a verifier that records its calls in
+# this process sees none of them (its counts are checked against id's in
+# test_parallel_deepening.py).
+IN_PROCESS = sorted(set(SEARCHES) - {"pid"})
 
 
 def _states_along(problem, plan):
@@ -57,7 +61,7 @@ def test_no_plan_within_a_short_bound(search):
     assert "10" in result.message
 
 
-@pytest.mark.parametrize("search", sorted(SEARCHES))
+@pytest.mark.parametrize("search", IN_PROCESS)
 def test_every_planned_action_was_verified_and_rejections_are_avoided(search):
     problem = load_problem(problem_path("shoring_table6_1_variant2.yaml"))
     seen, lock = [], threading.Lock()

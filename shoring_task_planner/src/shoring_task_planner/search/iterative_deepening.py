@@ -27,8 +27,7 @@ def iterative_deepening(
         raise ValueError(f"problem {problem.name}: iterative deepening needs a final length bound")
     options = dataclasses.replace(options, length=True)
     began = time.perf_counter()
-    iterations, steps, checks, rejected, expansions = [], 0, 0, 0, 0
-    result = None
+    runs = []
     for bound in range(start, last + 1):
         remaining = None
         if limits.max_seconds is not None:
@@ -37,17 +36,28 @@ def iterative_deepening(
         result = depth_first(
             problem, options, verifier, bound, run_limits, progress, compiled=compiled
         )
+        runs.append((bound, result))
+        if result.status != "exhausted":
+            break
+    return combine_bounds("id", options, start, last, runs, began)
+
+
+def combine_bounds(search, options, start, last, runs, began, extra=None):
+    """One result of the depth-first runs ``[(bound, SearchResult)]`` of bounds ``start``, ...
+    in order, up to the first that did not exhaust its bound: their counts summed, the plan
+    of the last."""
+    iterations, steps, checks, rejected, expansions = [], 0, 0, 0, 0
+    result = None
+    for bound, result in runs:
         steps += result.planning_steps
         checks += result.geometric_checks
         rejected += result.rejected
-        expansions += result.expansions
+        expansions += result.expansions or 0
         iterations.append(
             Iteration(
                 bound, result.planning_steps, result.geometric_checks, result.found, result.seconds
             )
         )
-        if result.status != "exhausted":
-            break
     status = result.status if result else "exhausted"
     message = result.message if result else f"no bound between {start} and {last}"
     if status == "exhausted":
@@ -59,10 +69,11 @@ def iterative_deepening(
         geometric_checks=checks,
         seconds=time.perf_counter() - began,
         length_bound=iterations[-1].length_bound if iterations else None,
-        search="id",
+        search=search,
         options=options,
         iterations=tuple(iterations),
         message=message,
         rejected=rejected,
         expansions=expansions,
+        extra=extra or {},
     )

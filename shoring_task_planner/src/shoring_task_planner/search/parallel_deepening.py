@@ -18,8 +18,9 @@ import multiprocessing.connection
 import os
 import time
 
-from .common import CompiledProblem, Iteration, SearchLimits, SearchOptions, SearchResult
+from .common import CompiledProblem, SearchLimits, SearchOptions
 from .dfs import depth_first
+from .iterative_deepening import combine_bounds
 
 DEFAULT_WORKERS = max(1, min(os.cpu_count() or 1, 8))
 
@@ -29,21 +30,9 @@ def _worker(problem, options, verifier, bound, limits, connection):
         compiled = CompiledProblem(problem)
         result = depth_first(problem, options, verifier, bound, limits, None, compiled=compiled)
     except Exception as error:  # noqa: BLE001 - reported to the parent, which raises it
-        connection.send((bound, "error", (), 0, 0, 0, 0, 0.0, f"{type(error).__name__}: {error}"))
+        connection.send((bound, f"{type(error).__name__}: {error}"))
         return
-    connection.send(
-        (
-            bound,
-            result.status,
-            result.plan,
-            result.planning_steps,
-            result.geometric_checks,
-            result.rejected,
-            result.expansions,
-            result.seconds,
-            result.message,
-        )
-    )
+    connection.send((bound, result))
 
 
 def parallel_iterative_deepening(
@@ -69,6 +58,7 @@ def parallel_iterative_deepening(
     running, readers, done = {}, {}, {}
     pending = list(range(start, last + 1))
     best = None  # smallest bound with a plan so far
+    stopped = None  # a bound that was capped or ran away
 
     def launch():
         while pending and len(running) < workers:
@@ -96,15 +86,15 @@ def parallel_iterative_deepening(
             ready = multiprocessing.connection.wait(list(readers))[0]
             bound = readers.pop(ready)
             try:
-                report = ready.recv()
+                result = ready.recv()[1]
             except EOFError:  # the worker died without a word
-                report = (bound, "error", (), 0, 0, 0, 0, 0.0, "worker process died")
+                result = "the worker process died"
             ready.close()
-            status = report[1]
             running.pop(bound).join()
-            if status == "error":
-                raise RuntimeError(f"parallel deepening, bound {bound}: {report[8]}")
-            done[bound] = report
+            if isinstance(result, str):
+                raise RuntimeError(f"parallel deepening, bound {bound}: {result}")
+            done[bound] = result
+            status = result.status
             if status == "found" and (best is None or bound < best):
                 best = bound
                 for other in [b for b in running if b > bound]:
@@ -112,7 +102,8 @@ def parallel_iterative_deepening(
                     reader = next(r for r, b in readers.items() if b == other)
                     readers.pop(reader).close()
             elif status not in ("found", "exhausted") and (best is None or bound < best):
-                break  # capped or ran away: the bounds above it cannot be trusted either
+                stopped = bound  # capped or ran away: no later answer can be trusted
+                break
             if best is not None and all(b in done for b in range(start, best + 1)):
                 break
             launch()
@@ -123,40 +114,13 @@ def parallel_iterative_deepening(
             process.join()
         for reader in readers:
             reader.close()
-    return _result(problem, options, start, last, done, best, began)
-
-
-def _result(problem, options, start, last, done, best, began):
-    iterations, steps, checks, rejected, expansions = [], 0, 0, 0, 0
-    final = None
+    runs = []
     for bound in range(start, last + 1):
         if bound not in done:
             break
-        report = done[bound]
-        _, status, _, b_steps, b_checks, b_rejected, b_expansions, b_seconds, _ = report
-        steps, checks, rejected = steps + b_steps, checks + b_checks, rejected + b_rejected
-        expansions += b_expansions or 0
-        iterations.append(Iteration(bound, b_steps, b_checks, status == "found", b_seconds))
-        final = report
-        if status != "exhausted":
+        runs.append((bound, done[bound]))
+        if done[bound].status != "exhausted":
             break
-    status = final[1] if final else "capped"
-    plan = final[2] if final and status == "found" else ()
-    message = final[8] if final else "no bound finished"
-    if status == "exhausted":
-        message = f"no plan with at most {last + 1} actions (bounds {start}..{last} tried)"
-    return SearchResult(
-        status=status,
-        plan=plan,
-        planning_steps=steps,
-        geometric_checks=checks,
-        seconds=time.perf_counter() - began,
-        length_bound=iterations[-1].length_bound if iterations else None,
-        search="pid",
-        options=options,
-        iterations=tuple(iterations),
-        message=message,
-        rejected=rejected,
-        expansions=expansions,
-        extra={"best_bound": best},
-    )
+    if stopped is not None and (not runs or runs[-1][1].status == "exhausted"):
+        runs.append((stopped, done[stopped]))  # a smaller bound was still running
+    return combine_bounds("pid", options, start, last, runs, began, {"best_bound": best})
