@@ -72,14 +72,15 @@ def weight_type(text):
 def build_parser():
     parser = argparse.ArgumentParser(
         prog="plan",
-        description="Plan a STRIPS problem: the thesis's Prolog search (dfs, id) or a heuristic "
-        "search over the ground task (astar, gbfs, wastar).",
+        description="Plan a STRIPS problem: the thesis's Prolog search (dfs, id, and id in "
+        "parallel processes: pid) or a heuristic search over the ground task (astar, gbfs, "
+        "wastar).",
     )
     parser.add_argument(
         "files",
         nargs="+",
-        metavar="PROBLEM.yaml | DOMAIN.pddl PROBLEM.pddl",
-        help="a problem file (YAML), or a STRIPS domain and problem in PDDL",
+        metavar="FILE",
+        help="PROBLEM.yaml, or DOMAIN.pddl PROBLEM.pddl (STRIPS, typing, negative preconditions)",
     )
     parser.add_argument(
         "--search",
