@@ -8,7 +8,7 @@ from conftest import problem_path
 from shoring_task_planner.cli import main
 from shoring_task_planner.domains.shoring import ThesisPlacementRule
 from shoring_task_planner.problem_io import load_problem
-from shoring_task_planner.search import SearchOptions, run_search
+from shoring_task_planner.search import SearchOptions, parallel_iterative_deepening, run_search
 
 
 @pytest.mark.parametrize("workers", [1, 2, 3])
@@ -70,3 +70,15 @@ def test_options_other_than_length_pass_through():
     parallel = run_search("pid", problem, options, workers=2)
     assert parallel.plan == sequential.plan
     assert parallel.planning_steps == sequential.planning_steps
+
+
+def test_bounds_above_a_plan_are_stopped_and_the_smallest_bound_wins():
+    """Bounds 8-12 start at once; plans exist from bound 9 on, so the runs above the first
+    plan found are stopped, and the result is still bound 9's plan."""
+    problem = load_problem(problem_path("logistics_table6_3_variant1.yaml"))
+    sequential = run_search("id", problem, length_bound=12)
+    for _ in range(3):
+        parallel = parallel_iterative_deepening(problem, length_bound=12, start=8, workers=5)
+        assert parallel.found and parallel.plan == sequential.plan
+        assert [i.length_bound for i in parallel.iterations] == [8, 9]
+        assert parallel.iterations[1].planning_steps == sequential.iterations[-1].planning_steps

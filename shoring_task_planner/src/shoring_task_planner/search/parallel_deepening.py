@@ -98,9 +98,12 @@ def parallel_iterative_deepening(
             if status == "found" and (best is None or bound < best):
                 best = bound
                 for other in [b for b in running if b > bound]:
-                    running.pop(other).terminate()
+                    process = running.pop(other)
+                    process.terminate()
+                    process.join()
                     reader = next(r for r, b in readers.items() if b == other)
-                    readers.pop(reader).close()
+                    del readers[reader]
+                    reader.close()
             elif status not in ("found", "exhausted") and (best is None or bound < best):
                 stopped = bound  # capped or ran away: no later answer can be trusted
                 break
