@@ -421,6 +421,11 @@ void readNavigator(ParamReader& r, MoveBaseConfig& c) {
   n.clearing_rotation_allowed = r.flag("clearing_rotation_allowed", true);
   n.recovery_time_limit_s = r.number("recovery_time_limit_s", n.recovery_time_limit_s, 0.1, 3600.0);
   n.conservative_reset_dist = r.number("conservative_reset_dist", 3.0, 0.0, 1e4);
+  // The back-out recovery (navigator.h), this package's: off (0 m) unless asked for.
+  n.backout_distance_m = r.number("backout_distance_m", n.backout_distance_m, 0.0, 5.0);
+  n.backout_speed_mps = r.number("backout_speed_mps", n.backout_speed_mps, 0.01, 1.0);
+  n.backout_check_distance_m =
+      r.number("backout_check_distance_m", n.backout_check_distance_m, 0.01, 1.0);
   n.controller_period = 1.0 / c.controller_frequency_hz;
 }
 

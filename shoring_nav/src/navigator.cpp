@@ -26,6 +26,8 @@ const char* recoveryName(RecoveryBehavior behavior) {
   switch (behavior) {
     case RecoveryBehavior::kConservativeReset:
       return "conservative_reset";
+    case RecoveryBehavior::kBackOut:
+      return "back_out_recovery";
     case RecoveryBehavior::kRotate:
       return "rotate_recovery";
     case RecoveryBehavior::kAggressiveReset:
@@ -313,8 +315,11 @@ NavOutput Navigator::runRecovery(double now_s, const Pose2D& pose, const Pose2D&
   NavOutput out;
   out.status = NavStatus::kActive;
   constexpr std::size_t kCount = sizeof(kRecoverySequence) / sizeof(kRecoverySequence[0]);
-  while (recovery_index_ < kCount && !params_.clearing_rotation_allowed &&
-         kRecoverySequence[recovery_index_] == RecoveryBehavior::kRotate) {
+  auto skipped = [&](RecoveryBehavior b) {
+    return (b == RecoveryBehavior::kRotate && !params_.clearing_rotation_allowed) ||
+           (b == RecoveryBehavior::kBackOut && params_.backout_distance_m <= 0.0);
+  };
+  while (recovery_index_ < kCount && skipped(kRecoverySequence[recovery_index_])) {
     ++recovery_index_;
   }
   if (!params_.recovery_behavior_enabled || recovery_index_ >= kCount) {
@@ -335,7 +340,8 @@ NavOutput Navigator::runRecovery(double now_s, const Pose2D& pose, const Pose2D&
     planning_retries_ = 0;
     fire(NavEvent::kRecoveryDone);
   };
-  if (behavior != RecoveryBehavior::kRotate) {
+  if (behavior == RecoveryBehavior::kConservativeReset ||
+      behavior == RecoveryBehavior::kAggressiveReset) {
     const double dist = behavior == RecoveryBehavior::kConservativeReset
                             ? params_.conservative_reset_dist
                             : params_.aggressive_reset_dist;
@@ -349,14 +355,24 @@ NavOutput Navigator::runRecovery(double now_s, const Pose2D& pose, const Pose2D&
     rotated_rad_ = 0.0;
     last_yaw_ = pose.yaw;
     recovery_started_s_ = now_s;
+    backout_start_ = local_pose;
+    backout_direction_ = 0;
   }
   if (now_s - recovery_started_s_ > params_.recovery_time_limit_s) {
     std::ostringstream text;
     text << "navigator: recovery " << recoveryName(behavior) << " stopped after "
-         << params_.recovery_time_limit_s << " s (recovery_time_limit_s), " << rotated_rad_
-         << " rad turned";
+         << params_.recovery_time_limit_s << " s (recovery_time_limit_s), ";
+    if (behavior == RecoveryBehavior::kRotate) {
+      text << rotated_rad_ << " rad turned";
+    } else {
+      text << distance(local_pose, backout_start_) << " m driven";
+    }
     log(LogLevel::kWarn, text.str());
     finish();
+    return out;
+  }
+  if (behavior == RecoveryBehavior::kBackOut) {
+    if (backOut(local_pose, out)) finish();
     return out;
   }
   rotated_rad_ += std::abs(normalizeAngle(pose.yaw - last_yaw_));
@@ -370,6 +386,44 @@ NavOutput Navigator::runRecovery(double now_s, const Pose2D& pose, const Pose2D&
   }
   out.cmd = {0.0, params_.rotate_speed};
   return out;
+}
+
+bool Navigator::straightRunFree(const Pose2D& local_pose, int direction) const {
+  // The footprint along the next backout_check_distance_m, in steps of half a cell.
+  const Costmap2D& costmap = local_.costmap();
+  const double d = params_.backout_check_distance_m;
+  const int n = std::max(1, int(std::ceil(d / (0.5 * costmap.resolution()))));
+  for (int k = 1; k <= n; ++k) {
+    const double s = direction * d * k / n;
+    const Pose2D p{local_pose.x + s * std::cos(local_pose.yaw),
+                   local_pose.y + s * std::sin(local_pose.yaw), local_pose.yaw};
+    if (footprintCost(costmap, local_.params().footprint, p) < 0.0) return false;
+  }
+  return true;
+}
+
+bool Navigator::backOut(const Pose2D& local_pose, NavOutput& out) {
+  const double driven = distance(local_pose, backout_start_);
+  if (driven >= params_.backout_distance_m) return true;
+  if (backout_direction_ == 0) {
+    backout_direction_ =
+        straightRunFree(local_pose, -1) ? -1 : (straightRunFree(local_pose, 1) ? 1 : 0);
+    if (backout_direction_ == 0) {
+      log(LogLevel::kWarn, "navigator: back-out recovery: blocked both backwards and forwards");
+      return true;
+    }
+    std::ostringstream text;
+    text << "navigator: back-out recovery: driving " << params_.backout_distance_m << " m "
+         << (backout_direction_ < 0 ? "backwards" : "forwards (blocked behind)");
+    log(LogLevel::kInfo, text.str());
+  } else if (!straightRunFree(local_pose, backout_direction_)) {
+    std::ostringstream text;
+    text << "navigator: back-out recovery: blocked after " << driven << " m";
+    log(LogLevel::kInfo, text.str());
+    return true;
+  }
+  out.cmd = {backout_direction_ * params_.backout_speed_mps, 0.0};
+  return false;
 }
 
 }  // namespace shoring_nav

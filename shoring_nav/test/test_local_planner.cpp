@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -198,8 +199,12 @@ TEST(Navigator, RunsRecoveriesInMoveBaseOrderThenAborts) {
   int collisions = 0;
   EXPECT_EQ(w.run(nav, 60.0, &collisions), NavStatus::kAborted);
   EXPECT_NE(w.last_message.find("unreachable"), std::string::npos) << w.last_message;
-  const std::vector<RecoveryBehavior> expected(std::begin(kRecoverySequence),
-                                               std::end(kRecoverySequence));
+  // move_base's own four: the back-out is off by default (backout_distance_m 0).
+  std::vector<RecoveryBehavior> expected;
+  for (const RecoveryBehavior b : kRecoverySequence) {
+    if (b != RecoveryBehavior::kBackOut) expected.push_back(b);
+  }
+  ASSERT_EQ(expected.size(), 4u);
   ASSERT_EQ(nav.recoveriesRun().size(), expected.size());
   EXPECT_TRUE(nav.recoveriesRun() == expected);
   EXPECT_EQ(nav.history().front(), 1);
@@ -261,10 +266,13 @@ CostmapParams missionParams(bool rolling) {
   return p;
 }
 
+constexpr double kMissionXyTolerance = 0.03;   // m
+constexpr double kMissionYawTolerance = 0.03;  // rad
+
 LocalPlannerParams missionController(bool final_approach) {
   LocalPlannerParams l;
-  l.xy_goal_tolerance = 0.04;
-  l.yaw_goal_tolerance = 0.08;
+  l.xy_goal_tolerance = kMissionXyTolerance;
+  l.yaw_goal_tolerance = kMissionYawTolerance;
   l.min_vel_x = -0.1;
   l.latch_xy_goal_tolerance = final_approach;
   l.final_approach_distance = final_approach ? 0.5 : 0.0;
@@ -320,7 +328,7 @@ NavigatorParams missionNavigator() {
 }  // namespace
 
 TEST(FinalApproach, SettlesBesideTheTowerWithinTheMissionTolerances) {
-  // From the side, slanted: the rollout scoring alone has to hit 4 cm and 0.08 rad here.
+  // From the side, slanted: the rollout scoring alone has to hit 3 cm and 0.03 rad here.
   for (const Pose2D start :
        {Pose2D{2.2, 3.0, -0.3}, Pose2D{2.0, 1.2, 0.9}, Pose2D{3.0, 3.3, 0.0}}) {
     TowerSide w(true);
@@ -332,8 +340,8 @@ TEST(FinalApproach, SettlesBesideTheTowerWithinTheMissionTolerances) {
     EXPECT_EQ(w.run(nav, 120.0, &collisions, &took_s), NavStatus::kSucceeded)
         << "from " << start.x << " " << start.y;
     EXPECT_EQ(collisions, 0);
-    EXPECT_LE(distance(w.sim.pose(), w.goal), 0.04 + 1e-9);
-    EXPECT_LE(std::abs(normalizeAngle(w.sim.pose().yaw - w.goal.yaw)), 0.08 + 1e-9);
+    EXPECT_LE(distance(w.sim.pose(), w.goal), kMissionXyTolerance + 1e-9);
+    EXPECT_LE(std::abs(normalizeAngle(w.sim.pose().yaw - w.goal.yaw)), kMissionYawTolerance + 1e-9);
     EXPECT_TRUE(nav.recoveriesRun().empty()) << "from " << start.x << " " << start.y;
   }
 }
@@ -350,7 +358,7 @@ TEST(FinalApproach, BacksAwayFromTheTowerToAGoalBehind) {
   double took_s = 0.0;
   EXPECT_EQ(w.run(nav, 120.0, &collisions, &took_s), NavStatus::kSucceeded);
   EXPECT_EQ(collisions, 0);
-  EXPECT_LE(distance(w.sim.pose(), behind), 0.04 + 1e-9);
+  EXPECT_LE(distance(w.sim.pose(), behind), kMissionXyTolerance + 1e-9);
   EXPECT_TRUE(nav.recoveriesRun().empty());
 }
 
@@ -360,12 +368,12 @@ TEST(FinalApproach, PositionLatchKeepsTurningOnTheSpot) {
   Costmap2D costmap(100, 100, 0.05, 0.0, 0.0, costs::kFree);
   const Polygon fp = missionParams(false).footprint;
   planner.setPlan({{2.0, 2.5, 0.0}, {2.5, 2.5, 0.0}});
-  // 3 cm off: reached; turning 1 rad left to do
-  LocalPlanResult r = planner.computeVelocity(costmap, fp, {2.47, 2.5, -1.0}, {});
+  // 2 cm off: reached; turning 1 rad left to do
+  LocalPlanResult r = planner.computeVelocity(costmap, fp, {2.48, 2.5, -1.0}, {});
   ASSERT_TRUE(r.valid);
   EXPECT_EQ(r.cmd.v, 0.0);
   EXPECT_GT(r.cmd.w, 0.0);
-  // drifted to 6 cm while turning: still only turning (latched, within 3 x 4 cm)
+  // drifted to 6 cm while turning: still only turning (latched, within 3 x 3 cm)
   r = planner.computeVelocity(costmap, fp, {2.44, 2.5, -0.5}, {0.0, 0.5});
   ASSERT_TRUE(r.valid);
   EXPECT_EQ(r.cmd.v, 0.0);
@@ -373,7 +381,7 @@ TEST(FinalApproach, PositionLatchKeepsTurningOnTheSpot) {
   planner.setPlan({{2.0, 2.5, 0.0}, {3.0, 2.5, 0.0}});
   EXPECT_FALSE(planner.isPositionReached({2.44, 2.5, -0.5}));
   // the same goal again (move_base replans once a second) keeps it
-  r = planner.computeVelocity(costmap, fp, {2.97, 2.5, -1.0}, {});
+  r = planner.computeVelocity(costmap, fp, {2.98, 2.5, -1.0}, {});
   planner.setPlan({{2.2, 2.5, 0.0}, {3.0, 2.5, 0.0}});
   EXPECT_TRUE(planner.isPositionReached({2.93, 2.5, -0.9}));
 }
@@ -421,5 +429,245 @@ TEST(Navigator, PlansFromTheNearestFreeCellWhenTheStartIsInTheInflatedMargin) {
   double took_s = 0.0;
   EXPECT_EQ(w.run(nav, 120.0, &collisions, &took_s), NavStatus::kSucceeded);
   EXPECT_EQ(collisions, 0);
-  EXPECT_LE(distance(w.sim.pose(), goal), 0.04 + 1e-9);
+  EXPECT_LE(distance(w.sim.pose(), goal), kMissionXyTolerance + 1e-9);
+}
+
+namespace {
+// The base wedged in a corner: a wall 5 cm ahead of the footprint's front and a block 5 cm
+// beside its left side. Every turn on the spot sweeps a front corner through one of them and
+// the local planner (without backward samples) has no free trajectory; only a straight run
+// backwards, the way the base came in, gives it room to turn.
+struct Wedged {
+  OccupancyMap map = room();
+  LayeredCostmap global{missionParams(false)};
+  LayeredCostmap local{missionParams(true)};
+  GlobalPlanner planner;
+  LocalPlanner controller{LocalPlannerParams{}};  // min_vel_x 0: no backward samples
+  DiffDriveSim sim{map, {2.5, 3.2, 0.5, missionParams(false).footprint}};
+  const Pose2D start{4.0, 2.0, 0.0};
+  const Pose2D goal{1.5, 1.2, M_PI};
+  Wedged() {
+    fillRect(map, 91, 20, 93, 60);  // the wall ahead: x 4.55-4.65 m, y 1.0-3.0 m
+    fillRect(map, 72, 49, 93, 51);  // the block beside: x 3.6-4.65 m, y 2.45-2.55 m
+    global.setStaticMap(map);
+    local.setStaticMap(map);
+    sim = DiffDriveSim(map, {2.5, 3.2, 0.5, missionParams(false).footprint});
+    sim.setPose(start);
+  }
+};
+
+NavigatorParams wedgedNavigator(double backout_distance_m) {
+  NavigatorParams params;
+  params.planner_frequency = 1.0;
+  params.controller_patience = 3.0;
+  params.oscillation_timeout = 10.0;
+  params.recovery_time_limit_s = 10.0;
+  params.backout_distance_m = backout_distance_m;
+  return params;
+}
+}  // namespace
+
+TEST(BackOutRecovery, FreesABaseWedgedBesideAWallByBackingOut) {
+  Wedged w;
+  ASSERT_FALSE(w.sim.inCollision());
+  Navigator nav(wedgedNavigator(0.4), w.global, w.local, w.planner, w.controller);
+  nav.setGoal(w.goal, 0.0);
+  double min_x = w.start.x;
+  int collisions = 0;
+  NavStatus status = NavStatus::kActive;
+  for (double t = 0.0; t < 180.0 && status == NavStatus::kActive; t += kDt) {
+    const NavOutput out = nav.step(t, w.sim.pose(), w.sim.velocity());
+    status = out.status;
+    w.sim.setCommand(out.cmd, t);
+    w.sim.step(t, kDt);
+    if (w.sim.inCollision()) ++collisions;
+    min_x = std::min(min_x, w.sim.pose().x);
+  }
+  EXPECT_EQ(status, NavStatus::kSucceeded);
+  EXPECT_EQ(collisions, 0);
+  EXPECT_LE(distance(w.sim.pose(), w.goal), 0.1 + 1e-9);
+  EXPECT_NE(
+      std::find(nav.recoveriesRun().begin(), nav.recoveriesRun().end(), RecoveryBehavior::kBackOut),
+      nav.recoveriesRun().end());
+  EXPECT_LT(min_x, w.start.x - 0.2) << "the base never backed out";
+}
+
+TEST(BackOutRecovery, WithoutItTheWedgedBaseGivesUp) {
+  // The same wedge with the recovery off (shoring_nav's default): move_base's own recoveries,
+  // a rotation blocked at once and the costmap resets, leave it where it is.
+  Wedged w;
+  Navigator nav(wedgedNavigator(0.0), w.global, w.local, w.planner, w.controller);
+  nav.setGoal(w.goal, 0.0);
+  NavStatus status = NavStatus::kActive;
+  for (double t = 0.0; t < 180.0 && status == NavStatus::kActive; t += kDt) {
+    const NavOutput out = nav.step(t, w.sim.pose(), w.sim.velocity());
+    status = out.status;
+    w.sim.setCommand(out.cmd, t);
+    w.sim.step(t, kDt);
+  }
+  EXPECT_EQ(status, NavStatus::kAborted);
+  EXPECT_LT(distance(w.sim.pose(), w.start), 0.1);
+  EXPECT_EQ(
+      std::find(nav.recoveriesRun().begin(), nav.recoveriesRun().end(), RecoveryBehavior::kBackOut),
+      nav.recoveriesRun().end());
+}
+
+TEST(BackOutRecovery, StopsWhereTheWayBackIsBlockedAndDrivesForwardsWhenBlockedBehind) {
+  // A wall 0.2 m behind the footprint's back: the back-out stops short of it. A wall right
+  // behind it: the back-out drives forwards instead.
+  for (const double wall_gap_m : {0.2, 0.03}) {
+    OccupancyMap map = room();
+    const Pose2D start{4.0, 2.0, 0.0};
+    const unsigned wall_x = unsigned(std::lround((start.x - 0.44 - wall_gap_m) / 0.05)) - 2;
+    fillRect(map, wall_x, 0, wall_x + 2, 80);  // ends at x = start - 0.44 - gap
+    LayeredCostmap global(missionParams(false));
+    LayeredCostmap local(missionParams(true));
+    global.setStaticMap(map);
+    local.setStaticMap(map);
+    GlobalPlanner planner;
+    LocalPlanner controller;
+    DiffDriveSim sim(map, {2.5, 3.2, 0.5, missionParams(false).footprint});
+    sim.setPose(start);
+    NavigatorParams params = wedgedNavigator(0.5);
+    params.oscillation_timeout = 0.0;
+    params.planner_patience = 0.0;
+    Navigator nav(params, global, local, planner, controller);
+    nav.setGoal({1.0, 2.0, 0.0}, 0.0);  // beyond the wall: no plan, so the recoveries run
+    bool backed_out = false;
+    for (double t = 0.0; t < 60.0 && !backed_out; t += kDt) {
+      const NavOutput out = nav.step(t, sim.pose(), sim.velocity());
+      sim.setCommand(out.cmd, t);
+      sim.step(t, kDt);
+      ASSERT_FALSE(sim.inCollision()) << "gap " << wall_gap_m << " at x " << sim.pose().x;
+      backed_out =
+          !nav.recoveriesRun().empty() && nav.recoveriesRun().back() == RecoveryBehavior::kBackOut;
+    }
+    ASSERT_TRUE(backed_out) << "gap " << wall_gap_m;
+    if (wall_gap_m > 0.1) {
+      EXPECT_LT(sim.pose().x, start.x - 0.05) << "it should have backed out some way";
+      EXPECT_GT(sim.pose().x, start.x - 0.2) << "it backed out into the wall's margin";
+    } else {
+      EXPECT_GT(sim.pose().x, start.x + 0.4) << "blocked behind: it should have driven forwards";
+    }
+  }
+}
+
+namespace {
+// Environment 3 of the mission after its first put, in a 10 m x 6 m room at the mission's
+// 0.1 m global resolution: the tower at (6, 3) with block c of level 1 North (x 5.7-6.3 m,
+// y 3.2-3.3 m) and the floor box under slot (East, 1); the base at tower position 1 facing
+// the tower; heap blocks a, b, d at x 1.5 m. The goal is heap position 1 of d, beyond the
+// tower: the way starts with a turn beside the tower and passes its north-east corner.
+OccupancyMap towerRoom(double resolution_m) {
+  const auto cells = [&](double m) { return unsigned(std::lround(m / resolution_m)); };
+  OccupancyMap map = makeMap(cells(10.0), cells(6.0), resolution_m);
+  fillRect(map, 0, 0, cells(10.0), 1);
+  fillRect(map, 0, cells(6.0) - 1, cells(10.0), cells(6.0));
+  fillRect(map, 0, 0, 1, cells(6.0));
+  fillRect(map, cells(10.0) - 1, 0, cells(10.0), cells(6.0));
+  return map;
+}
+
+struct TowerRoom {
+  OccupancyMap world = towerRoom(0.05);  // what the laser sees and collisions are checked in
+  LayeredCostmap global;
+  LayeredCostmap local;
+  GlobalPlanner planner;
+  LocalPlanner controller{missionController(true)};
+  DiffDriveSim sim{world, {2.5, 3.2, 0.5, missionParams(false).footprint}};
+  const Pose2D start{7.0, 3.0, M_PI};
+  const Pose2D goal{2.34, 4.0, M_PI};
+  static CostmapParams params(bool rolling, double inflation_radius_m, double scaling) {
+    CostmapParams p = missionParams(rolling);
+    p.resolution_m = rolling ? 0.05 : 0.1;
+    p.inflation_radius_m = inflation_radius_m;
+    p.cost_scaling_factor = scaling;
+    return p;
+  }
+  TowerRoom(double inflation_radius_m, double scaling)
+      : global(params(false, inflation_radius_m, scaling)),
+        local(params(true, inflation_radius_m, scaling)) {
+    const std::vector<KnownObject> objects = {{"c", {6.0, 3.25, 0.0}, 0.6, 0.1},
+                                              {"floor_box", {6.25, 3.0, 0.0}, 0.08, 0.2},
+                                              {"a", {1.5, 1.0, 0.0}, 0.1, 0.6},
+                                              {"b", {1.5, 2.0, 0.0}, 0.1, 0.6},
+                                              {"d", {1.5, 4.0, 0.0}, 0.1, 0.6}};
+    for (const KnownObject& o : objects) sim.addBox(o);
+    global.setStaticMap(towerRoom(0.1));
+    local.setStaticMap(towerRoom(0.1));
+    global.setKnownObjects(objects);
+    local.setKnownObjects(objects);
+    sim.setPose(start);
+  }
+};
+
+NavigatorParams missionArrival() {
+  NavigatorParams params = missionNavigator();
+  params.goal_approach_distance = 0.5;
+  params.goal_stop_vel = 0.005;
+  params.goal_stop_vel_theta = 0.005;
+  return params;
+}
+
+struct TowerRun {
+  NavStatus status = NavStatus::kActive;
+  int collisions = 0;
+  std::vector<RecoveryBehavior> recoveries;
+  Pose2D end;
+};
+
+TowerRun runTowerRoom(double inflation_radius_m, double scaling, double seconds) {
+  TowerRoom w(inflation_radius_m, scaling);
+  EXPECT_FALSE(w.sim.inCollision());
+  Navigator nav(missionArrival(), w.global, w.local, w.planner, w.controller);
+  nav.setGoal(w.goal, 0.0);
+  TowerRun run;
+  for (double t = 0.0; t < seconds && run.status == NavStatus::kActive; t += kDt) {
+    const LaserScan scan = toScan(w.sim);
+    w.global.addScan(scan);
+    w.local.addScan(scan);
+    const NavOutput out = nav.step(t, w.sim.pose(), w.sim.velocity());
+    run.status = out.status;
+    if (std::getenv("NAV_DEBUG") && int(std::lround(t / kDt)) % 20 == 0) {
+      std::printf("t %.1f state %s pose %.3f %.3f %.3f cmd %.2f %.2f %s\n", t,
+                  navStateName(nav.state()), w.sim.pose().x, w.sim.pose().y, w.sim.pose().yaw,
+                  out.cmd.v, out.cmd.w, out.message.c_str());
+    }
+    w.sim.setCommand(out.cmd, t);
+    w.sim.step(t, kDt);
+    if (w.sim.inCollision()) {
+      ++run.collisions;
+      if (std::getenv("NAV_DEBUG")) {
+        std::printf("collision t %.2f state %s pose %.3f %.3f %.3f cmd %.2f %.2f\n", t,
+                    navStateName(nav.state()), w.sim.pose().x, w.sim.pose().y, w.sim.pose().yaw,
+                    out.cmd.v, out.cmd.w);
+      }
+    }
+  }
+  run.recoveries = nav.recoveriesRun();
+  run.end = w.sim.pose();
+  return run;
+}
+
+}  // namespace
+
+TEST(MissionInflation, LeavesRoomToTurnBesideTheTower) {
+  // With the inflation reaching past the footprint's circumscribed radius (0.62 m), the
+  // global path keeps the base far enough from the tower's corner to turn round it.
+  const TowerRun run = runTowerRoom(1.0, 3.0, 240.0);
+  EXPECT_EQ(run.status, NavStatus::kSucceeded);
+  EXPECT_EQ(run.collisions, 0);
+  EXPECT_TRUE(run.recoveries.empty()) << run.recoveries.size() << " recoveries";
+  EXPECT_LE(distance(run.end, TowerRoom(1.0, 3.0).goal), kMissionXyTolerance + 1e-9);
+  EXPECT_LE(std::abs(normalizeAngle(run.end.yaw - M_PI)), kMissionYawTolerance + 1e-9);
+}
+
+TEST(MissionInflation, TheNarrowInflationWedgesTheBaseAtTheTowerCorner) {
+  // The cause, kept as a test: with shoring_nav's 0.55 m the path passes the corner at about
+  // 0.4 m; there every trajectory of the local planner collides and the base stands (for
+  // 30 s, until the oscillation timeout starts the recoveries).
+  const TowerRun wedged = runTowerRoom(0.55, 10.0, 35.0);
+  EXPECT_EQ(wedged.status, NavStatus::kActive);
+  EXPECT_LT(distance(wedged.end, {7.0, 3.0, 0.0}), 1.0) << "the base got past the tower";
+  EXPECT_LT(distance(wedged.end, {6.3, 3.3, 0.0}), 0.5) << "not beside the tower's corner";
 }

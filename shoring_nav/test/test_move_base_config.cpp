@@ -245,6 +245,27 @@ TEST(MoveBaseConfig, BadValuesNameTheirKey) {
       std::string::npos)
       << "the footprint is searched from the costmap's namespace up";
   EXPECT_NE(error("footprint: [[1, 1], [1, -1]]").find("at least 3"), std::string::npos);
+  EXPECT_NE(error("backout_distance_m: .nan").find("/move_base/backout_distance_m"),
+            std::string::npos);
+  EXPECT_NE(error("backout_distance_m: -0.3").find("/move_base/backout_distance_m"),
+            std::string::npos);
+  EXPECT_NE(error("backout_speed_mps: 0").find("/move_base/backout_speed_mps"), std::string::npos);
+  EXPECT_NE(error("backout_check_distance_m: .inf").find("/move_base/backout_check_distance_m"),
+            std::string::npos);
+}
+
+TEST(MoveBaseConfig, BackOutRecoveryIsOffUnlessAskedFor) {
+  std::vector<std::string> warnings;
+  const MoveBaseConfig off = readMoveBaseConfig(YAML::Load("{}"), "/move_base/", warnings);
+  EXPECT_EQ(off.navigator.backout_distance_m, 0.0);
+  const MoveBaseConfig on = readMoveBaseConfig(
+      YAML::Load("{backout_distance_m: 0.4, backout_speed_mps: 0.08, backout_check_distance_m: "
+                 "0.15}"),
+      "/move_base/", warnings);
+  EXPECT_TRUE(warnings.empty()) << joined(warnings);
+  EXPECT_DOUBLE_EQ(on.navigator.backout_distance_m, 0.4);
+  EXPECT_DOUBLE_EQ(on.navigator.backout_speed_mps, 0.08);
+  EXPECT_DOUBLE_EQ(on.navigator.backout_check_distance_m, 0.15);
 }
 
 TEST(MoveBaseConfig, FootprintInTheCostmapWinsOverTheOneAbove) {

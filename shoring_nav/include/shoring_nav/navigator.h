@@ -1,7 +1,8 @@
 // move_base's control loop without ROS: a state machine (PLANNING, CONTROLLING, CLEARING)
 // that plans on the global costmap, follows the plan with the local planner and, when stuck,
 // runs the recovery behaviours in move_base's order: conservative costmap reset, rotation in
-// place, aggressive reset, rotation, abort. The transitions are a table (kNavTransitions).
+// place, aggressive reset, rotation, abort; with backout_distance_m a straight back-out before
+// each rotation. The transitions are a table (kNavTransitions).
 // Not thread-safe: the caller serialises step(), setGoal() and the costmap updates.
 #pragma once
 
@@ -55,12 +56,14 @@ constexpr NavTransition kNavTransitions[] = {
     {15, NavState::kClearing, NavEvent::kCancelled, NavState::kIdle},
 };
 
-enum class RecoveryBehavior { kConservativeReset, kRotate, kAggressiveReset };
+enum class RecoveryBehavior { kConservativeReset, kBackOut, kRotate, kAggressiveReset };
 
-// move_base's default recovery_behaviors, in order; after the last one the goal is aborted.
+// move_base's default recovery_behaviors, in order, with a back-out before each rotation
+// (skipped while backout_distance_m is 0, as the rotations are without
+// clearing_rotation_allowed); after the last one the goal is aborted.
 constexpr RecoveryBehavior kRecoverySequence[] = {
-    RecoveryBehavior::kConservativeReset, RecoveryBehavior::kRotate,
-    RecoveryBehavior::kAggressiveReset, RecoveryBehavior::kRotate};
+    RecoveryBehavior::kConservativeReset, RecoveryBehavior::kBackOut, RecoveryBehavior::kRotate,
+    RecoveryBehavior::kAggressiveReset,   RecoveryBehavior::kBackOut, RecoveryBehavior::kRotate};
 
 const char* navStateName(NavState state);
 const char* recoveryName(RecoveryBehavior behavior);
@@ -83,6 +86,14 @@ struct NavigatorParams {
   double conservative_reset_dist = 3.0;  // m
   double aggressive_reset_dist = -1.0;   // m; < 0: 4 * circumscribed radius, as move_base
   double rotate_speed = 1.0;             // rad/s of the rotate recovery
+  // m; 0: off. The back-out recovery: a base wedged beside an obstacle, with no room to turn
+  // or to follow its plan, drives straight backwards (the reverse of the way it came in) up
+  // to this far at backout_speed_mps, while the footprint stays clear of lethal cells of the
+  // local costmap backout_check_distance_m ahead of it; when the way back is blocked from the
+  // start, forwards instead. The replanned path then starts where the base can turn.
+  double backout_distance_m = 0.0;
+  double backout_speed_mps = 0.1;         // m/s
+  double backout_check_distance_m = 0.1;  // m
   // Every recovery ends within this time (s), done or not (a rotation blocked by a wall, or
   // one the base does not carry out): the next one follows, after the last the goal aborts.
   double recovery_time_limit_s = 30.0;
@@ -132,6 +143,9 @@ class Navigator {
   void fire(NavEvent event);
   bool planNow(const Pose2D& pose, std::string& reason);
   NavOutput runRecovery(double now_s, const Pose2D& pose, const Pose2D& local_pose);
+  // One cycle of the back-out recovery; true once it is done (far enough, blocked, no way).
+  bool backOut(const Pose2D& local_pose, NavOutput& out);
+  bool straightRunFree(const Pose2D& local_pose, int direction) const;
   bool standsStill(const Twist2D& velocity) const;
   PlanResult planWithApproach(const Pose2D& pose);
   PlanResult planFromFreeStart(const Pose2D& pose, const Pose2D& goal);
@@ -160,7 +174,9 @@ class Navigator {
   Pose2D oscillation_pose_;
   double last_oscillation_reset_s_ = 0.0;
   std::size_t recovery_index_ = 0;
-  bool rotating_ = false;
+  bool rotating_ = false;      // the current rotate or back-out recovery has started
+  Pose2D backout_start_;       // in the local costmap's frame
+  int backout_direction_ = 0;  // -1 backwards, +1 forwards, 0 not chosen yet
   double rotated_rad_ = 0.0;
   double recovery_started_s_ = 0.0;
   double last_yaw_ = 0.0;
