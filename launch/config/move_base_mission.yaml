@@ -3,8 +3,11 @@
 # places level 1 at 0.70-0.85 m), so the base must arrive within a few centimetres of the
 # grounded robot position, not shoring_nav's 0.1 m.
 DWAPlannerROS:
-  xy_goal_tolerance: 0.04
-  yaw_goal_tolerance: 0.08
+  xy_goal_tolerance: 0.03
+  # 0.03 rad (1.7 degrees) moves a slot 0.84 m ahead by 2.5 cm sideways; 0.08 rad moved it by
+  # 6.7 cm, and at a diagonal tower position (the obstacle fault's eight positions) that put
+  # the slot out of the arm's reach.
+  yaw_goal_tolerance: 0.03
   # The last 0.5 m: shoring_nav's pose controller drives to the goal position and heading (the
   # rollout scoring alone circled goals beside the tower and heap until move_base gave up),
   # and once within 4 cm only the heading is corrected.
@@ -23,6 +26,24 @@ oscillation_timeout: 30.0
 # in front), with 2 cm to spare. shoring_nav's 0.70 m x 0.50 m footprint leaves wheels and
 # laser outside it, and a turn beside the tower pushed a placed block aside.
 footprint: [[0.50, 0.37], [-0.44, 0.37], [-0.44, -0.37], [0.50, -0.37]]
+
+# The global path keeps the base where it can turn: beyond the footprint's inscribed radius
+# (0.37 m) shoring_nav's 0.55 m inflation let the path pass the tower's and the crate's corners
+# at 0.4 m, but the footprint's corners reach 0.62 m (circumscribed radius): there the base
+# could neither turn round the corner nor follow the path, and stood wedged until the
+# recoveries gave up. Inflated to 1.0 m with a gentler slope, the path passes corners at
+# 0.7-0.9 m wherever there is room. The local costmap keeps 0.55 m: the local planner checks
+# the footprint itself and the inflation only scores its trajectories.
+global_costmap:
+  inflation_layer:
+    inflation_radius: 1.0
+    cost_scaling_factor: 3.0
+
+# Recovery for a base wedged all the same (shoring_nav's back-out, before each rotation): it
+# backs out 0.4 m the way it came, while the footprint 0.1 m behind it is clear of lethal
+# cells, and the new plan starts where it can turn.
+backout_distance_m: 0.4
+backout_speed_mps: 0.1
 
 # A goal is reached once the base stands (shoring_nav's keys): the arm planner plans a pick or
 # place from where the base is when move_base reports; a base still turning at 0.4 rad/s turns
