@@ -11,12 +11,8 @@ namespace {
 bool blocking(uint8_t c) { return c >= costs::kInscribed; }  // lethal, inscribed or unknown
 }  // namespace
 
-double footprintCost(const Costmap2D& costmap, const Polygon& footprint, const Pose2D& pose) {
-  unsigned mx, my;
-  if (!costmap.worldToMap(pose.x, pose.y, mx, my)) return -2.0;
-  const uint8_t centre = costmap.cost(mx, my);
-  if (centre == costs::kLethal || centre == costs::kInscribed) return -1.0;
-  double worst = centre == costs::kNoInformation ? 0.0 : centre;
+double footprintEdgeCost(const Costmap2D& costmap, const Polygon& footprint, const Pose2D& pose) {
+  double worst = 0.0;
   const Polygon p = transformFootprint(footprint, pose);
   for (std::size_t k = 0; k < p.size(); ++k) {
     int ax, ay, bx, by;
@@ -40,6 +36,16 @@ double footprintCost(const Costmap2D& costmap, const Polygon& footprint, const P
     if (off_map) return -2.0;
   }
   return worst;
+}
+
+double footprintCost(const Costmap2D& costmap, const Polygon& footprint, const Pose2D& pose) {
+  unsigned mx, my;
+  if (!costmap.worldToMap(pose.x, pose.y, mx, my)) return -2.0;
+  const uint8_t centre = costmap.cost(mx, my);
+  if (centre == costs::kLethal || centre == costs::kInscribed) return -1.0;
+  const double edges = footprintEdgeCost(costmap, footprint, pose);
+  if (edges < 0.0) return edges;
+  return std::max(edges, centre == costs::kNoInformation ? 0.0 : double(centre));
 }
 
 LocalPlanner::LocalPlanner(const LocalPlannerParams& params) : params_(params) {}

@@ -86,8 +86,9 @@ void Navigator::cancel() {
   controller_.setPlan({});
 }
 
-bool Navigator::planNow(const Pose2D& pose, std::string& reason) {
+bool Navigator::planNow(const Pose2D& pose, std::string& reason, PlanStatus* status) {
   const PlanResult result = planWithApproach(pose);
+  if (status) *status = result.status;
   if (!result.found()) {
     reason = result.reason;
     return false;
@@ -158,9 +159,19 @@ NavOutput Navigator::step(double now_s, const Pose2D& pose, const Twist2D& veloc
           now_s - last_plan_attempt_s_ >= 1.0 / params_.planner_frequency) {
         std::string reason;
         last_plan_attempt_s_ = now_s;
-        if (planNow(pose, reason)) {
+        PlanStatus status = PlanStatus::kFound;
+        if (planNow(pose, reason, &status)) {
           out.new_plan = true;
           last_valid_plan_s_ = now_s;
+        } else if (status == PlanStatus::kGoalInObstacle) {
+          // An obstacle seen on the way covers the goal: following the old plan would drive
+          // the base up to it and wedge it there (a box appearing on a tower position).
+          last_failure_ = "no global plan: " + reason;
+          log(LogLevel::kWarn,
+              "navigator: " + last_failure_ + "; stopping and running recovery behaviours");
+          last_valid_plan_s_ = now_s;
+          fire(NavEvent::kPlanningFailed);
+          return out;
         } else {
           log(LogLevel::kWarn, "navigator: replanning failed, keeping the old plan: " + reason);
         }
@@ -380,7 +391,7 @@ NavOutput Navigator::runRecovery(double now_s, const Pose2D& pose, const Pose2D&
   Pose2D next = local_pose;
   next.yaw += params_.rotate_speed * params_.controller_period * 4;
   if (rotated_rad_ >= 2.0 * M_PI - 0.05 ||
-      footprintCost(local_.costmap(), local_.params().footprint, next) < 0.0) {
+      footprintEdgeCost(local_.costmap(), local_.params().footprint, next) < 0.0) {
     finish();
     return out;
   }
@@ -389,7 +400,9 @@ NavOutput Navigator::runRecovery(double now_s, const Pose2D& pose, const Pose2D&
 }
 
 bool Navigator::straightRunFree(const Pose2D& local_pose, int direction) const {
-  // The footprint along the next backout_check_distance_m, in steps of half a cell.
+  // The footprint's outline along the next backout_check_distance_m, in steps of half a cell
+  // (the outline only: a base wedged with its centre in an obstacle's inscribed margin must
+  // be able to leave it).
   const Costmap2D& costmap = local_.costmap();
   const double d = params_.backout_check_distance_m;
   const int n = std::max(1, int(std::ceil(d / (0.5 * costmap.resolution()))));
@@ -397,7 +410,7 @@ bool Navigator::straightRunFree(const Pose2D& local_pose, int direction) const {
     const double s = direction * d * k / n;
     const Pose2D p{local_pose.x + s * std::cos(local_pose.yaw),
                    local_pose.y + s * std::sin(local_pose.yaw), local_pose.yaw};
-    if (footprintCost(costmap, local_.params().footprint, p) < 0.0) return false;
+    if (footprintEdgeCost(costmap, local_.params().footprint, p) < 0.0) return false;
   }
   return true;
 }

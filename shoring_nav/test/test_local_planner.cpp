@@ -66,6 +66,11 @@ TEST(FootprintCost, LethalInscribedAndOffMap) {
   EXPECT_EQ(footprintCost(c, fp, {0.1, 1.0, 0.0}), -2.0);
   c.setCost(20, 20, costs::kInscribed);
   EXPECT_EQ(footprintCost(c, fp, {1.02, 1.02, 0.0}), -1.0);
+  // The outline alone (what the recoveries check): the centre's inscribed cell is no
+  // collision, the lethal cell on an edge still is.
+  EXPECT_EQ(footprintEdgeCost(c, fp, {1.02, 1.02, 0.0}), 0.0);
+  EXPECT_EQ(footprintEdgeCost(c, fp, {1.32, 1.02, 0.0}), -1.0);
+  EXPECT_EQ(footprintEdgeCost(c, fp, {0.1, 1.0, 0.0}), -2.0);
 }
 
 TEST(LocalPlanner, StopsBeforeAnObstacle) {
@@ -670,4 +675,39 @@ TEST(MissionInflation, TheNarrowInflationWedgesTheBaseAtTheTowerCorner) {
   EXPECT_EQ(wedged.status, NavStatus::kActive);
   EXPECT_LT(distance(wedged.end, {7.0, 3.0, 0.0}), 1.0) << "the base got past the tower";
   EXPECT_LT(distance(wedged.end, {6.3, 3.3, 0.0}), 0.5) << "not beside the tower's corner";
+}
+
+TEST(Navigator, StopsWhenAnObstacleAppearsOnTheGoal) {
+  // A box appears on the goal while the base drives there (the obstacle fault of the mission):
+  // the laser shows it, the replan finds the goal inside it, and the base stops and gives the
+  // goal up instead of following the old plan up to the box and wedging itself beside it.
+  World w;
+  w.sim.setPose({1.0, 2.0, 0.0});
+  NavigatorParams params;
+  params.planner_frequency = 1.0;
+  params.planner_patience = 1.0;
+  Navigator nav(params, w.global, w.local, w.planner, w.controller);
+  const Pose2D goal{7.0, 2.0, 0.0};
+  nav.setGoal(goal, 0.0);
+  NavStatus status = NavStatus::kActive;
+  std::string message;
+  double closest_m = 1e9;
+  for (double t = 0.0; t < 120.0 && status == NavStatus::kActive; t += kDt) {
+    if (std::abs(t - 2.0) < kDt / 2) w.sim.addBox({"box", goal, 0.3, 0.3});
+    const LaserScan scan = toScan(w.sim);
+    w.global.addScan(scan);
+    w.local.addScan(scan);
+    const NavOutput out = nav.step(t, w.sim.pose(), w.sim.velocity());
+    status = out.status;
+    message = out.message;
+    w.sim.setCommand(out.cmd, t);
+    w.sim.step(t, kDt);
+    closest_m = std::min(closest_m, distance(w.sim.pose(), goal));
+  }
+  EXPECT_EQ(status, NavStatus::kAborted);
+  EXPECT_NE(message.find("in an obstacle"), std::string::npos) << message;
+  // The laser marks the box from 2.5 m; braking from 0.5 m/s takes 5 cm.
+  EXPECT_GT(closest_m, 1.9) << "the base drove on towards the box";
+  const std::vector<int>& h = nav.history();
+  EXPECT_NE(std::find(h.begin(), h.end(), 16), h.end());
 }

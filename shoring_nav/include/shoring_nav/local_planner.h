@@ -65,6 +65,12 @@ struct LocalPlanResult {
 // Footprint cost as base_local_planner's CostmapModel: -1 if the footprint touches a lethal
 // cell (or its centre an inscribed one), -2 if it leaves the map, else the highest cell cost.
 double footprintCost(const Costmap2D& costmap, const Polygon& footprint, const Pose2D& pose);
+// The footprint's outline only, as base_local_planner's CostmapModel checks a polygon: -1 if
+// an edge touches a lethal cell, -2 if it leaves the map, else the highest cost on the edges.
+// A centre within the inscribed radius of an obstacle is no collision for a rectangular
+// footprint whose sides reach no farther than that radius: the recoveries move a base out of
+// such a spot, where footprintCost rejects every pose.
+double footprintEdgeCost(const Costmap2D& costmap, const Polygon& footprint, const Pose2D& pose);
 
 class LocalPlanner {
  public:

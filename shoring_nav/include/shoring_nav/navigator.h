@@ -54,6 +54,9 @@ constexpr NavTransition kNavTransitions[] = {
     {13, NavState::kPlanning, NavEvent::kCancelled, NavState::kIdle},
     {14, NavState::kControlling, NavEvent::kCancelled, NavState::kIdle},
     {15, NavState::kClearing, NavEvent::kCancelled, NavState::kIdle},
+    // Not move_base's (it keeps following the old plan): a replan while driving finds the goal
+    // inside an obstacle; the old plan leads into that obstacle.
+    {16, NavState::kControlling, NavEvent::kPlanningFailed, NavState::kClearing},
 };
 
 enum class RecoveryBehavior { kConservativeReset, kBackOut, kRotate, kAggressiveReset };
@@ -141,7 +144,7 @@ class Navigator {
 
  private:
   void fire(NavEvent event);
-  bool planNow(const Pose2D& pose, std::string& reason);
+  bool planNow(const Pose2D& pose, std::string& reason, PlanStatus* status = nullptr);
   NavOutput runRecovery(double now_s, const Pose2D& pose, const Pose2D& local_pose);
   // One cycle of the back-out recovery; true once it is done (far enough, blocked, no way).
   bool backOut(const Pose2D& local_pose, NavOutput& out);
