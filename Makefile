@@ -77,7 +77,7 @@ plan-demo: build
 test: build lint run-tests
 
 # Every mission rostest of shoring_tests (the four environments and the three faults), one after
-# the other, without the rest of `make test` (which runs all but env2, env4 and obstacle).
+# the other, without the rest of `make test` (which runs them all too).
 MISSION_TESTS ?= env1 env2 env3 env4 block_slip obstacle arm_goal_fails
 test-missions: build
 	@. $(DEVEL_SETUP) && failed=""; \

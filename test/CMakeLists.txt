@@ -41,16 +41,16 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(bad_input/planner_server_abort.test)
   add_rostest(bad_input/planner_server_freeze.test)
   add_rostest(bad_input/planner_server_kill.test)
-  # The whole mission in simulation (test/mission/): environment 1 of thesis 6.2 and the
-  # block-slip and arm-goal faults, 1-4 minutes of wall time each on a 2-core machine (see
-  # docs/BENCHMARKS.md, Mission). Not here, because they do not pass reliably yet (`make
-  # test-missions` runs all seven): environments 2, 3 and 4 (the base can wedge itself beside
-  # the crate on the way to a heap position, or stay stuck beside the tower it just built:
-  # move_base's local planner finds no free trajectory and the recoveries give up) and the
-  # obstacle fault (at a diagonal tower position the base's arrival yaw error, up to
-  # 0.08 rad, can put the slot out of the arm's reach).
+  # The whole mission in simulation (test/mission/): the four environments of thesis 6.2 and
+  # the block-slip, obstacle and arm-goal faults, 2.5-6.5 minutes of wall time each on a
+  # 2-core machine (about 30 minutes together; see docs/BENCHMARKS.md, Mission). The obstacle
+  # fault needs its replans: a diagonal tower position can still fail (test/README.md).
   add_rostest(mission/mission_env1.test)
+  add_rostest(mission/mission_env2.test)
+  add_rostest(mission/mission_env3.test)
+  add_rostest(mission/mission_env4.test)
   add_rostest(mission/mission_block_slip.test)
+  add_rostest(mission/mission_obstacle.test)
   add_rostest(mission/mission_arm_goal_fails.test)
   # --- end of rostest system tests ------------------------------------------------------
 endif()
