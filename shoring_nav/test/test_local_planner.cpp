@@ -459,6 +459,22 @@ struct Wedged {
     sim = DiffDriveSim(map, {2.5, 3.2, 0.5, missionParams(false).footprint});
     sim.setPose(start);
   }
+  // Runs the navigator until it finishes (or 180 s); the final status.
+  NavStatus run(Navigator& nav) {
+    nav.setGoal(goal, 0.0);
+    NavStatus status = NavStatus::kActive;
+    for (double t = 0.0; t < 180.0 && status == NavStatus::kActive; t += kDt) {
+      const NavOutput out = nav.step(t, sim.pose(), sim.velocity());
+      status = out.status;
+      sim.setCommand(out.cmd, t);
+      sim.step(t, kDt);
+      if (sim.inCollision()) ++collisions;
+      min_x = std::min(min_x, sim.pose().x);
+    }
+    return status;
+  }
+  int collisions = 0;
+  double min_x = start.x;
 };
 
 NavigatorParams wedgedNavigator(double backout_distance_m) {
@@ -476,25 +492,14 @@ TEST(BackOutRecovery, FreesABaseWedgedBesideAWallByBackingOut) {
   Wedged w;
   ASSERT_FALSE(w.sim.inCollision());
   Navigator nav(wedgedNavigator(0.4), w.global, w.local, w.planner, w.controller);
-  nav.setGoal(w.goal, 0.0);
-  double min_x = w.start.x;
-  int collisions = 0;
-  NavStatus status = NavStatus::kActive;
-  for (double t = 0.0; t < 180.0 && status == NavStatus::kActive; t += kDt) {
-    const NavOutput out = nav.step(t, w.sim.pose(), w.sim.velocity());
-    status = out.status;
-    w.sim.setCommand(out.cmd, t);
-    w.sim.step(t, kDt);
-    if (w.sim.inCollision()) ++collisions;
-    min_x = std::min(min_x, w.sim.pose().x);
-  }
+  const NavStatus status = w.run(nav);
   EXPECT_EQ(status, NavStatus::kSucceeded);
-  EXPECT_EQ(collisions, 0);
+  EXPECT_EQ(w.collisions, 0);
   EXPECT_LE(distance(w.sim.pose(), w.goal), 0.1 + 1e-9);
   EXPECT_NE(
       std::find(nav.recoveriesRun().begin(), nav.recoveriesRun().end(), RecoveryBehavior::kBackOut),
       nav.recoveriesRun().end());
-  EXPECT_LT(min_x, w.start.x - 0.2) << "the base never backed out";
+  EXPECT_LT(w.min_x, w.start.x - 0.2) << "the base never backed out";
 }
 
 TEST(BackOutRecovery, WithoutItTheWedgedBaseGivesUp) {
@@ -502,14 +507,7 @@ TEST(BackOutRecovery, WithoutItTheWedgedBaseGivesUp) {
   // a rotation blocked at once and the costmap resets, leave it where it is.
   Wedged w;
   Navigator nav(wedgedNavigator(0.0), w.global, w.local, w.planner, w.controller);
-  nav.setGoal(w.goal, 0.0);
-  NavStatus status = NavStatus::kActive;
-  for (double t = 0.0; t < 180.0 && status == NavStatus::kActive; t += kDt) {
-    const NavOutput out = nav.step(t, w.sim.pose(), w.sim.velocity());
-    status = out.status;
-    w.sim.setCommand(out.cmd, t);
-    w.sim.step(t, kDt);
-  }
+  const NavStatus status = w.run(nav);
   EXPECT_EQ(status, NavStatus::kAborted);
   EXPECT_LT(distance(w.sim.pose(), w.start), 0.1);
   EXPECT_EQ(
