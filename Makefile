@@ -77,13 +77,16 @@ plan-demo: build
 test: build lint run-tests
 
 # Every mission rostest of shoring_tests (the four environments and the three faults), one after
-# the other, without the rest of `make test` (which runs them all too).
+# the other, without the rest of `make test` (which runs them all too). rostest exits 0 also
+# when its test failed: its summary line tells.
 MISSION_TESTS ?= env1 env2 env3 env4 block_slip obstacle arm_goal_fails
 test-missions: build
 	@. $(DEVEL_SETUP) && failed=""; \
 	for t in $(MISSION_TESTS); do \
 	  echo "== rostest shoring_tests mission_$$t.test"; \
-	  rostest --text shoring_tests mission_$$t.test || failed="$$failed $$t"; \
+	  out=$$(mktemp); \
+	  rostest --text shoring_tests mission_$$t.test 2>&1 | tee $$out || true; \
+	  grep -q 'RESULT: SUCCESS' $$out || failed="$$failed $$t"; rm -f $$out; \
 	done; \
 	if [ -n "$$failed" ]; then echo "missions failed:$$failed"; exit 1; fi; \
 	echo "missions: all of $(MISSION_TESTS) passed"
