@@ -26,6 +26,8 @@ const char* recoveryName(RecoveryBehavior behavior) {
   switch (behavior) {
     case RecoveryBehavior::kConservativeReset:
       return "conservative_reset";
+    case RecoveryBehavior::kBackOut:
+      return "back_out_recovery";
     case RecoveryBehavior::kRotate:
       return "rotate_recovery";
     case RecoveryBehavior::kAggressiveReset:
@@ -84,8 +86,9 @@ void Navigator::cancel() {
   controller_.setPlan({});
 }
 
-bool Navigator::planNow(const Pose2D& pose, std::string& reason) {
+bool Navigator::planNow(const Pose2D& pose, std::string& reason, PlanStatus* status) {
   const PlanResult result = planWithApproach(pose);
+  if (status) *status = result.status;
   if (!result.found()) {
     reason = result.reason;
     return false;
@@ -156,9 +159,19 @@ NavOutput Navigator::step(double now_s, const Pose2D& pose, const Twist2D& veloc
           now_s - last_plan_attempt_s_ >= 1.0 / params_.planner_frequency) {
         std::string reason;
         last_plan_attempt_s_ = now_s;
-        if (planNow(pose, reason)) {
+        PlanStatus status = PlanStatus::kFound;
+        if (planNow(pose, reason, &status)) {
           out.new_plan = true;
           last_valid_plan_s_ = now_s;
+        } else if (status == PlanStatus::kGoalInObstacle) {
+          // An obstacle seen on the way covers the goal: following the old plan would drive
+          // the base up to it and wedge it there (a box appearing on a tower position).
+          last_failure_ = "no global plan: " + reason;
+          log(LogLevel::kWarn,
+              "navigator: " + last_failure_ + "; stopping and running recovery behaviours");
+          last_valid_plan_s_ = now_s;
+          fire(NavEvent::kPlanningFailed);
+          return out;
         } else {
           log(LogLevel::kWarn, "navigator: replanning failed, keeping the old plan: " + reason);
         }
@@ -313,8 +326,11 @@ NavOutput Navigator::runRecovery(double now_s, const Pose2D& pose, const Pose2D&
   NavOutput out;
   out.status = NavStatus::kActive;
   constexpr std::size_t kCount = sizeof(kRecoverySequence) / sizeof(kRecoverySequence[0]);
-  while (recovery_index_ < kCount && !params_.clearing_rotation_allowed &&
-         kRecoverySequence[recovery_index_] == RecoveryBehavior::kRotate) {
+  auto skipped = [&](RecoveryBehavior b) {
+    return (b == RecoveryBehavior::kRotate && !params_.clearing_rotation_allowed) ||
+           (b == RecoveryBehavior::kBackOut && params_.backout_distance_m <= 0.0);
+  };
+  while (recovery_index_ < kCount && skipped(kRecoverySequence[recovery_index_])) {
     ++recovery_index_;
   }
   if (!params_.recovery_behavior_enabled || recovery_index_ >= kCount) {
@@ -335,7 +351,8 @@ NavOutput Navigator::runRecovery(double now_s, const Pose2D& pose, const Pose2D&
     planning_retries_ = 0;
     fire(NavEvent::kRecoveryDone);
   };
-  if (behavior != RecoveryBehavior::kRotate) {
+  if (behavior == RecoveryBehavior::kConservativeReset ||
+      behavior == RecoveryBehavior::kAggressiveReset) {
     const double dist = behavior == RecoveryBehavior::kConservativeReset
                             ? params_.conservative_reset_dist
                             : params_.aggressive_reset_dist;
@@ -349,14 +366,24 @@ NavOutput Navigator::runRecovery(double now_s, const Pose2D& pose, const Pose2D&
     rotated_rad_ = 0.0;
     last_yaw_ = pose.yaw;
     recovery_started_s_ = now_s;
+    backout_start_ = local_pose;
+    backout_direction_ = 0;
   }
   if (now_s - recovery_started_s_ > params_.recovery_time_limit_s) {
     std::ostringstream text;
     text << "navigator: recovery " << recoveryName(behavior) << " stopped after "
-         << params_.recovery_time_limit_s << " s (recovery_time_limit_s), " << rotated_rad_
-         << " rad turned";
+         << params_.recovery_time_limit_s << " s (recovery_time_limit_s), ";
+    if (behavior == RecoveryBehavior::kRotate) {
+      text << rotated_rad_ << " rad turned";
+    } else {
+      text << distance(local_pose, backout_start_) << " m driven";
+    }
     log(LogLevel::kWarn, text.str());
     finish();
+    return out;
+  }
+  if (behavior == RecoveryBehavior::kBackOut) {
+    if (backOut(local_pose, out)) finish();
     return out;
   }
   rotated_rad_ += std::abs(normalizeAngle(pose.yaw - last_yaw_));
@@ -364,12 +391,52 @@ NavOutput Navigator::runRecovery(double now_s, const Pose2D& pose, const Pose2D&
   Pose2D next = local_pose;
   next.yaw += params_.rotate_speed * params_.controller_period * 4;
   if (rotated_rad_ >= 2.0 * M_PI - 0.05 ||
-      footprintCost(local_.costmap(), local_.params().footprint, next) < 0.0) {
+      footprintEdgeCost(local_.costmap(), local_.params().footprint, next) < 0.0) {
     finish();
     return out;
   }
   out.cmd = {0.0, params_.rotate_speed};
   return out;
+}
+
+bool Navigator::straightRunFree(const Pose2D& local_pose, int direction) const {
+  // The footprint's outline along the next backout_check_distance_m, in steps of half a cell
+  // (the outline only: a base wedged with its centre in an obstacle's inscribed margin must
+  // be able to leave it).
+  const Costmap2D& costmap = local_.costmap();
+  const double d = params_.backout_check_distance_m;
+  const int n = std::max(1, int(std::ceil(d / (0.5 * costmap.resolution()))));
+  for (int k = 1; k <= n; ++k) {
+    const double s = direction * d * k / n;
+    const Pose2D p{local_pose.x + s * std::cos(local_pose.yaw),
+                   local_pose.y + s * std::sin(local_pose.yaw), local_pose.yaw};
+    if (footprintEdgeCost(costmap, local_.params().footprint, p) < 0.0) return false;
+  }
+  return true;
+}
+
+bool Navigator::backOut(const Pose2D& local_pose, NavOutput& out) {
+  const double driven = distance(local_pose, backout_start_);
+  if (driven >= params_.backout_distance_m) return true;
+  if (backout_direction_ == 0) {
+    backout_direction_ =
+        straightRunFree(local_pose, -1) ? -1 : (straightRunFree(local_pose, 1) ? 1 : 0);
+    if (backout_direction_ == 0) {
+      log(LogLevel::kWarn, "navigator: back-out recovery: blocked both backwards and forwards");
+      return true;
+    }
+    std::ostringstream text;
+    text << "navigator: back-out recovery: driving " << params_.backout_distance_m << " m "
+         << (backout_direction_ < 0 ? "backwards" : "forwards (blocked behind)");
+    log(LogLevel::kInfo, text.str());
+  } else if (!straightRunFree(local_pose, backout_direction_)) {
+    std::ostringstream text;
+    text << "navigator: back-out recovery: blocked after " << driven << " m";
+    log(LogLevel::kInfo, text.str());
+    return true;
+  }
+  out.cmd = {backout_direction_ * params_.backout_speed_mps, 0.0};
+  return false;
 }
 
 }  // namespace shoring_nav
