@@ -1038,6 +1038,21 @@ NODE_CASES = [
         {"problem_file": str(PROBLEM), "cache_checks": "maybe"},
     ),
     Case(
+        "executor shutdown_on_finish the text false",
+        "shoring_grounding",
+        "executor",
+        [],
+        2,
+        "~shutdown_on_finish",
+        {
+            "world_file": str(REPO / "launch/config/mission_world.yaml"),
+            "problem_file": str(
+                REPO / "shoring_task_planner/problems/shoring_table6_1_variant4.yaml"
+            ),
+            "shutdown_on_finish": "false",
+        },
+    ),
+    Case(
         "world_model publish rate 0",
         "shoring_grounding",
         "world_model",

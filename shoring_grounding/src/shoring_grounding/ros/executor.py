@@ -121,7 +121,12 @@ class ExecutorNode:
         self.check_tower_wait_s = _number(params, "check_tower_wait_s", 5.0)
         self.plan_wait_s = _number(params, "plan_wait_s", 600.0, low=0.1)
         self.report_file = str(params.get("report_file", ""))
-        self.shutdown_on_finish = bool(params.get("shutdown_on_finish", False))
+        self.shutdown_on_finish = params.get("shutdown_on_finish", False)
+        if not isinstance(self.shutdown_on_finish, bool):
+            # bool("false") is True: only a real boolean is taken
+            raise ExecutorConfigError(
+                f"~shutdown_on_finish: true or false, got {self.shutdown_on_finish!r}"
+            )
         names = {
             "geometric_check": str(params.get("geometric_check_action", "geometric_check")),
             "plan_topic": str(params.get("plan_topic", "planner/plan")),
