@@ -8,6 +8,7 @@ import argparse
 import json
 import math
 import sys
+import time
 
 from shoring_common.cli_output import stdout_closed, write_stdout
 from shoring_common.terms import format_term
@@ -22,10 +23,11 @@ from .search import (
     SEARCHES,
     SearchLimits,
     SearchOptions,
+    SearchResult,
     run_search,
 )
 from .strips import DomainError
-from .verifiers import VERIFIERS, CachingVerifier, make_verifier
+from .verifiers import SPEC_HELP, CachingVerifier, make_verifier
 
 EXIT_FOUND, EXIT_NO_PLAN, EXIT_BAD_INPUT = 0, 1, 2
 MAX_LENGTH_BOUND = 100_000
@@ -114,7 +116,13 @@ def build_parser():
         help="comma-separated optimizations: length, toggle, action; 'none' for none "
         "(default: all)",
     )
-    parser.add_argument("--verifier", choices=VERIFIERS, default="none")
+    parser.add_argument(
+        "--verifier",
+        default="none",
+        metavar="SPEC",
+        help=f"{SPEC_HELP} (default: none); a reach table that proves the tower impossible "
+        "ends the run before any search (status impossible, exit 1)",
+    )
     parser.add_argument(
         "--max-length",
         type=bounded_int(0, MAX_LENGTH_BOUND),
@@ -262,6 +270,23 @@ def main(argv=None):
         return EXIT_BAD_INPUT
     if args.pddl_out is not None:
         return _write_pddl(problem, args.pddl_out, args.json)
+    started = time.perf_counter()
+    impossible = getattr(verifier, "impossibility", None)
+    impossible = impossible(problem) if impossible else None
+    if impossible is not None:
+        result = SearchResult(
+            status="impossible",
+            plan=(),
+            planning_steps=0,
+            geometric_checks=0,
+            seconds=time.perf_counter() - started,
+            length_bound=problem.length_bound if args.max_length is None else args.max_length,
+            search=args.search,
+            options=options,
+            message=impossible.message,
+            extra={"impossible": impossible.as_dict()},
+        )
+        return _report(problem, result, args, 0)
     limits = SearchLimits(max_depth=args.max_depth, max_seconds=args.max_seconds)
     if args.cache_checks and verifier is not None:
         verifier = CachingVerifier(verifier)
@@ -284,7 +309,13 @@ def main(argv=None):
     calls = verifier.calls if isinstance(verifier, CachingVerifier) else None
     if verifier is None:
         calls = 0
+    return _report(problem, result, args, calls)
+
+
+def _report(problem, result, args, calls):
     summary = result_to_dict(problem, result, args.verifier, calls)
+    if "impossible" in result.extra:
+        summary["impossible"] = result.extra["impossible"]
     if not write_stdout((json.dumps(summary) if args.json else format_report(summary)) + "\n"):
         return stdout_closed("plan")
     if not result.found and not args.json:

@@ -3,26 +3,91 @@
 ``none`` checks nothing (every action is feasible, no call is made); ``thesis`` is
 the nearly disabled check of thesis 6.1 for the shoring domain (a block is put
 only from the robot position that matches its slot) and nothing for logistics,
-which the thesis planned without geometry. The ROS geometric check (an action
-client of shoring_msgs/GeometricCheck) lives in the planner node.
+which the thesis planned without geometry; ``reach:TABLE.yaml`` answers from the arm's
+reachability table (``reach.py``). ``thesis+reach:TABLE.yaml`` asks both: an action is
+feasible when each accepts it. The ROS geometric check (an action client of
+shoring_msgs/GeometricCheck) lives in the planner node.
 """
 
 import threading
 
-from .domains.shoring import ThesisPlacementRule
+from .domains.shoring import ThesisPlacementRule, slot_reachable_from
+from .reach import OK, ReachVerifier, find_impossibility, load_reach_table
 
 VERIFIERS = ("none", "thesis")
+SPEC_HELP = "none, thesis, reach:TABLE.yaml, or several joined by + (thesis+reach:TABLE.yaml)"
 
 
 def make_verifier(name, problem):
-    """The verifier called ``name`` for ``problem``, or None for no call at all."""
+    """The verifier that ``name`` (see SPEC_HELP) describes for ``problem``, or None for no
+    call at all. ValueError (a ReachTableError for a bad table) naming what is wrong."""
+    parts = [part.strip() for part in name.split("+")] if isinstance(name, str) else [name]
+    if len(parts) > 1:
+        verifiers = [make_verifier(part, problem) for part in parts]
+        verifiers = [v for v in verifiers if v is not None]
+        return AllOf(verifiers) if len(verifiers) > 1 else (verifiers or [None])[0]
     if name == "none":
         return None
     if name == "thesis":
         if "tower" in problem.parameters:
             return ThesisPlacementRule()
         return None
-    raise ValueError(f"unknown verifier {name!r} (choose from {', '.join(VERIFIERS)})")
+    if isinstance(name, str) and name.startswith("reach:"):
+        path = name[len("reach:") :]
+        if not path:
+            raise ValueError("verifier reach: needs a table file, reach:TABLE.yaml")
+        return ReachVerifier(load_reach_table(path), problem)
+    raise ValueError(f"unknown verifier {name!r} (choose from {SPEC_HELP})")
+
+
+def _thesis_place_reason(position, level, direction, slot, others):
+    del level, others  # the rule looks at the position and the slot only
+    return OK if slot_reachable_from(position) == (direction, slot) else "thesis_rule"
+
+
+class AllOf:
+    """Several verifiers at once: an action is feasible when every one accepts it; the first
+    rejection is the verdict. Symmetric, and keyed by the grounded query, when all parts are.
+    ``impossibility`` combines the parts that judge puts and picks by their keys (the reach
+    table and the thesis rule)."""
+
+    def __init__(self, verifiers):
+        self.verifiers = tuple(verifiers)
+        if all(hasattr(v, "query_key") for v in self.verifiers):
+            self.query_key = self._query_key
+        self.symmetric = all(getattr(v, "symmetric", False) for v in self.verifiers)
+
+    def _query_key(self, state, action):
+        return tuple(v.query_key(state, action) for v in self.verifiers)
+
+    def __call__(self, state, action):
+        for verifier in self.verifiers:
+            verdict = verifier(state, action)
+            if not getattr(verdict, "feasible", verdict):
+                return verdict
+        return verdict
+
+    def impossibility(self, problem):
+        places, picks = [], []
+        for verifier in self.verifiers:
+            if isinstance(verifier, ReachVerifier):
+                places.append(verifier.place_reason)
+                picks.append(verifier.pick_reason)
+            elif isinstance(verifier, ThesisPlacementRule):
+                places.append(_thesis_place_reason)
+            else:  # a verifier that cannot be judged by keys: only a search can tell
+                return None
+        if not any(isinstance(v, ReachVerifier) for v in self.verifiers):
+            return None
+
+        def first_failure(judges, *key):
+            return next((r for r in (judge(*key) for judge in judges) if r != OK), OK)
+
+        return find_impossibility(
+            problem,
+            lambda *key: first_failure(places, *key),
+            lambda *key: first_failure(picks, *key),
+        )
 
 
 class CachingVerifier:
