@@ -79,6 +79,9 @@ target_link_libraries(shoring_arm_ros shoring_arm_core ${catkin_LIBRARIES})
 add_executable(arm_planner src/nodes/arm_planner.cpp)
 target_link_libraries(arm_planner shoring_arm_ros ${catkin_LIBRARIES})
 
+# The reachability table of a tower's slots for the task planner (runs plan_queries).
+catkin_install_python(PROGRAMS scripts/reach_table DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
 install(TARGETS shoring_arm_core shoring_arm_ros plan_query plan_queries arm_planner
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -107,6 +110,10 @@ if(CATKIN_ENABLE_TESTING)
   find_package(kdl_parser REQUIRED)
   target_include_directories(test_arm_core SYSTEM PRIVATE ${kdl_parser_INCLUDE_DIRS})
   target_link_libraries(test_arm_core shoring_arm_core ${kdl_parser_LIBRARIES})
+
+  # pytest of reach_table (test/test_*.py): its table against direct plan_query calls.
+  include("${CMAKE_CURRENT_SOURCE_DIR}/../cmake/shoring_pytest.cmake")
+  shoring_add_pytest()
 
   # The launch files parse and name existing packages, nodes and files.
   find_package(roslaunch REQUIRED)

@@ -35,6 +35,9 @@
   <depend>std_msgs</depend>
   <depend>std_srvs</depend>
   <depend>visualization_msgs</depend>
+  <!-- scripts/reach_table -->
+  <exec_depend>python3-rospkg</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
 
   <test_depend>roslaunch</test_depend>
   <test_depend>rostest</test_depend>
@@ -43,4 +46,7 @@
   <test_depend>shoring_can_driver</test_depend>
   <test_depend>rospy</test_depend>
   <test_depend>diagnostic_msgs</test_depend>
+  <!-- reach_table's test reads its tables with the task planner's reader. -->
+  <test_depend>shoring_task_planner</test_depend>
+  <test_depend>python3-numpy</test_depend>
 </package>
