@@ -2,6 +2,7 @@
 and bad files refused with the file, the line and what is wrong."""
 
 import json
+import re
 
 import pytest
 from conftest import problem_path
@@ -140,25 +141,32 @@ BAD = [
 ]
 
 
-@pytest.mark.parametrize(("which", "text", "message"), BAD)
-def test_bad_pddl_exits_2_naming_file_and_line(which, text, message, tmp_path, capsys):
-    files = _files(tmp_path, **{which: text})
-    with pytest.raises(PddlError, match=message):
-        load_pddl(*files)
-    assert main(list(files)) == 2
-    assert capsys.readouterr().err.startswith("plan: ")
+def _pair(which, text):
+    return lambda tmp_path: list(_files(tmp_path, **{which: text}))
 
 
-def test_a_pddl_problem_without_its_domain_is_a_usage_error(tmp_path, capsys):
-    _, problem = _files(tmp_path)
-    with pytest.raises(SystemExit) as stop:
-        main([problem])
-    assert stop.value.code == 2
-    assert "needs its domain" in capsys.readouterr().err
+# Every bad input, as the command line is given it: files -> the message (a regex) that must
+# follow "plan: ". A PDDL pair is also refused by the library with the same message.
+BAD_INPUT = [pytest.param(_pair(which, text), message, id=message) for which, text, message in BAD]
+BAD_INPUT += [
+    pytest.param(lambda tmp_path: [_files(tmp_path)[1]], "needs its domain", id="no domain"),
+    pytest.param(
+        lambda tmp_path: [_files(tmp_path)[0], str(tmp_path / "nothing.pddl")],
+        r"nothing\.pddl: cannot read",
+        id="missing file",
+    ),
+]
 
 
-def test_a_missing_file_is_named(tmp_path, capsys):
-    domain, _ = _files(tmp_path)
-    missing = str(tmp_path / "nothing.pddl")
-    assert main([domain, missing]) == 2
-    assert f"plan: {missing}: cannot read" in capsys.readouterr().err
+@pytest.mark.parametrize(("files", "message"), BAD_INPUT)
+def test_bad_input_exits_2_naming_file_and_line(files, message, tmp_path, capsys):
+    files = files(tmp_path)
+    if len(files) == 2:
+        with pytest.raises(PddlError, match=message):
+            load_pddl(*files)
+    try:
+        code = main(files)
+    except SystemExit as stop:  # a usage error, from argparse
+        code = stop.code
+    assert code == 2
+    assert re.search("plan: .*" + message, capsys.readouterr().err)

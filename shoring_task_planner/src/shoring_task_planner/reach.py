@@ -373,7 +373,9 @@ def find_impossibility(problem, place_reason, pick_reason):
     a verdict's reason (``ok`` or a failure). Exact for verifiers that judge puts and picks by
     these keys alone, as the search sees them: the robot may stand at any tower position of
     the problem; a level is built when one slot can be placed first (``empty``) and every
-    other slot after it (``filled``); directions alternate from level to level (putFirst).
+    other slot after it (``filled``); directions alternate from level to level (putFirst);
+    the tower needs height * k blocks that can be picked from some grab position. A problem
+    whose initial state has a block off the heap (a tower begun) is left to the search.
     """
     spec = problem.parameters["tower"]
     k = spec.blocks_per_level
@@ -409,11 +411,11 @@ def find_impossibility(problem, place_reason, pick_reason):
                 others = "empty" if slot == first else "filled"
                 reasons = [place_reason(p, level, direction, slot, others) for p in positions]
                 if OK not in reasons:
-                    blocked += reasons
+                    blocked += reasons or ["no_tower_position"]
             if not blocked:
                 return None
             failures += blocked
-        return failures or ["no_tower_position"]
+        return failures
 
     first_failure = {}  # direction of level 1 -> (level, reasons) of the first level that fails
     for start in (1, 2):
