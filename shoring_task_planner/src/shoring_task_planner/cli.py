@@ -8,7 +8,6 @@ import argparse
 import json
 import math
 import sys
-import time
 
 from shoring_common.cli_output import stdout_closed, write_stdout
 from shoring_common.terms import format_term
@@ -23,7 +22,6 @@ from .search import (
     SEARCHES,
     SearchLimits,
     SearchOptions,
-    SearchResult,
     run_search,
 )
 from .strips import DomainError
@@ -270,23 +268,11 @@ def main(argv=None):
         return EXIT_BAD_INPUT
     if args.pddl_out is not None:
         return _write_pddl(problem, args.pddl_out, args.json)
-    started = time.perf_counter()
-    impossible = getattr(verifier, "impossibility", None)
+    impossible = getattr(verifier, "impossibility", None)  # answered before any search
     impossible = impossible(problem) if impossible else None
     if impossible is not None:
-        result = SearchResult(
-            status="impossible",
-            plan=(),
-            planning_steps=0,
-            geometric_checks=0,
-            seconds=time.perf_counter() - started,
-            length_bound=problem.length_bound if args.max_length is None else args.max_length,
-            search=args.search,
-            options=options,
-            message=impossible.message,
-            extra={"impossible": impossible.as_dict()},
-        )
-        return _report(problem, result, args, 0)
+        bound = problem.length_bound if args.max_length is None else args.max_length
+        return _report(problem, impossible.as_result(args.search, options, bound), args, 0)
     limits = SearchLimits(max_depth=args.max_depth, max_seconds=args.max_seconds)
     if args.cache_checks and verifier is not None:
         verifier = CachingVerifier(verifier)

@@ -42,12 +42,13 @@ names the file, line and key.
 """
 
 import math
-from dataclasses import dataclass
+import time
+from dataclasses import dataclass, replace
 
 from shoring_common.terms import format_term
 from shoring_common.yamldoc import YamlDocument, YamlFileError, read_text
 
-from .search.common import Verdict
+from .search.common import SearchResult, Verdict
 
 FORMAT = "shoring_reach_table 1"
 OK = "ok"
@@ -336,8 +337,25 @@ class Impossible:
     level: int | None  # the first level that cannot be placed; None: no block can be picked
     reason: str  # the arm planner's reason
 
+    seconds: float = 0.0  # how long finding it took
+
     def as_dict(self):
         return {"level": self.level, "reason": self.reason, "message": self.message}
+
+    def as_result(self, search, options, length_bound):
+        """The answer as a search's result: status ``impossible``, nothing searched."""
+        return SearchResult(
+            status="impossible",
+            plan=(),
+            planning_steps=0,
+            geometric_checks=0,
+            seconds=self.seconds,
+            length_bound=length_bound,
+            search=search,
+            options=options,
+            message=self.message,
+            extra={"impossible": self.as_dict()},
+        )
 
 
 def tower_positions_of(problem):
@@ -377,6 +395,12 @@ def find_impossibility(problem, place_reason, pick_reason):
     the tower needs height * k blocks that can be picked from some grab position. A problem
     whose initial state has a block off the heap (a tower begun) is left to the search.
     """
+    started = time.perf_counter()
+    found = _impossibility(problem, place_reason, pick_reason)
+    return found and replace(found, seconds=time.perf_counter() - started)
+
+
+def _impossibility(problem, place_reason, pick_reason):
     spec = problem.parameters["tower"]
     k = spec.blocks_per_level
     if any(atom[0] == "block" and atom[2] != "heap" for atom in problem.init):
