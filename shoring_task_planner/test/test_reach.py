@@ -11,6 +11,7 @@ from conftest import problem_path
 from plan_checks import reaches_goal, replay
 
 from shoring_task_planner.cli import main
+from shoring_task_planner.domains.shoring import slot_reachable_from
 from shoring_task_planner.generate import make_problem_text
 from shoring_task_planner.problem_io import load_problem_text
 from shoring_task_planner.reach import (
@@ -58,6 +59,13 @@ def test_the_committed_table_knows_what_the_arm_reaches_from_0_65_m(table):
     assert set(facing[8:]) == {"no_ik_solution"}
     assert set(table.places[(1, 1, 2, "empty")]) == {"no_ik_solution"}
     assert table.picks == {1: "ok", 2: "ok"}
+
+
+def test_up_to_level_7_the_arm_places_exactly_what_the_thesis_rule_allows(table):
+    # Thesis 6.1's rule (position n places one slot) is the real arm's reach with 4 positions.
+    for (position, direction, slot, _others), reasons in table.places.items():
+        allowed = slot_reachable_from(position) == (direction, slot)
+        assert all((r == "ok") == allowed for r in reasons[:7]), (position, direction, slot)
 
 
 def _uses_only_reachable_puts(problem, plan, table):
