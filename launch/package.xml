@@ -30,6 +30,7 @@
   <exec_depend>shoring_lms100</exec_depend>
   <test_depend>actionlib</test_depend>
   <test_depend>move_base_msgs</test_depend>
+  <test_depend>shoring_common</test_depend>
   <test_depend>shoring_msgs</test_depend>
   <test_depend>tf2_ros</test_depend>
 </package>

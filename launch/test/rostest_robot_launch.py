@@ -16,6 +16,7 @@ from actionlib_msgs.msg import GoalStatus
 from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import JointState, LaserScan
+from shoring_common.polling import wait_until
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectoryPoint
 
@@ -60,13 +61,8 @@ class RobotLaunchTest(unittest.TestCase):
             cls.last_scan = msg
 
     def wait_for(self, condition, what, timeout_s=TIMEOUT_S):
-        deadline = time.monotonic() + timeout_s
-        while time.monotonic() < deadline and not rospy.is_shutdown():
-            with self.lock:
-                if condition():
-                    return
-            time.sleep(0.1)
-        self.fail(f"timed out after {timeout_s} s waiting for {what}")
+        if not wait_until(condition, timeout_s, 0.1, lock=self.lock, stop=rospy.is_shutdown):
+            self.fail(f"timed out after {timeout_s} s waiting for {what}")
 
     def rate_hz(self, topic, window_s=3.0):
         """Messages per second over window_s from now on (wall time)."""

@@ -8,6 +8,7 @@ import unittest
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from shoring_common.polling import wait_until
 from std_srvs.srv import Trigger
 
 WAIT_S = 30.0
@@ -36,12 +37,16 @@ class GripperHoming(unittest.TestCase):
             return list(self.statuses[node])
 
     def wait_for(self, node, predicate, what):
-        deadline = rospy.get_time() + WAIT_S
-        while rospy.get_time() < deadline:
-            found = [s for s in self.seen(node) if predicate(s)]
-            if found:
-                return found
-            rospy.sleep(0.1)
+        found = wait_until(
+            lambda: [s for s in self.seen(node) if predicate(s)],
+            WAIT_S,
+            0.1,
+            clock=rospy.get_time,
+            sleep=rospy.sleep,
+            stop=rospy.is_shutdown,
+        )
+        if found:
+            return found
         last = self.seen(node)[-1:] or ["nothing"]
         self.fail(f"{node}: {what} not reported within {WAIT_S} s; last: {last}")
 

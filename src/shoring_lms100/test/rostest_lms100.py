@@ -13,6 +13,7 @@ import rostest
 from diagnostic_msgs.msg import DiagnosticArray
 from rosgraph_msgs.msg import Log
 from sensor_msgs.msg import LaserScan
+from shoring_common.polling import wait_until
 from std_srvs.srv import Trigger
 
 TIMEOUT_S = 60.0
@@ -49,13 +50,8 @@ class Lms100NodeTest(unittest.TestCase):
                 cls.warnings.append(msg.msg)
 
     def wait_for(self, condition, what, timeout_s=TIMEOUT_S):
-        deadline = time.monotonic() + timeout_s
-        while time.monotonic() < deadline and not rospy.is_shutdown():
-            with self.lock:
-                if condition():
-                    return
-            time.sleep(0.05)
-        self.fail(f"timed out waiting for {what}")
+        if not wait_until(condition, timeout_s, lock=self.lock, stop=rospy.is_shutdown):
+            self.fail(f"timed out waiting for {what}")
 
     def scan_count(self):
         with self.lock:
