@@ -1250,6 +1250,61 @@ NODE_CASES = [
         "range_max_m must be a number",
         {"host": "127.0.0.1", "range_max_m": "far"},
     ),
+    # a parameter of the wrong type is refused by name, never read as its default
+    Case(
+        "arm_driver simulate a text",
+        "shoring_can_driver",
+        "arm_driver",
+        [],
+        1,
+        "simulate must be true or false",
+        {"simulate": "yes"},
+    ),
+    Case(
+        "base_driver wheel joints a text",
+        "shoring_can_driver",
+        "base_driver",
+        [],
+        1,
+        "left_wheel_joints must be a list of texts",
+        {"simulate": True, "left_wheel_joints": "wheel_front_left_joint"},
+    ),
+    Case(
+        "gripper_driver homing fault a number",
+        "shoring_can_driver",
+        "gripper_driver",
+        [],
+        1,
+        "sim_homing_fault must be a text",
+        {"simulate": True, "sim_homing_fault": 3},
+    ),
+    Case(
+        "device_simulator bus configuration a number",
+        "shoring_can_driver",
+        "device_simulator",
+        [],
+        1,
+        "bus_config must be a text",
+        {"bus": lambda tmp: f"udp:{free_port()}/bad_input", "bus_config": 7},
+    ),
+    Case(
+        "lms100 echo a number",
+        "shoring_lms100",
+        "lms100",
+        [],
+        1,
+        "echo must be a text",
+        {"host": "127.0.0.1", "echo": 2},
+    ),
+    Case(
+        "lms100 frame_id a list",
+        "shoring_lms100",
+        "lms100",
+        [],
+        1,
+        "frame_id must be a text",
+        {"host": "127.0.0.1", "frame_id": ["laser_link"]},
+    ),
 ]
 
 
@@ -1268,3 +1323,40 @@ def test_node_stops_at_start_up_naming_the_parameter(case, master, tmp_path):
     assert status != 0, f"{case.program} kept running or exited 0: {output}"
     assert status == case.status, f"exit {status}, expected {case.status}: {output}"
     assert case.fragment in output, f"{case.fragment!r} not in: {output}"
+
+
+def test_canopen_tool_upload_with_stdout_closed_keeps_the_value_on_stderr(master):
+    """A live upload from simulated drives (device_simulator on a bus shared by processes):
+    with standard output closed the value is not lost at exit but printed on stderr, exit 2."""
+    env, _ = master
+    bus = f"udp:{free_port()}/bad_input_upload"
+    simulator = subprocess.Popen(
+        [
+            tool("shoring_can_driver", "device_simulator"),
+            "__name:=bad_input_upload_drives",
+            f"_bus:={bus}",
+            f"_bus_config:={LWA4P_BUS}",
+        ],
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
+    try:
+        upload = [tool("shoring_can_driver", "canopen_tool"), bus, "upload", "3", "0x1000", "0"]
+        deadline = time.monotonic() + TIMEOUT_S
+        while True:  # until the simulated drives answer
+            status, output = run(upload)
+            if status == 0 or time.monotonic() > deadline or simulator.poll() is not None:
+                break
+            time.sleep(0.5)
+        assert status == 0, f"no upload from the simulated drive: {output}"
+        value = output.strip()
+        assert value.startswith("0x1000/0: 4 bytes: "), value
+        status, output = run(["sh", "-c", 'exec "$@" >&-', "sh", *upload])
+        assert status == 2, f"exit {status}: {output}"
+        assert "standard output is closed" in output, output
+        assert value in output, f"the uploaded value {value!r} is lost: {output}"
+    finally:
+        os.killpg(simulator.pid, signal.SIGTERM)
+        simulator.wait(timeout=30)

@@ -4,6 +4,8 @@
 #include <ros/package.h>
 #include <sensor_msgs/JointState.h>
 
+#include "shoring_common/ros_param.h"
+
 namespace shoring_can_driver {
 
 namespace {
@@ -32,7 +34,7 @@ ArmDriverNode::ArmDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh
   const double rate = ros_glue::numberParameter(
       pnh_, "publish_rate_hz", 1000.0 / double(config_.sync_period.count()), 0.1, 1000);
   const shoring_common::BusUri bus = ros_glue::busParameter(pnh_, "virtual:arm");
-  if (pnh_.param("simulate", false)) {
+  if (shoring_common::typedParam<bool>(pnh_, "simulate", false)) {
     if (!bus.isVirtual()) {
       throw CanError("~simulate needs a virtual bus, ~bus is '" + bus.str() + "'");
     }
@@ -50,7 +52,7 @@ ArmDriverNode::ArmDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh
     chain_->listen();
     ROS_INFO("arm_driver: %s is listen-only: publishing the recorded joint states",
              transport_->name().c_str());
-  } else if (pnh_.param("auto_init", true)) {
+  } else if (shoring_common::typedParam<bool>(pnh_, "auto_init", true)) {
     boot_ = std::make_unique<ros_glue::BootRetry>(nh_, pnh_, *chain_, "arm_driver");
   }
   services_ = std::make_unique<ros_glue::ChainServices>(pnh_, *chain_);

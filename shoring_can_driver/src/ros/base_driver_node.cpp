@@ -6,13 +6,17 @@
 
 #include <cmath>
 
+#include "shoring_common/ros_param.h"
+
 namespace shoring_can_driver {
 
 BaseDriverNode::BaseDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh) {
   config_ = ros_glue::busConfigParameter(pnh_, "forbot_bus.yaml");
   ros_glue::applyBusOverrides(pnh_, config_);
-  const std::string left = pnh_.param<std::string>("left_drive", "left_wheels");
-  const std::string right = pnh_.param<std::string>("right_drive", "right_wheels");
+  const std::string left =
+      shoring_common::typedParam<std::string>(pnh_, "left_drive", "left_wheels");
+  const std::string right =
+      shoring_common::typedParam<std::string>(pnh_, "right_drive", "right_wheels");
   for (const auto& [param, name] :
        {std::pair{"left_drive", left}, std::pair{"right_drive", right}}) {
     if (!config_.find(name)) {
@@ -21,11 +25,11 @@ BaseDriverNode::BaseDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(
     }
   }
   // The URDF's six wheels: the three of a side turn with that side's drive.
-  left_wheel_joints_ = pnh_.param<std::vector<std::string>>(
-      "left_wheel_joints",
+  left_wheel_joints_ = shoring_common::typedParam<std::vector<std::string>>(
+      pnh_, "left_wheel_joints",
       {"wheel_front_left_joint", "wheel_middle_left_joint", "wheel_rear_left_joint"});
-  right_wheel_joints_ = pnh_.param<std::vector<std::string>>(
-      "right_wheel_joints",
+  right_wheel_joints_ = shoring_common::typedParam<std::vector<std::string>>(
+      pnh_, "right_wheel_joints",
       {"wheel_front_right_joint", "wheel_middle_right_joint", "wheel_rear_right_joint"});
   // Limits are a safety matter: never wider than the URDF's (the set-points are clamped to them).
   ros_glue::checkUrdfLimits(nh_, pnh_, config_,
@@ -42,11 +46,11 @@ BaseDriverNode::BaseDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(
   const double cmd_timeout_s = ros_glue::numberParameter(pnh_, "cmd_timeout_s", 0.5, 0.01, 60.0);
   const double publish_rate_hz =
       ros_glue::numberParameter(pnh_, "publish_rate_hz", 50.0, 0.1, 1000.0);
-  odom_frame_ = pnh_.param<std::string>("odom_frame", "odom");
-  base_frame_ = pnh_.param<std::string>("base_frame", "base_link");
-  publish_tf_ = pnh_.param("publish_tf", true);
+  odom_frame_ = shoring_common::typedParam<std::string>(pnh_, "odom_frame", "odom");
+  base_frame_ = shoring_common::typedParam<std::string>(pnh_, "base_frame", "base_link");
+  publish_tf_ = shoring_common::typedParam<bool>(pnh_, "publish_tf", true);
   const shoring_common::BusUri bus = ros_glue::busParameter(pnh_, "virtual:base");
-  if (pnh_.param("simulate", false)) {
+  if (shoring_common::typedParam<bool>(pnh_, "simulate", false)) {
     if (!bus.isVirtual())
       throw CanError("~simulate needs a virtual bus, ~bus is '" + bus.str() + "'");
     sims_ = std::make_unique<SimulatedChain>(VirtualBus::get(bus.name), config_, 1.0);
@@ -61,7 +65,7 @@ BaseDriverNode::BaseDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(
   master_->start();
   if (!transport_->canTransmit()) {
     chain_->listen();
-  } else if (pnh_.param("auto_init", true)) {
+  } else if (shoring_common::typedParam<bool>(pnh_, "auto_init", true)) {
     boot_ = std::make_unique<ros_glue::BootRetry>(nh_, pnh_, *chain_, "base_driver");
   }
   services_ = std::make_unique<ros_glue::ChainServices>(pnh_, *chain_);

@@ -8,6 +8,7 @@
 
 #include "shoring_can_driver/candump_log.h"
 #include "shoring_can_driver/logging.h"
+#include "shoring_common/ros_param.h"
 #include "shoring_common/rosout_log.h"
 
 namespace shoring_can_driver {
@@ -16,7 +17,7 @@ namespace ros_glue {
 void bridgeLogging() { shoring_common::bridgeLogToRosout(); }
 
 shoring_common::BusUri busParameter(ros::NodeHandle& pnh, const std::string& default_bus) {
-  const std::string text = pnh.param<std::string>("bus", default_bus);
+  const std::string text = shoring_common::typedParam<std::string>(pnh, "bus", default_bus);
   try {
     return shoring_common::BusUri::parse(text);
   } catch (const shoring_common::BusUriError& e) {
@@ -25,8 +26,8 @@ shoring_common::BusUri busParameter(ros::NodeHandle& pnh, const std::string& def
 }
 
 std::unique_ptr<CanTransport> openBus(ros::NodeHandle& pnh, const shoring_common::BusUri& bus) {
-  const std::string record = pnh.param<std::string>("record", "");
-  const double speed = pnh.param<double>("replay_speed", 1.0);
+  const std::string record = shoring_common::typedParam<std::string>(pnh, "record", "");
+  const double speed = shoring_common::typedParam<double>(pnh, "replay_speed", 1.0);
   if (!std::isfinite(speed) || speed < 0) {
     throw CanError(pnh.resolveName("replay_speed") + " is " + std::to_string(speed) +
                    ": give a finite speed >= 0 (0: as fast as possible)");
@@ -64,8 +65,8 @@ double numberParameter(const ros::NodeHandle& pnh, const std::string& name, doub
 }
 
 BusConfig busConfigParameter(ros::NodeHandle& pnh, const std::string& default_file) {
-  const std::string path = pnh.param<std::string>(
-      "bus_config", ros::package::getPath("shoring_can_driver") + "/config/" + default_file);
+  const std::string path = shoring_common::typedParam<std::string>(
+      pnh, "bus_config", ros::package::getPath("shoring_can_driver") + "/config/" + default_file);
   try {
     return loadBusConfig(path);
   } catch (const ConfigError& e) {
@@ -78,8 +79,8 @@ void checkUrdfLimits(ros::NodeHandle& nh, ros::NodeHandle& pnh, const BusConfig&
   std::string urdf, source = "robot_description";
   if (!nh.getParam("robot_description", urdf) || urdf.empty()) {
     const std::string package = ros::package::getPath("shoring_description");
-    source = pnh.param<std::string>("urdf_path",
-                                    package.empty() ? "" : package + "/urdf/shoring_robot.urdf");
+    source = shoring_common::typedParam<std::string>(
+        pnh, "urdf_path", package.empty() ? "" : package + "/urdf/shoring_robot.urdf");
     std::ifstream file(source);
     if (source.empty() || !file) {
       throw CanError("no robot_description parameter and " + pnh.resolveName("urdf_path") + " '" +

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "shoring_can_driver/candump_log.h"
+#include "shoring_common/ros_param.h"
 
 namespace shoring_can_driver {
 
@@ -32,7 +33,7 @@ DeviceSimulatorNode::DeviceSimulatorNode(ros::NodeHandle&, ros::NodeHandle& pnh)
   outside_ = makeTransport(bus);
   bridge_ = std::make_unique<BusBridge>(internal_, *outside_);
   bridge_->start();
-  const std::string config_path = pnh_.param<std::string>("bus_config", "");
+  const std::string config_path = shoring_common::typedParam<std::string>(pnh_, "bus_config", "");
   if (!config_path.empty()) {
     config_ = loadBusConfig(config_path);
     drives_ = std::make_unique<SimulatedChain>(internal_, config_, speed_factor);
@@ -41,7 +42,7 @@ DeviceSimulatorNode::DeviceSimulatorNode(ros::NodeHandle&, ros::NodeHandle& pnh)
     ROS_INFO("device_simulator: %zu simulated drives of %s on %s", drives_->size(),
              config_path.c_str(), outside_->name().c_str());
   }
-  if (pnh_.param("gripper", false)) {
+  if (shoring_common::typedParam<bool>(pnh_, "gripper", false)) {
     gripper_ =
         std::make_unique<SimWsgGripper>(internal_, uint32_t(command_value), uint32_t(reply_value));
     gripper_runner_.add([this](SimulationRunner::Clock::time_point now) { gripper_->tick(now); });

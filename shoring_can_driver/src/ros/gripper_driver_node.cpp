@@ -8,6 +8,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "shoring_common/ros_param.h"
+
 namespace shoring_can_driver {
 
 GripperDriverNode::GripperDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
@@ -39,8 +41,10 @@ GripperDriverNode::GripperDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
   home_retry_max_s_ =
       ros_glue::numberParameter(pnh_, "home_retry_max_s", 30.0, home_retry_s_, 3600.0);
   // The URDF's two prismatic fingers; each moves half the opening width.
-  finger_joints_ = {pnh_.param<std::string>("left_finger_joint", "gripper_finger_left_joint"),
-                    pnh_.param<std::string>("right_finger_joint", "gripper_finger_right_joint")};
+  finger_joints_ = {shoring_common::typedParam<std::string>(pnh_, "left_finger_joint",
+                                                            "gripper_finger_left_joint"),
+                    shoring_common::typedParam<std::string>(pnh_, "right_finger_joint",
+                                                            "gripper_finger_right_joint")};
   if (pnh_.hasParam("joint_name")) {
     ROS_WARN(
         "gripper_driver: ~joint_name is no longer read: the fingers are "
@@ -48,14 +52,15 @@ GripperDriverNode::GripperDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
         finger_joints_[0].c_str(), finger_joints_[1].c_str());
   }
   const shoring_common::BusUri bus = ros_glue::busParameter(pnh_, "virtual:gripper");
-  if (pnh_.param("simulate", false)) {
+  if (shoring_common::typedParam<bool>(pnh_, "simulate", false)) {
     if (!bus.isVirtual())
       throw CanError("~simulate needs a virtual bus, ~bus is '" + bus.str() + "'");
     sim_ = std::make_unique<SimWsgGripper>(VirtualBus::get(bus.name), command_id, reply_id);
     // Fault injection for tests: the first ~sim_homing_failures homings fail, "blocked"
     // (E_AXIS_BLOCKED) or "silent" (no reply, as a gripper gone from the bus).
     const int failures = int(ros_glue::numberParameter(pnh_, "sim_homing_failures", 0.0, 0.0, 1e6));
-    const std::string fault = pnh_.param<std::string>("sim_homing_fault", "blocked");
+    const std::string fault =
+        shoring_common::typedParam<std::string>(pnh_, "sim_homing_fault", "blocked");
     if (fault != "blocked" && fault != "silent")
       throw CanError(pnh_.resolveName("sim_homing_fault") + " is '" + fault +
                      "': give blocked or silent");
@@ -119,7 +124,8 @@ GripperDriverNode::GripperDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
   });
   joint_states_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
   diagnostics_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
-  if (pnh_.param("home_on_start", true) && !home() && home_retry_s_ > 0.0) {
+  if (shoring_common::typedParam<bool>(pnh_, "home_on_start", true) && !home() &&
+      home_retry_s_ > 0.0) {
     homing_thread_ = std::thread([this] { retryHoming(); });
   } else if (!homed_) {
     std::lock_guard<std::mutex> state(state_mutex_);

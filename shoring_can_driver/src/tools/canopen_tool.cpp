@@ -6,7 +6,8 @@
 //   options (before BUS): --timeout-ms N (SDO client timeout, default 1000)
 //
 // An upload prints "INDEX/SUB: N bytes: HEX"; errors go to stderr with exit code 1 (the
-// transfer failed: abort code and meaning) or 2 (bad arguments, a bus that cannot be made).
+// transfer failed: abort code and meaning) or 2 (bad arguments, a bus that cannot be made, a
+// standard output that cannot be written: the upload is then printed on stderr).
 #include <cctype>
 #include <cerrno>
 #include <cstdio>
@@ -94,9 +95,22 @@ int main(int argc, char** argv) {
       const uint16_t index = uint16_t(number(args[3].c_str(), 0xFFFF, "INDEX"));
       const uint8_t sub = uint8_t(number(args[4].c_str(), 0xFF, "SUB"));
       const std::vector<uint8_t> data = master.sdoUpload(node, index, sub);
-      std::printf("0x%04X/%u: %zu bytes: ", index, sub, data.size());
-      for (uint8_t b : data) std::printf("%02X", b);
-      std::printf("\n");
+      char head[48];
+      std::snprintf(head, sizeof head, "0x%04X/%u: %zu bytes: ", index, sub, data.size());
+      std::string line = head;
+      for (uint8_t b : data) {
+        char hex[3];
+        std::snprintf(hex, sizeof hex, "%02X", b);
+        line += hex;
+      }
+      // An upload can be the only copy of a drive's setting: when nobody can read stdout, the
+      // value goes to stderr instead of being lost at exit.
+      if (std::printf("%s\n", line.c_str()) < 0 || std::fflush(stdout) != 0) {
+        std::fprintf(stderr, "canopen_tool: standard output is closed (%s); the upload: %s\n",
+                     std::strerror(errno), line.c_str());
+        master.stop();
+        return 2;
+      }
     } else if (command == "download" && args.size() == 6) {
       const uint16_t index = uint16_t(number(args[3].c_str(), 0xFFFF, "INDEX"));
       const uint8_t sub = uint8_t(number(args[4].c_str(), 0xFF, "SUB"));

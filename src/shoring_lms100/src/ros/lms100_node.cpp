@@ -6,6 +6,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "shoring_common/ros_param.h"
+
 namespace shoring_lms100 {
 
 namespace {
@@ -47,12 +49,8 @@ Lms100Node::Lms100Node(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
   }
   options_.port = static_cast<uint16_t>(port);
   // a parameter that holds the port, read before every connect (the simulator's bound_port)
-  frame_id_ = "laser_link";
-  if ((pnh.hasParam("port_param") && !pnh.getParam("port_param", port_param_)) ||
-      (pnh.hasParam("frame_id") && !pnh.getParam("frame_id", frame_id_))) {
-    throw std::invalid_argument(pnh.resolveName("port_param") + " and " +
-                                pnh.resolveName("frame_id") + " must be texts");
-  }
+  port_param_ = shoring_common::typedParam(pnh, "port_param", "");
+  frame_id_ = shoring_common::typedParam(pnh, "frame_id", "laser_link");
   if (frame_id_.empty()) throw std::invalid_argument(pnh.resolveName("frame_id") + " is empty");
   limits_.range_min_m = number(pnh, "range_min_m", 0.05, 0.0, 100.0);
   limits_.range_max_m = number(pnh, "range_max_m", 20.0, 0.0, 100.0);
@@ -60,8 +58,9 @@ Lms100Node::Lms100Node(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
     throw std::invalid_argument(pnh.resolveName("range_min_m") + " must be below " +
                                 pnh.resolveName("range_max_m"));
   }
+  const std::string echo = shoring_common::typedParam(pnh, "echo", "first");
   try {
-    limits_.echo = parseEcho(pnh.param<std::string>("echo", "first"));
+    limits_.echo = parseEcho(echo);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(pnh.resolveName("echo") + ": " + e.what());
   }
