@@ -5,13 +5,14 @@ The tables in problems/reach/ were made by shoring_arm's reach_table from the re
 """
 
 import json
+import math
 
 import pytest
 from conftest import problem_path
 from plan_checks import reaches_goal, replay
 
 from shoring_task_planner.cli import main
-from shoring_task_planner.domains.shoring import slot_reachable_from
+from shoring_task_planner.domains.shoring import ThesisPlacementRule, slot_reachable_from
 from shoring_task_planner.generate import make_problem_text
 from shoring_task_planner.problem_io import load_problem_text
 from shoring_task_planner.reach import (
@@ -68,6 +69,87 @@ def test_up_to_level_7_the_arm_places_exactly_what_the_thesis_rule_allows(table)
         assert all((r == "ok") == allowed for r in reasons[:7]), (position, direction, slot)
 
 
+def _slot_straight_ahead(table, position):
+    """The (direction, slot) whose centre lies straight ahead of tower position ``position`` on
+    the near side of the tower (the table's robot pose, the grounding's slot offsets), or None."""
+    g = table.geometry
+    width, length, _ = g["block_size_m"]
+    k = g["blocks_per_level"]
+    x, y, yaw = g["tower_robot_poses"][position - 1]
+    ahead = []
+    for direction in (1, 2):
+        for slot in range(1, k + 1):
+            offset = (length - width) / 2 - (slot - 1) * (length - width) / (k - 1)
+            sx, sy = (offset, 0.0) if direction == 1 else (0.0, offset)
+            bearing = math.atan2(sy - y, sx - x) - yaw
+            distance = math.hypot(sx - x, sy - y)
+            near = distance < g["tower_standoff_m"]  # not the slot behind the tower's centre
+            if near and abs(math.remainder(bearing, 2 * math.pi)) < 1e-3:
+                ahead.append(((direction, slot), distance))
+    assert len(ahead) <= 1
+    if not ahead:
+        return None
+    assert ahead[0][1] == pytest.approx(0.65, abs=1e-5)
+    return ahead[0][0]
+
+
+@pytest.mark.parametrize("path, positions", [(TABLE_P4, 4), (TABLE_P8, 8)])
+def test_the_rule_places_the_slot_straight_ahead_of_each_grounded_position(path, positions):
+    table = load_reach_table(path)
+    rule = ThesisPlacementRule.for_problem(tower(1, positions))
+    ahead = {n: _slot_straight_ahead(table, n) for n in range(1, positions + 1)}
+    assert {n: rule.slot_of(n) for n in ahead} == ahead
+    # Every slot of both directions is faced by one position; of 8 the diagonals face none.
+    assert sorted(s for s in ahead.values() if s) == [(1, 1), (1, 2), (2, 1), (2, 2)]
+    assert [n for n, s in ahead.items() if s is None] == ([] if positions == 4 else [2, 4, 6, 8])
+
+
+def test_with_8_positions_the_rule_is_the_arms_reach_up_to_level_7():
+    table = load_reach_table(TABLE_P8)
+    rule = ThesisPlacementRule.for_problem(tower(1, 8))
+    diagonal_levels = set()
+    for (position, direction, slot, _others), reasons in table.places.items():
+        ok = {level for level, r in enumerate(reasons[:7], start=1) if r == "ok"}
+        if rule.slot_of(position) is None:
+            diagonal_levels |= ok  # the rule places nothing from a diagonal position
+        else:
+            allowed = rule.slot_of(position) == (direction, slot)
+            assert ok == (set(range(1, 8)) if allowed else set()), (position, direction, slot)
+    # From the diagonals the arm places only a few middle levels, which the rule leaves out.
+    assert diagonal_levels == {4, 5, 6}
+
+
+@pytest.mark.parametrize("levels", [2, 7])
+def test_an_8_position_tower_plans_with_thesis_and_reach(table, levels):
+    problem = tower(levels, positions=8)
+    verifier = make_verifier(f"thesis+reach:{TABLE_P8}", problem)
+    assert verifier.impossibility(problem) is None
+    result = run_search("astar", problem, NONE, verifier, heuristic="blind")
+    assert result.found and reaches_goal(problem, result.plan)
+    assert len(result.plan) == 4 * 2 * levels + levels
+    table8 = load_reach_table(TABLE_P8)
+    assert _uses_only_reachable_puts(problem, result.plan, table8)
+    put_from = {
+        robot[3]
+        for state, action in states_along(problem, result.plan)
+        if action[0] in ("putFirst", "putParallel")
+        for robot in state.of("position")
+        if robot[1] == "tower"
+    }
+    assert put_from <= {1, 3, 5, 7} and len(put_from) >= 2
+
+
+def test_the_thesis_numbering_of_8_positions_would_make_every_tower_impossible():
+    # Control: positions 5-8 numbered as the thesis's pattern continues (slots 3 and 4, which
+    # do not exist) and 2 as direction 2 slot 1 (a diagonal): the arm and the rule never agree
+    # on direction 1 slot 2.
+    problem = tower(2, positions=8)
+    reach = make_verifier(f"reach:{TABLE_P8}", problem)
+    found = AllOf([ThesisPlacementRule(), reach]).impossibility(problem)
+    assert found.level == 1
+    assert AllOf([ThesisPlacementRule.for_problem(problem), reach]).impossibility(problem) is None
+
+
 def _uses_only_reachable_puts(problem, plan, table):
     for state, action in states_along(problem, plan):
         if action[0] in ("putFirst", "putParallel"):
@@ -104,12 +186,13 @@ def test_without_the_verifier_the_same_search_puts_from_unreachable_positions(ta
 
 @pytest.mark.parametrize("levels", [8, 10])
 @pytest.mark.parametrize("spec", ["reach", "thesis+reach"])
+@pytest.mark.parametrize("positions, table_path", [(4, TABLE_P4), (8, TABLE_P8)])
 def test_a_tower_above_the_arms_reach_is_impossible_before_any_search(
-    tmp_path, capsys, levels, spec
+    tmp_path, capsys, levels, spec, positions, table_path
 ):
     path = tmp_path / "tower.yaml"
-    path.write_text(make_problem_text(levels, 2, 4, 2))
-    code = main([str(path), "--search", "astar", "--verifier", f"{spec}:{TABLE_P4}", "--json"])
+    path.write_text(make_problem_text(levels, 2, positions, 2))
+    code = main([str(path), "--search", "astar", "--verifier", f"{spec}:{table_path}", "--json"])
     summary = json.loads(capsys.readouterr().out)
     assert code == 1
     assert summary["status"] == "impossible" and not summary["found"]

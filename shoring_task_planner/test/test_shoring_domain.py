@@ -132,6 +132,43 @@ def test_placement_rule_positions(position, placed):
     assert shoring.slot_reachable_from(position) == placed
 
 
+@pytest.mark.parametrize(
+    "positions, placed",
+    [
+        (4, [(1, 1), (2, 1), (1, 2), (2, 2)]),
+        (8, [(1, 1), None, (2, 1), None, (1, 2), None, (2, 2), None]),
+        (6, [(1, 1), None, None, (1, 2), None, None]),
+    ],
+)
+def test_placement_rule_of_other_position_counts_follows_the_grounding(positions, placed):
+    # Position n stands at the angle 2 pi (n - 1) / P and places the slot straight ahead.
+    assert [shoring.slot_reachable_from(n, positions) for n in range(1, positions + 1)] == placed
+    spec = shoring.TowerSpec(("a", "b"), 1, robot_positions=positions)
+    rule = shoring.ThesisPlacementRule.for_problem(shoring.problem(spec))
+    assert [rule.slot_of(n) for n in range(1, positions + 1)] == placed
+    sixteen = [shoring.slot_reachable_from(n, 16) for n in range(1, 17)]
+    assert [n for n, s in enumerate(sixteen, start=1) if s] == [1, 5, 9, 13]
+
+
+def test_placement_rule_from_a_diagonal_position_places_nothing():
+    spec = shoring.TowerSpec(("a", "b"), 1, robot_positions=8)
+    problem = shoring.problem(spec, init=_at_tower_holding_a(spec, 2))
+    rule = shoring.ThesisPlacementRule.for_problem(problem)
+    state = problem.initial_state()
+    for action in ("putFirst(a,1,1,1)", "putFirst(a,1,1,2)", "putFirst(a,1,2,1)"):
+        verdict = rule(state, parse_atom(action))
+        assert not verdict.feasible
+        assert verdict.reason == "from position(tower,n,2) no slot can be placed (it faces none)"
+    problem3 = shoring.problem(spec, init=_at_tower_holding_a(spec, 3))
+    assert rule(problem3.initial_state(), parse_atom("putFirst(a,1,1,2)")).feasible
+
+
+def _at_tower_holding_a(spec, position):
+    state = [a for a in shoring.initial_state(spec) if a[0] != "position"]
+    state = [a for a in state if a != ("block", "a", "heap", 0, 0)]
+    return [("position", "tower", "n", position), ("block", "a", "grab", 0, 0)] + state
+
+
 def test_placement_rule_rejects_with_a_reason():
     problem = _variant(4)
     state = problem.initial_state()

@@ -11,7 +11,7 @@ shoring_msgs/GeometricCheck) lives in the planner node.
 
 import threading
 
-from .domains.shoring import ThesisPlacementRule, slot_reachable_from
+from .domains.shoring import ThesisPlacementRule
 from .reach import OK, ReachVerifier, find_impossibility, load_reach_table
 
 VERIFIERS = ("none", "thesis")
@@ -30,7 +30,7 @@ def make_verifier(name, problem):
         return None
     if name == "thesis":
         if "tower" in problem.parameters:
-            return ThesisPlacementRule()
+            return ThesisPlacementRule.for_problem(problem)
         return None
     if isinstance(name, str) and name.startswith("reach:"):
         path = name[len("reach:") :]
@@ -40,9 +40,12 @@ def make_verifier(name, problem):
     raise ValueError(f"unknown verifier {name!r} (choose from {SPEC_HELP})")
 
 
-def _thesis_place_reason(position, level, direction, slot, others):
-    del level, others  # the rule looks at the position and the slot only
-    return OK if slot_reachable_from(position) == (direction, slot) else "thesis_rule"
+def _thesis_place_reason(rule):
+    def place_reason(position, level, direction, slot, others):
+        del level, others  # the rule looks at the position and the slot only
+        return OK if rule.slot_of(position) == (direction, slot) else "thesis_rule"
+
+    return place_reason
 
 
 class AllOf:
@@ -74,7 +77,7 @@ class AllOf:
                 places.append(verifier.place_reason)
                 picks.append(verifier.pick_reason)
             elif isinstance(verifier, ThesisPlacementRule):
-                places.append(_thesis_place_reason)
+                places.append(_thesis_place_reason(verifier))
             else:  # a verifier that cannot be judged by keys: only a search can tell
                 return None
         if not any(isinstance(v, ReachVerifier) for v in self.verifiers):

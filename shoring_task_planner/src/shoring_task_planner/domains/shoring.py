@@ -162,25 +162,53 @@ def problem(spec, name="shoring", init=None, length_bound=None):
     )
 
 
-def slot_reachable_from(position_id):
-    """The thesis's rule of 6.1: tower position i places (direction, slot).
+def slot_reachable_from(position_id, robot_positions=None, blocks_per_level=2):
+    """The (direction, slot) that tower position ``position_id`` places, or None for none.
 
-    1 -> (1, 1), 2 -> (2, 1), 3 -> (1, 2), 4 -> (2, 2): positions 1 and 3 face
-    each other across the tower, as do 2 and 4; for k blocks per level the
-    pattern continues (5 -> (1, 3), 6 -> (2, 3)).
+    The thesis's rule of 6.1 numbers 2k positions: 1 -> (1, 1), 2 -> (2, 1), 3 -> (1, 2),
+    4 -> (2, 2); positions 1 and 3 face each other across the tower, as do 2 and 4; for k
+    blocks per level the pattern continues (5 -> (1, 3), 6 -> (2, 3)). It is what
+    ``robot_positions`` None gives.
+
+    For the shoring tower (k = 2) with any other number P of positions the rule follows
+    shoring_grounding: position n stands at the angle 2 pi (n - 1) / P facing the tower and
+    places the slot straight ahead, 0.65 m away; the slots (1, 1), (2, 1), (1, 2), (2, 2) lie at
+    the angles 0, pi/2, pi, 3 pi/2. A position between them (of 8: 2, 4, 6, 8, the diagonals)
+    faces no slot. With P = 4 both numberings agree. (A Jenga tower keeps the thesis's pattern:
+    its middle slot is faced by no position of the grounding.)
     """
-    return (position_id - 1) % 2 + 1, (position_id - 1) // 2 + 1
+    if robot_positions is None or blocks_per_level != 2 or robot_positions == 4:
+        return (position_id - 1) % 2 + 1, (position_id - 1) // 2 + 1
+    quarter, rest = divmod(4 * (position_id - 1), robot_positions)
+    if rest or not 0 <= quarter < 4:
+        return None
+    return quarter % 2 + 1, quarter // 2 + 1
 
 
 class ThesisPlacementRule:
     """The "nearly disabled" geometric check of 6.1: a block is put only from its matching position.
 
-    Every other action is feasible. Thread-safe: it keeps no state.
+    Every other action is feasible. ``robot_positions`` and ``blocks_per_level`` number the
+    positions as :func:`slot_reachable_from` does (None: the thesis's numbering);
+    :meth:`for_problem` takes them from a shoring problem. Thread-safe: it keeps no state.
     """
 
     # Verdicts depend on the robot's position and the slot, never on a block's name, so the
     # heuristic searches may treat blocks as interchangeable (search/best_first.py).
     symmetric = True
+
+    def __init__(self, robot_positions=None, blocks_per_level=2):
+        self.robot_positions = robot_positions
+        self.blocks_per_level = blocks_per_level
+
+    @classmethod
+    def for_problem(cls, problem):
+        spec = problem.parameters["tower"]
+        return cls(spec.robot_positions, spec.blocks_per_level)
+
+    def slot_of(self, position_id):
+        """The (direction, slot) that tower position ``position_id`` places, or None."""
+        return slot_reachable_from(position_id, self.robot_positions, self.blocks_per_level)
 
     def query_key(self, state, action):
         """What the verdict depends on: for a put, the robot's tower position and the
@@ -192,23 +220,23 @@ class ThesisPlacementRule:
         return ("put", robot[3] if robot else None) + slot
 
     def __call__(self, state, action):
-        name = action[0]
-        if name == "putFirst":
-            direction, slot = action[4], action[3]
-        elif name == "putParallel":
-            direction, slot = action[5], action[4]
-        else:
+        slot = _put_slot(action)
+        if slot is None:
             return Verdict(True)
         for robot in state.of("position"):
             if robot[1] != "tower" or not isinstance(robot[3], int):
                 continue
-            if slot_reachable_from(robot[3]) == (direction, slot):
+            reachable = self.slot_of(robot[3])
+            if reachable == slot:
                 return Verdict(True)
-            reachable = slot_reachable_from(robot[3])
+            if reachable is None:
+                return Verdict(
+                    False, f"from {format_term(robot)} no slot can be placed (it faces none)"
+                )
             return Verdict(
                 False,
                 f"from {format_term(robot)} only direction {reachable[0]} slot {reachable[1]} "
-                f"can be placed, not direction {direction} slot {slot}",
+                f"can be placed, not direction {slot[0]} slot {slot[1]}",
             )
         return Verdict(False, "the robot is not at the tower")
 
