@@ -83,3 +83,64 @@ def test_node_bad_search_settings_name_the_parameter(params, fragment):
     with pytest.raises(PlannerConfigError) as error:
         PlannerNode._search_settings(SimpleNamespace(search="wastar"), params)
     assert fragment in str(error.value)
+
+
+REACH_P4 = problem_path("reach/lwa4p_l20_k2_p4_g2.yaml")
+
+
+def test_node_offline_verifier_takes_a_reach_table():
+    from shoring_task_planner.reach import ReachVerifier
+    from shoring_task_planner.ros.planner_node import offline_verifier_from_parameters
+    from shoring_task_planner.verifiers import AllOf
+
+    problem = load_problem(problem_path("shoring_table6_1_variant4.yaml"))
+    name, verifier = offline_verifier_from_parameters(
+        {"offline_verifier": f"reach:{REACH_P4}"}, problem
+    )
+    assert name == f"reach:{REACH_P4}" and isinstance(verifier, ReachVerifier)
+    spec = f"thesis+reach:{REACH_P4}"
+    _, verifier = offline_verifier_from_parameters({"offline_verifier": spec}, problem)
+    assert isinstance(verifier, AllOf) and verifier.impossibility(problem) is None
+    assert offline_verifier_from_parameters({"offline_verifier": "none"}, problem) == ("none", None)
+
+
+def _bad_table(tmp_path):
+    with open(REACH_P4, encoding="utf-8") as stream:
+        text = stream.read().replace("reasons: [ok, ok, ok", "reasons: [okay, ok, ok", 1)
+    path = tmp_path / "table.yaml"
+    path.write_text(text)
+    return str(path)
+
+
+@pytest.mark.parametrize(
+    "spec, fragment",
+    [
+        ("reach:", "~offline_verifier: verifier reach: needs a table file"),
+        (
+            "reach:/nowhere/table.yaml",
+            "~offline_verifier: /nowhere/table.yaml: cannot read the file",
+        ),
+        ("thesis+reach:BAD", "table.yaml:22: key 'places.0.reasons.0': must be one of ok,"),
+        ("geometry", "~offline_verifier: unknown verifier 'geometry' (choose from none, thesis"),
+        (3, "~offline_verifier is 3: give a text"),
+        (
+            f"reach:{REACH_P4}",
+            "key 'geometry.tower_positions': the table is for 4 tower positions, problem "
+            "shoring_2x2_p8_g2 has 8",
+        ),
+    ],
+)
+def test_node_offline_verifier_errors_name_the_parameter_and_the_key(tmp_path, spec, fragment):
+    from shoring_task_planner.generate import make_problem_text
+    from shoring_task_planner.problem_io import load_problem_text
+    from shoring_task_planner.ros.planner_node import offline_verifier_from_parameters
+
+    if isinstance(spec, str):
+        spec = spec.replace("BAD", _bad_table(tmp_path))
+    problem = load_problem(problem_path("shoring_table6_1_variant4.yaml"))
+    if "tower_positions" in fragment:
+        problem = load_problem_text(make_problem_text(2, 2, 8, 2), "p8.yaml")
+    with pytest.raises(PlannerConfigError) as error:
+        offline_verifier_from_parameters({"offline_verifier": spec}, problem)
+    assert fragment in str(error.value)
+    assert str(error.value).startswith("~offline_verifier")

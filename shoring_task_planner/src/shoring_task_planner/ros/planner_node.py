@@ -11,7 +11,11 @@ Parameters (private):
   ~max_length (int, -1)          literal length bound Max; -1: the problem's own
   ~max_seconds (float, 0)        stop planning after this long; 0: no limit
   ~geometric_check_action (str, "")  GeometricCheck action server; empty: plan offline
-  ~offline_verifier (str, "thesis")  verifier without a server: thesis | none
+  ~offline_verifier (str, "thesis")  verifier without a server: thesis | none | reach:TABLE.yaml
+                                 | thesis+reach:TABLE.yaml (a reachability table, path as the
+                                 CLI's: absolute, e.g. $(find pkg)/..., or relative to the
+                                 node's working directory); a reach table that proves the
+                                 tower impossible publishes that before any search
   ~server_wait_s (float, 5.0)    how long to wait for the server to come up
   ~answer_timeout_s (float, 30.0)  how long to wait for one check
   ~fault_retry_s (float, 0.0)    on a fault of the geometric check (server missing, died, frozen,
@@ -51,7 +55,7 @@ from ..search import (
 )
 from ..search.wastar import DEFAULT_WEIGHT, check_weight
 from ..strips import DomainError
-from ..verifiers import VERIFIERS, CachingVerifier, make_verifier
+from ..verifiers import CachingVerifier, make_verifier
 from .geometric_check import GeometricCheckUnavailable, GeometricCheckVerifier
 from .plan_message import result_to_plan_msg
 
@@ -67,6 +71,17 @@ def load_problem_from_parameters(params):
     if problem is None:
         raise PlannerConfigError("set ~problem_file (a problem YAML) or ~problem (the same inline)")
     return problem
+
+
+def offline_verifier_from_parameters(params, problem):
+    """``~offline_verifier`` and the verifier it names for ``problem`` (None: no check); a bad
+    spec or reachability table is PlannerConfigError naming the parameter and the table's
+    file, line and key."""
+    name = _text(params, "offline_verifier", "thesis")
+    try:
+        return name, make_verifier(name, problem)
+    except ValueError as error:  # also a ReachTableError
+        raise PlannerConfigError(f"~offline_verifier: {error}") from None
 
 
 class RejectingVerifier:
@@ -98,12 +113,6 @@ class PlannerNode:
         # 0: no limit (documented); NaN or a negative number is no way to say so.
         self.max_seconds = _finite(params, "max_seconds", 0.0, 0.0, 1e6) or None
         self.check_action = _text(params, "geometric_check_action", "")
-        self.offline_verifier = _text(params, "offline_verifier", "thesis")
-        if self.offline_verifier not in VERIFIERS:
-            raise PlannerConfigError(
-                f"~offline_verifier: unknown verifier {self.offline_verifier!r} "
-                f"(choose from {', '.join(VERIFIERS)})"
-            )
         self.server_wait_s = _finite(params, "server_wait_s", 5.0, 0.0, 3600.0)
         self.answer_timeout_s = _finite(params, "answer_timeout_s", 30.0, 1e-3, 3600.0)
         self.fault_retry_s = _finite(params, "fault_retry_s", 0.0, 0.0, 3600.0)
@@ -125,6 +134,11 @@ class PlannerNode:
         except ValueError as error:
             raise PlannerConfigError(f"~optimizations: {error}") from None
         self.problem = load_problem_from_parameters(params)
+        # Built once: a reach table is read and checked against the problem at start-up, and
+        # a state given to ~plan_from_state does not change what the verifier judges by.
+        self.offline_verifier, self._offline = offline_verifier_from_parameters(
+            params, self.problem
+        )
         self.plan_pub = rospy.Publisher("~plan", Plan, queue_size=1, latch=True)
         self.replan_srv = rospy.Service("~replan", Trigger, self._on_replan)
         self.plan_from_state_srv = rospy.Service(
@@ -182,7 +196,7 @@ class PlannerNode:
             "planning offline with the %r verifier",
             name,
         )
-        return make_verifier(name, problem), f"{name} (offline)"
+        return self._offline, f"{name} (offline)"
 
     def plan(self, problem=None, rejected_actions=()):
         with self._lock:
@@ -221,6 +235,15 @@ class PlannerNode:
             verifier = RejectingVerifier(verifier, rejected_actions)
         max_length = self.max_length if problem is self.problem else -1
         max_seconds = self.max_seconds
+        impossible = getattr(verifier, "impossibility", None)  # the offline reach table's
+        impossible = impossible(problem) if impossible else None
+        if impossible is not None:
+            bound = problem.length_bound if max_length < 0 else max_length
+            result = impossible.as_result(self.search, self.options, bound)
+            msg = result_to_plan_msg(result, verifier_name, rospy.Time.now(), 0)
+            self.plan_pub.publish(msg)
+            rospy.logwarn("planner: no plan (impossible): %s", result.message)
+            return msg
         try:
             result = run_search(
                 self.search,
