@@ -12,6 +12,19 @@ from shoring_common.yamldoc import (
     read_text,
 )
 
+from shoring_common import yamldoc
+
+DEFAULT_LOADER = yamldoc.LOADER  # before the fixture below replaces it
+# Every test runs with each loader this PyYAML has: libyaml's parser and the pure-Python one.
+LOADERS = [yaml.SafeLoader] + ([yamldoc.CEventLoader] if yamldoc.CEventLoader else [])
+
+
+@pytest.fixture(autouse=True, scope="module", params=LOADERS, ids=lambda loader: loader.__name__)
+def loader(request):
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(yamldoc, "LOADER", request.param)
+        yield request.param
+
 
 def error_of(text):
     with pytest.raises(YamlFileError) as caught:
@@ -36,6 +49,12 @@ def test_a_plain_document_keeps_its_data_and_lines():
         ("- 1\n", "must hold a mapping"),
         ("a: !!python/object:os.system x\n", "YAML value not allowed"),
         ("a: [1\n", "YAML does not parse"),
+        ("a: " + "[" * 200_000 + "]" * 200_000 + "\n", "nesting deeper than"),
+        ("a: " + "{b: " * 3000 + "1" + "}" * 3000 + "\n", "nesting deeper than"),
+        ("a: x\x00\n", "YAML does not parse: unacceptable character #x0000"),
+        ("a: x\ud800\n", "YAML does not parse: unacceptable character #xd800"),
+        ("a: !foo x\n", "YAML value not allowed"),
+        ("a: &x 1\nb: *y\n", "in.yaml:2: YAML does not parse"),
     ],
 )
 def test_malformed_documents_are_refused_by_name(text, fragment):
@@ -105,3 +124,36 @@ def test_arbitrary_text_never_raises_anything_but_the_loader_error(text):
         YamlDocument(text, "gen.yaml")
     except YamlFileError:
         pass
+
+
+def test_libyaml_parses_by_default_when_pyyaml_has_it():
+    if yaml.__with_libyaml__:
+        assert DEFAULT_LOADER is yamldoc.CEventLoader
+        assert issubclass(yamldoc.CEventLoader, yaml.cyaml.CParser)
+    else:
+        assert DEFAULT_LOADER is yaml.SafeLoader and yamldoc.CEventLoader is None
+
+
+DOCUMENT = """\
+# a comment
+name: "tower"   # trailing
+rows:
+  - {position: 1, reasons: [ok, no, 2.5e-3]}
+  - position: 2
+    reasons:
+      - ok
+text: |
+  two
+  lines
+anchor: &a {x: 1}
+again: *a
+when: 2001-12-14
+empty:
+"""
+
+
+def test_both_loaders_give_the_same_data_and_lines():
+    docs = [YamlDocument(DOCUMENT, "in.yaml", loader=loader) for loader in LOADERS]
+    assert all(doc.data == docs[0].data and doc.lines == docs[0].lines for doc in docs)
+    assert docs[0].lines[("rows", 1, "reasons", 0)] == 7
+    assert docs[0].lines[("when",)] == 13

@@ -6,7 +6,15 @@ must be a list of 3 numbers``.
 
 Input is refused before it can hurt: text that is not UTF-8, nesting deeper than
 :data:`MAX_DEPTH`, aliases that refer to themselves or expand to more than :data:`MAX_NODES`
-nodes, duplicate keys, and numbers that are not finite.
+nodes, duplicate keys, tags beyond YAML's safe ones, and numbers that are not finite.
+
+The text is parsed by libyaml (``CSafeLoader``'s parser, :class:`CEventLoader`) when PyYAML
+was built with it, else by the pure-Python ``SafeLoader``; :data:`LOADER` is the one used, and
+both give the same data, lines and refusals. libyaml's events keep their marks, so every key's
+line is known. The nodes are composed in Python from them: ``CSafeLoader``'s own composer
+recurses on the C stack and crashes the process on deeply nested input (200,000 ``[``), where
+Python's stops with a RecursionError. The checks above run on the composed nodes before any
+value is built, whichever parsed them.
 """
 
 import math
@@ -16,6 +24,29 @@ import yaml
 
 MAX_DEPTH = 64  # nesting of mappings and lists; real input files need fewer than 10
 MAX_NODES = 100_000  # nodes after alias expansion; guards against exponential aliases
+
+
+if getattr(yaml, "__with_libyaml__", False):
+
+    class CEventLoader(
+        yaml.composer.Composer,
+        yaml.cyaml.CParser,
+        yaml.constructor.SafeConstructor,
+        yaml.resolver.Resolver,
+    ):
+        """libyaml's parser (CSafeLoader's) under PyYAML's Python composer, resolver and safe
+        constructor: CParser's events, Composer's nodes (the MRO puts Composer first)."""
+
+        def __init__(self, stream):
+            yaml.cyaml.CParser.__init__(self, stream)
+            yaml.composer.Composer.__init__(self)
+            yaml.constructor.SafeConstructor.__init__(self)
+            yaml.resolver.Resolver.__init__(self)
+
+    LOADER = CEventLoader
+else:  # PyYAML without libyaml
+    CEventLoader = None
+    LOADER = yaml.SafeLoader
 
 
 class YamlFileError(ValueError):
@@ -31,14 +62,16 @@ class YamlFileError(ValueError):
 class YamlDocument:
     """Parsed YAML plus the line of every key and list item, for error messages.
 
-    Errors are raised as ``error_class`` (a subclass of :class:`YamlFileError`).
+    Errors are raised as ``error_class`` (a subclass of :class:`YamlFileError`). ``loader``
+    composes the text: :data:`LOADER` by default, or ``yaml.SafeLoader`` or :class:`CEventLoader`
+    (not ``yaml.CSafeLoader``, whose composer deep nesting crashes).
     """
 
-    def __init__(self, text, source, error_class=YamlFileError):
+    def __init__(self, text, source, error_class=YamlFileError, loader=None):
         self.source = source
         self.error_class = error_class
         try:
-            node = yaml.compose(text, Loader=yaml.SafeLoader)
+            node = yaml.compose(text, Loader=loader or LOADER)
         except yaml.YAMLError as error:
             mark = getattr(error, "problem_mark", None)
             line = mark.line + 1 if mark else None
@@ -46,6 +79,11 @@ class YamlDocument:
             raise error_class(source, f"YAML does not parse: {problem}", line=line) from None
         except RecursionError:
             raise error_class(source, f"nesting deeper than {MAX_DEPTH} levels") from None
+        except UnicodeEncodeError as error:  # libyaml reads UTF-8: a lone surrogate has none
+            char = ord(error.object[error.start])
+            raise error_class(
+                source, f"YAML does not parse: unacceptable character #x{char:04x}"
+            ) from None
         self.lines = {}
         self._visited = 0
         if node is not None:
