@@ -157,3 +157,35 @@ def test_both_loaders_give_the_same_data_and_lines():
     assert all(doc.data == docs[0].data and doc.lines == docs[0].lines for doc in docs)
     assert docs[0].lines[("rows", 1, "reasons", 0)] == 7
     assert docs[0].lines[("when",)] == 13
+
+
+MERGED = """\
+base: &b {x: 1, y: [1, 2]}
+derived: {<<: *b, y: 3}
+items: !!set {a, b}
+stamp: 2001-12-14t21:59:43.10-05:00
+raw: !!binary aGVsbG8=
+pairs: !!omap [{a: 1}, {b: 2}]
+numbers: [0o17, 0x1F, 1_000, -.5, 1e3, true, off, ~, null, '1']
+"""
+
+
+@pytest.mark.parametrize("text", [DOCUMENT, MERGED])
+def test_the_data_is_what_pyyaml_safe_load_builds(text):
+    doc = YamlDocument(text, "in.yaml")
+    assert doc.data == yaml.safe_load(text)
+    if text is MERGED:
+        assert doc.data["derived"] == {"x": 1, "y": 3}
+    else:
+        assert doc.data["again"] is doc.data["anchor"]  # an alias is the same object
+
+
+@settings(max_examples=150, deadline=None)
+@given(yaml_values)
+def test_generated_documents_build_what_pyyaml_safe_load_builds(value):
+    text = yaml.safe_dump({"root": value})
+    try:
+        doc = YamlDocument(text, "gen.yaml")
+    except YamlFileError:
+        return  # e.g. a NaN, which would not compare equal either
+    assert repr(doc.data) == repr(yaml.safe_load(text))
