@@ -90,7 +90,7 @@ class YamlDocument:
             self._index(node, (), set())
         # Only now, with depth, aliases and keys checked, is the data built.
         try:
-            self.data = _Constructor().build(node) if node else None
+            self.data = yaml.SafeLoader.construct_document(_Constructor(), node) if node else None
         except (yaml.YAMLError, ValueError, OverflowError) as error:
             mark = getattr(error, "problem_mark", None)
             problem = getattr(error, "problem", None) or str(error)
@@ -212,55 +212,11 @@ class YamlDocument:
         return value
 
 
-_TAG = "tag:yaml.org,2002:"
-_SCALARS = {_TAG + name for name in ("int", "float", "bool", "null")}
-_MERGING = {_TAG + "merge", _TAG + "value"}  # keys that SafeConstructor's mappings rewrite
-
-
 class _Constructor(yaml.SafeLoader):
-    """SafeLoader's constructor on an already composed node (no text of its own).
-
-    :meth:`build` gives what ``construct_document`` gives, faster: plain strings, lists and
-    mappings are built here and the other scalars by SafeConstructor's own functions, without
-    its generator machinery (three quarters of the time to read a reachability table);
-    anything else (timestamps, binary, sets, merge keys) goes to ``construct_object``. Called
-    only on nodes already checked for depth and self-reference.
-    """
+    """SafeLoader's constructor on an already composed node (no text of its own)."""
 
     def __init__(self):
         yaml.SafeLoader.__init__(self, "")
-
-    def build(self, node):
-        built = {}  # id(node) -> value: an alias is the same object, as with SafeConstructor
-        str_tag, seq_tag, map_tag = _TAG + "str", _TAG + "seq", _TAG + "map"
-        scalars = {tag: self.yaml_constructors[tag] for tag in _SCALARS}
-
-        def value_of(node):
-            key = id(node)
-            if key in built:
-                return built[key]
-            tag = node.tag
-            if tag == str_tag and isinstance(node, yaml.ScalarNode):
-                value = node.value
-            elif tag in scalars and isinstance(node, yaml.ScalarNode):
-                value = scalars[tag](self, node)
-            elif tag == seq_tag and isinstance(node, yaml.SequenceNode):
-                value = built[key] = []
-                value.extend(value_of(item) for item in node.value)
-            elif (
-                tag == map_tag
-                and isinstance(node, yaml.MappingNode)
-                and not any(k.tag in _MERGING for k, _ in node.value)
-            ):
-                value = built[key] = {}
-                for key_node, value_node in node.value:
-                    value[value_of(key_node)] = value_of(value_node)
-            else:
-                value = self.construct_object(node, deep=True)
-            built[key] = value
-            return value
-
-        return value_of(node)
 
 
 def read_text(path, error_class=YamlFileError):
