@@ -8,9 +8,11 @@ import json
 import math
 
 import pytest
+import yaml
 from conftest import problem_path
 from plan_checks import reaches_goal, replay
 
+from shoring_common import yamldoc
 from shoring_task_planner.cli import main
 from shoring_task_planner.domains.shoring import ThesisPlacementRule, slot_reachable_from
 from shoring_task_planner.generate import make_problem_text
@@ -120,15 +122,14 @@ def test_with_8_positions_the_rule_is_the_arms_reach_up_to_level_7():
 
 
 @pytest.mark.parametrize("levels", [2, 7])
-def test_an_8_position_tower_plans_with_thesis_and_reach(table, levels):
+def test_an_8_position_tower_plans_with_thesis_and_reach(levels):
     problem = tower(levels, positions=8)
     verifier = make_verifier(f"thesis+reach:{TABLE_P8}", problem)
     assert verifier.impossibility(problem) is None
     result = run_search("astar", problem, NONE, verifier, heuristic="blind")
     assert result.found and reaches_goal(problem, result.plan)
     assert len(result.plan) == 4 * 2 * levels + levels
-    table8 = load_reach_table(TABLE_P8)
-    assert _uses_only_reachable_puts(problem, result.plan, table8)
+    assert _uses_only_reachable_puts(problem, result.plan, load_reach_table(TABLE_P8))
     put_from = {
         robot[3]
         for state, action in states_along(problem, result.plan)
@@ -148,6 +149,13 @@ def test_the_thesis_numbering_of_8_positions_would_make_every_tower_impossible()
     found = AllOf([ThesisPlacementRule(), reach]).impossibility(problem)
     assert found.level == 1
     assert AllOf([ThesisPlacementRule.for_problem(problem), reach]).impossibility(problem) is None
+
+
+@pytest.mark.parametrize("path", [TABLE_P4, TABLE_P8])
+def test_the_committed_tables_read_the_same_with_either_yaml_parser(monkeypatch, path):
+    default = load_reach_table(path)
+    monkeypatch.setattr(yamldoc, "LOADER", yaml.SafeLoader)
+    assert load_reach_table(path) == default
 
 
 def _uses_only_reachable_puts(problem, plan, table):
