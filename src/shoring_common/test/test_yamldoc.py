@@ -111,6 +111,7 @@ def test_generated_documents_load_or_fail_with_the_loader_error(value):
         doc = YamlDocument(text, "gen.yaml")
     except YamlFileError:
         return
+    assert repr(doc.data) == repr(yaml.safe_load(text))  # repr: NaN is not equal to itself
     try:
         doc.number(("root",))
     except YamlFileError:
@@ -178,14 +179,3 @@ def test_the_data_is_what_pyyaml_safe_load_builds(text):
         assert doc.data["derived"] == {"x": 1, "y": 3}
     else:
         assert doc.data["again"] is doc.data["anchor"]  # an alias is the same object
-
-
-@settings(max_examples=150, deadline=None)
-@given(yaml_values)
-def test_generated_documents_build_what_pyyaml_safe_load_builds(value):
-    text = yaml.safe_dump({"root": value})
-    try:
-        doc = YamlDocument(text, "gen.yaml")
-    except YamlFileError:
-        return  # e.g. a NaN, which would not compare equal either
-    assert repr(doc.data) == repr(yaml.safe_load(text))
