@@ -30,5 +30,6 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/planner_dead_server.test)
   add_rostest(test/planner_server_dies.test)
   add_rostest(test/planner_plan_from_state.test)
+  add_rostest(test/planner_check_client_race.test)
   # --- end of rostest lines -------------------------------------------------------------
 endif()

@@ -1,4 +1,6 @@
-"""wait_for_result: a result that the simple client's callback dropped still counts."""
+"""wait_for_result: only the goal handle's own state ends the wait."""
+
+import threading
 
 import pytest
 
@@ -23,20 +25,38 @@ class FakeHandle:
         return self.state
 
 
-class FakeClient:
-    """A SimpleActionClient whose DONE transition was dropped after ``done_after`` waits."""
+class FakeCondition:
+    """The simple client's done condition; each wait advances the fake clock."""
 
-    def __init__(self, clock, done_after=None, simple_done=False):
-        self.clock, self.done_after, self.simple_done = clock, done_after, simple_done
+    def __init__(self, client):
+        self.client = client
+        self.lock = threading.Lock()
+
+    def __enter__(self):
+        self.lock.acquire()
+        return self
+
+    def __exit__(self, *exc):
+        self.lock.release()
+
+    def wait(self, duration_s):
+        client = self.client
+        client.waits_s.append(duration_s)
+        client.clock.t_s += duration_s
+        if client.done_after is not None and len(client.waits_s) >= client.done_after:
+            client.gh.state = actionlib.CommState.DONE
+
+
+class FakeClient:
+    """A SimpleActionClient whose goal handle turns DONE after ``done_after`` waits; its
+    ``simple_state`` is whatever a test sets (it must not matter)."""
+
+    def __init__(self, clock, done_after=None, simple_state=actionlib.SimpleGoalState.PENDING):
+        self.clock, self.done_after = clock, done_after
+        self.simple_state = simple_state
         self.gh = FakeHandle()
         self.waits_s = []
-
-    def wait_for_result(self, duration):
-        self.waits_s.append(duration.to_sec())
-        self.clock.t_s += duration.to_sec()
-        if self.done_after is not None and len(self.waits_s) >= self.done_after:
-            self.gh.state = actionlib.CommState.DONE
-        return self.simple_done
+        self.done_condition = FakeCondition(self)
 
 
 def test_a_done_goal_handle_ends_the_wait_although_the_simple_state_never_changed():
@@ -55,11 +75,19 @@ def test_no_result_is_false_after_the_timeout_and_no_slice_overruns_it():
     assert client.waits_s[-1] == pytest.approx(0.1)
 
 
-def test_the_simple_clients_own_answer_is_taken_at_once():
+def test_a_simple_state_done_left_by_the_previous_goal_does_not_end_the_wait():
     clock = FakeClock()
-    client = FakeClient(clock, simple_done=True)
+    client = FakeClient(clock, done_after=5, simple_state=actionlib.SimpleGoalState.DONE)
+    assert wait_for_result(client, 5.0, now=clock, slice_s=0.1)
+    assert len(client.waits_s) == 5
+
+
+def test_a_done_handle_is_taken_without_waiting():
+    clock = FakeClock()
+    client = FakeClient(clock)
+    client.gh.state = actionlib.CommState.DONE
     assert wait_for_result(client, 5.0, now=clock)
-    assert len(client.waits_s) == 1
+    assert client.waits_s == []
 
 
 def test_a_client_that_never_sent_a_goal_just_waits():

@@ -33,13 +33,14 @@ class GeometricCheckVerifier:
     false: the planner only asks whether an action is feasible.
     """
 
-    def __init__(self, action_name, answer_timeout_s=30.0, fault_retry_s=0.0):
+    def __init__(self, action_name, answer_timeout_s=30.0, fault_retry_s=0.0, client=None):
         """``fault_retry_s`` > 0: on a fault, wait for the server and ask again until that long
-        has passed since the first try, then raise; 0: raise at once."""
+        has passed since the first try, then raise; 0: raise at once. ``client``: a
+        SimpleActionClient of ``action_name`` to use (tests); None: one of its own."""
         self.action_name = action_name
         self.answer_timeout_s = answer_timeout_s
         self.fault_retry_s = fault_retry_s
-        self._client = actionlib.SimpleActionClient(action_name, GeometricCheckAction)
+        self._client = client or actionlib.SimpleActionClient(action_name, GeometricCheckAction)
         self._lock = threading.Lock()
 
     def wait_for_server(self, timeout_s):

@@ -23,25 +23,27 @@ def wait_until_connected(client, timeout_s):
     return True
 
 
-def wait_for_result(client, timeout_s, now=None, slice_s=0.2):
+def wait_for_result(client, timeout_s, now=None, slice_s=0.02):
     """True once the goal sent last by ``client`` is done, False after ``timeout_s`` (ROS time).
 
-    SimpleActionClient.send_goal() assigns its goal handle only after the goal is published.
-    When the server answers at once, the result can arrive before that assignment; the
-    client's transition callback then sees a goal handle it is "not tracking", drops the
-    DONE transition, and wait_for_result() waits for the whole timeout although the result
-    is there. So wait in short slices and also look at the goal handle's own state, which
-    the result message sets whatever the callback did.
+    Only the goal handle's own state counts, never the simple client's ``simple_state``: that
+    one flag is shared by all goals, and a late transition callback of the previous goal
+    (it passed its "is this my goal" test just before send_goal() replaced the handle) sets
+    it to DONE for the new goal, still PENDING: wait_for_result() then returns at once, and
+    the caller reads a result that is not there (the planner's "goal PENDING" of a
+    geometric check). The handle's state is also set when the server answers at once, before
+    send_goal() assigns the handle, when the callback drops that DONE transition. Between
+    looks, sleep on the client's done condition (woken by a real DONE) for ``slice_s`` wall
+    seconds at most.
     """
     now = now or rospy.get_time
     deadline = now() + timeout_s
+    handle = getattr(client, "gh", None)
     while True:
-        remaining = deadline - now()
-        # Below a microsecond a Duration rounds to zero, which would wait for ever.
-        if remaining < 1e-6 or rospy.is_shutdown():
-            return False
-        if client.wait_for_result(rospy.Duration(min(slice_s, remaining))):
-            return True
-        handle = getattr(client, "gh", None)
         if handle is not None and handle.get_comm_state() == CommState.DONE:
             return True
+        remaining = deadline - now()
+        if remaining < 1e-6 or rospy.is_shutdown():  # not a sub-microsecond wait
+            return False
+        with client.done_condition:
+            client.done_condition.wait(min(slice_s, remaining))
