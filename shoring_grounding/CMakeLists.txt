@@ -33,5 +33,6 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/dispatcher.test)
   add_rostest(test/dispatcher_unavailable.test)
   add_rostest(test/planner_dispatcher.test)
+  add_rostest(test/dispatcher_late_planners.test)
   # --- end of rostest lines -------------------------------------------------------------
 endif()

@@ -2,6 +2,7 @@
 global_frame: map
 robot_base_frame: base_link
 server_wait_s: 30.0            # move_base and the arm planner start together with the dispatcher
+startup_wait_s: 120.0          # take goals only once they are up (wall seconds, then a warning)
 arm_timeout_s: 30.0            # longest wait for an arm plan (check)
 move_timeout_s: 300.0          # longest wait for move_base to arrive (sim seconds)
 arm_execute_timeout_s: 300.0   # longest wait for an executed pick or place (sim seconds)

@@ -11,6 +11,7 @@ world frame. Parameters and interfaces: see the package README.
 
 import math
 import threading
+import time
 
 import actionlib
 import rospy
@@ -123,6 +124,9 @@ class DispatcherNode:
         # long while a goal runs, it is taken as frozen or dead (actionlib alone would wait the
         # whole move or arm timeout).
         self.status_timeout_s = _positive(params, "status_timeout_s", 10.0)
+        # 0: take goals at once; > 0: first wait (wall seconds) for the planners to come up, so
+        # that no check started with them is aborted for a planner still starting.
+        self.startup_wait_s = _number(params, "startup_wait_s", 0.0, 0.0, 3600.0, "seconds")
         for name in ("server_wait_s", "arm_timeout_s"):
             _positive(params, name, 1.0)
         try:
@@ -168,6 +172,8 @@ class DispatcherNode:
         return cls(rospy.get_param("~", {}))
 
     def start(self):
+        """Take goals, once the planners that answer them are up (up to ~startup_wait_s)."""
+        self._wait_for_planners(self.startup_wait_s)
         self.server.start()
         rospy.loginfo(
             "dispatcher: GeometricCheck server up; navigation %s, arm %s, frame %s",
@@ -175,6 +181,36 @@ class DispatcherNode:
             self.pick_place_name,
             self.global_frame,
         )
+
+    def _wait_for_planners(self, timeout_s):
+        """Wait until move_base (its action and make_plan) and the arm planner's actions are
+        up, at most ``timeout_s`` wall seconds (the simulated clock may not run yet); then
+        warn naming those that are not (their goals wait ~server_wait_s each, then abort)."""
+        if timeout_s <= 0:
+            return
+        clients = {self.move_base_name: self.move_base, self.pick_place_name: self.arm}
+        if self.travel_configuration:
+            clients[self.move_to_name] = self.move_arm
+        deadline = time.monotonic() + timeout_s
+        missing = []
+        while not rospy.is_shutdown():
+            missing = [name for name, client in clients.items() if not _server_seen(client)]
+            try:
+                rospy.wait_for_service(self.make_plan_name, timeout=0.05)
+            except rospy.ROSException:
+                missing.append(self.make_plan_name)
+            if not missing or time.monotonic() >= deadline:
+                break
+            time.sleep(0.1)
+        if missing:
+            rospy.logwarn(
+                "dispatcher: taking goals although %s %s not up after %g s (~startup_wait_s)",
+                ", ".join(missing),
+                "is" if len(missing) == 1 else "are",
+                timeout_s,
+            )
+        else:
+            rospy.loginfo("dispatcher: move_base and the arm planner are up")
 
     # -- one goal ------------------------------------------------------------------------
 
@@ -570,6 +606,17 @@ def checked_atoms(atoms):
         if any(isinstance(arg, str) and not arg for arg in atom[1:]):
             raise DispatchError(f"malformed state: {format_term(atom)} has an empty argument")
     return atoms
+
+
+def _server_seen(client):
+    """True once ``client`` has heard its action server's status and the server listens to its
+    goals; never blocks (wait_for_server() waits in ROS time, which stands still before the
+    simulator's first /clock)."""
+    action_client = client.action_client
+    return (
+        action_client.last_status_msg is not None
+        and action_client.pub_goal.get_num_connections() > 0
+    )
 
 
 def _number(params, name, default, low, high, unit):
