@@ -27,6 +27,4 @@ class DispatcherWithLatePlanners(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    rostest.rosrun(
-        "shoring_grounding", "dispatcher_with_late_planners", DispatcherWithLatePlanners
-    )
+    rostest.rosrun("shoring_grounding", "dispatcher_with_late_planners", DispatcherWithLatePlanners)

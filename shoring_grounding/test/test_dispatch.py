@@ -15,6 +15,7 @@ from shoring_grounding.dispatch import (
     NoMotion,
     geometric_query,
     known_obstacles,
+    move_base_recovery_budget,
     path_length_m,
 )
 from shoring_grounding.grounding import HERE, Grounding
@@ -190,3 +191,44 @@ def test_known_obstacles_join_navigation_and_the_arm(grounding):
 def test_bad_known_obstacles_are_named(entries, message):
     with pytest.raises(DispatchError, match=message):
         known_obstacles(entries)
+
+
+# -- move_base's recovery budget (the dispatcher's ~move_timeout_s is checked against it) ----
+
+
+def test_the_budget_of_move_base_defaults_two_resets_and_two_rotations():
+    budget = move_base_recovery_budget({})
+    assert budget.recoveries == 4
+    assert budget.detection_s == pytest.approx(5.0 + 15.0)
+    # five declared failures (one before each recovery, one before the abort), two rotations
+    assert budget.seconds == pytest.approx(5 * 20.0 + 2 * 30.0)
+
+
+def test_back_outs_and_a_long_oscillation_timeout_lengthen_the_budget():
+    params = {"oscillation_timeout": 30.0, "backout_distance_m": 0.4, "planner_patience": 5.0}
+    budget = move_base_recovery_budget(params)
+    assert budget.recoveries == 6
+    assert budget.seconds == pytest.approx(7 * 35.0 + 4 * 30.0)
+    assert "recovery_time_limit_s" in budget.describe()
+
+
+def test_without_recoveries_only_one_failure_is_waited_for():
+    budget = move_base_recovery_budget({"recovery_behavior_enabled": False})
+    assert (budget.recoveries, budget.seconds) == (0, pytest.approx(20.0))
+    no_rotation = move_base_recovery_budget({"clearing_rotation_allowed": False})
+    assert no_rotation.seconds == pytest.approx(3 * 20.0)
+
+
+@pytest.mark.parametrize(
+    "params, fragment",
+    [
+        ({"planner_patience": float("nan")}, "planner_patience"),
+        ({"recovery_time_limit_s": -1.0}, "recovery_time_limit_s"),
+        ({"controller_patience": "long"}, "controller_patience: a number"),
+        ({"oscillation_timeout": True}, "oscillation_timeout: a number"),
+        ({"clearing_rotation_allowed": "yes"}, "clearing_rotation_allowed: true or false"),
+    ],
+)
+def test_a_bad_move_base_parameter_is_named(params, fragment):
+    with pytest.raises(DispatchError, match=fragment):
+        move_base_recovery_budget(params, "/move_base")

@@ -274,3 +274,72 @@ def geometric_query(grounding, atoms, action, robot_pose=None, obstacles=()):
 def path_length_m(points):
     """Length of a polyline of (x, y) points in metres."""
     return sum(math.hypot(bx - ax, by - ay) for (ax, ay), (bx, by) in zip(points, points[1:]))
+
+
+# shoring_nav's move_base: the parameters that bound its failures and recoveries, and their
+# defaults there (shoring_nav/src/move_base_config.cpp).
+MOVE_BASE_RECOVERY_DEFAULTS = {
+    "planner_patience": 5.0,
+    "controller_patience": 15.0,
+    "oscillation_timeout": 0.0,
+    "recovery_time_limit_s": 30.0,
+    "backout_distance_m": 0.0,
+}
+
+
+@dataclass(frozen=True)
+class RecoveryBudget:
+    """How long move_base can spend failing and recovering before it aborts a goal."""
+
+    seconds: float
+    recoveries: int  # recovery behaviours it runs, in move_base's order
+    detection_s: float  # longest until one failure is declared (planning, then control)
+    recovery_limit_s: float  # longest a rotation or back-out runs
+
+    def describe(self):
+        return (
+            f"{self.recoveries} recovery behaviours, each after a failure declared within "
+            f"{self.detection_s:g} s (planner_patience + the longer of controller_patience and "
+            f"oscillation_timeout), rotations and back-outs up to {self.recovery_limit_s:g} s "
+            "(recovery_time_limit_s), then one more failure before the abort"
+        )
+
+
+def move_base_recovery_budget(params, where="move_base"):
+    """The RecoveryBudget of shoring_nav's move_base with parameters ``params`` (a dict, its
+    private namespace; missing keys take move_base's defaults). DispatchError names a bad one.
+
+    Its recovery sequence (conservative reset, back-out, rotation, aggressive reset, back-out,
+    rotation; back-outs only with backout_distance_m > 0, rotations only with
+    clearing_rotation_allowed) runs once per goal (the index is reset only by a new goal); each
+    behaviour follows a declared failure, the abort follows one more. Driving time comes on top.
+    """
+    params = params if isinstance(params, dict) else {}
+    values = {}
+    for name, default in MOVE_BASE_RECOVERY_DEFAULTS.items():
+        value = params.get(name, default)
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise DispatchError(f"{where}/{name}: a number expected, got {value!r}")
+        if not (math.isfinite(value) and 0.0 <= value <= 1e6):
+            raise DispatchError(f"{where}/{name}: a finite number in [0, 1e6], got {value!r}")
+        values[name] = float(value)
+    flags = {}
+    for name in ("recovery_behavior_enabled", "clearing_rotation_allowed"):
+        value = params.get(name, True)
+        if not isinstance(value, bool):
+            raise DispatchError(f"{where}/{name}: true or false expected, got {value!r}")
+        flags[name] = value
+    detection_s = values["planner_patience"] + max(
+        values["controller_patience"], values["oscillation_timeout"]
+    )
+    moving = 0  # back-outs and rotations: they run up to recovery_time_limit_s
+    resets = 0
+    if flags["recovery_behavior_enabled"]:
+        resets = 2
+        if values["backout_distance_m"] > 0.0:
+            moving += 2
+        if flags["clearing_rotation_allowed"]:
+            moving += 2
+    recoveries = resets + moving
+    seconds = (recoveries + 1) * detection_s + moving * values["recovery_time_limit_s"]
+    return RecoveryBudget(seconds, recoveries, detection_s, values["recovery_time_limit_s"])

@@ -45,6 +45,7 @@ from ..dispatch import (
     NoMotion,
     geometric_query,
     known_obstacles,
+    move_base_recovery_budget,
     path_length_m,
 )
 from ..grounding import HERE, Grounding
@@ -115,7 +116,7 @@ class DispatcherNode:
         self.move_base_name = str(params.get("move_base_action", "move_base"))
         self.move_to_name = str(params.get("move_arm_action", "arm_planner/move_to"))
         self.travel_configuration = str(params.get("arm_travel_configuration", "transport"))
-        self.move_timeout_s = _positive(params, "move_timeout_s", 300.0)
+        self.move_timeout_s = self._move_timeout_s(params)
         self.arm_execute_timeout_s = _positive(params, "arm_execute_timeout_s", 300.0)
         self.tf_timeout_s = _positive(params, "tf_timeout_s", 1.0)
         # A make_plan call that gets no answer (a frozen move_base) ends after this long.
@@ -170,6 +171,40 @@ class DispatcherNode:
     @classmethod
     def from_parameters(cls):
         return cls(rospy.get_param("~", {}))
+
+    def _move_timeout_s(self, params):
+        """~move_timeout_s, checked against what move_base may spend on its recoveries.
+
+        Ended earlier, a move loses the recoveries that could still free the base (and the
+        executor replans where move_base would have arrived). Unset: move_base's recovery
+        budget plus ~move_drive_allowance_s for the drive itself.
+        """
+        where = str(params.get("move_base_params", self.move_base_name))
+        try:
+            budget = move_base_recovery_budget(rospy.get_param(where, {}), where)
+        except DispatchError as error:
+            raise DispatcherConfigError(f"~move_timeout_s cannot be checked: {error}") from None
+        allowance_s = _positive(params, "move_drive_allowance_s", 120.0)
+        if params.get("move_timeout_s") is None:
+            timeout_s = budget.seconds + allowance_s
+            source = f"move_base's recoveries + {allowance_s:g} s (~move_drive_allowance_s)"
+        else:
+            timeout_s = _positive(params, "move_timeout_s", 0.0)
+            if timeout_s <= budget.seconds:
+                raise DispatcherConfigError(
+                    f"~move_timeout_s {timeout_s:g} s would end a move while move_base ({where}) "
+                    f"may still be recovering: up to {budget.seconds:g} s for "
+                    f"{budget.describe()}; give more than that (or leave it unset: "
+                    f"{budget.seconds + allowance_s:g} s)"
+                )
+            source = "~move_timeout_s"
+        rospy.loginfo(
+            "dispatcher: a move ends after %g s (%s); move_base's recoveries take up to %g s",
+            timeout_s,
+            source,
+            budget.seconds,
+        )
+        return timeout_s
 
     def start(self):
         """Take goals, once the planners that answer them are up (up to ~startup_wait_s)."""
