@@ -8,10 +8,14 @@ DWAPlannerROS:
   # 6.7 cm, and at a diagonal tower position (the obstacle fault's eight positions) that put
   # the slot out of the arm's reach.
   yaw_goal_tolerance: 0.03
-  # The last 0.5 m: shoring_nav's pose controller drives to the goal position and heading (the
+  # The last 0.7 m: shoring_nav's pose controller drives to the goal position and heading (the
   # rollout scoring alone circled goals beside the tower and heap until move_base gave up),
-  # and once within 4 cm only the heading is corrected.
-  final_approach_distance: 0.5
+  # and once within 3 cm only the heading is corrected. It must reach beyond the start of the
+  # 0.5 m straight run (goal_approach_distance, passed within 0.15 m): at 0.5 m a base that
+  # passed the run's start a few centimetres out was left to the rollouts, which backed and
+  # turned it onto a diagonal tower position sideways, where it cannot turn (the obstacle
+  # fault; shoring_nav's gtest DiagonalTowerPosition).
+  final_approach_distance: 0.7
   latch_xy_goal_tolerance: true
   # Backwards at up to 0.1 m/s: at a tower position the block is 0.1 m ahead of the base and a
   # turn on the spot would sweep the footprint's corners through it.

@@ -564,6 +564,18 @@ MoveBaseConfig readMoveBaseConfig(const YAML::Node& params, const std::string& p
                                 c.local_costmap.global_frame + "; the local costmap has none");
     c.local_costmap.params.use_static_layer = false;
   }
+  // The straight run to the goal ends the global plan; its start counts as passed within
+  // 0.15 m (Navigator::passVia). A final approach that does not reach beyond that leaves a base
+  // just passed the start to the rollouts, which can turn it onto the goal sideways.
+  const double run_m = c.navigator.goal_approach_distance;
+  const double approach_m = c.controller.final_approach_distance;
+  if (run_m > 0.0 && approach_m > 0.0 && approach_m < run_m + 0.15) {
+    r.warn(c.local_planner_name + "/final_approach_distance",
+           std::to_string(approach_m) + " m is shorter than goal_approach_distance (" +
+               std::to_string(run_m) +
+               " m) + 0.15 m: a base that has just passed the start of the straight run "
+               "may be left to the rollouts");
+  }
   // The costmap's own copy of the planner's lethal threshold: nothing else to check.
   for (const std::string& key : r.unread()) {
     const char* why = unsupportedReason(key);

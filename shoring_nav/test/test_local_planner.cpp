@@ -280,7 +280,7 @@ LocalPlannerParams missionController(bool final_approach) {
   l.yaw_goal_tolerance = kMissionYawTolerance;
   l.min_vel_x = -0.1;
   l.latch_xy_goal_tolerance = final_approach;
-  l.final_approach_distance = final_approach ? 0.5 : 0.0;
+  l.final_approach_distance = final_approach ? 0.7 : 0.0;
   return l;
 }
 
@@ -708,4 +708,91 @@ TEST(Navigator, StopsWhenAnObstacleAppearsOnTheGoal) {
   EXPECT_GT(closest_m, 1.9) << "the base drove on towards the box";
   const std::vector<int>& h = nav.history();
   EXPECT_NE(std::find(h.begin(), h.end(), 16), h.end());
+}
+
+namespace {
+// The obstacle fault's tower (shoring_bringup's mission_world_8.yaml) in the 10 m x 6 m room:
+// level 1 at (6, 3), two blocks 0.1 m x 0.6 m at x 5.75 and 6.25 m, so the tower covers
+// 0.6 m x 0.6 m; eight robot positions 1.0 m from its centre, each facing it. At a diagonal
+// position the tower's corner lies 0.576 m ahead of the base's centre, 7.6 cm beyond the
+// footprint's front (0.50 m) and inside its circumscribed radius (0.62 m): the base cannot
+// turn there, it must arrive facing the tower.
+struct DiagonalTower {
+  OccupancyMap world = towerRoom(0.05);
+  LayeredCostmap global{TowerRoom::params(false, 1.0, 3.0)};
+  LayeredCostmap local{TowerRoom::params(true, 1.0, 3.0)};
+  GlobalPlanner planner;
+  LocalPlanner controller{missionController(true)};
+  DiffDriveSim sim{world, {2.5, 3.2, 0.5, missionParams(false).footprint}};
+  DiagonalTower(const Pose2D& start, bool box) {
+    const std::vector<KnownObject> objects = {{"a", {5.75, 3.0, 0.0}, 0.1, 0.6},
+                                              {"b", {6.25, 3.0, 0.0}, 0.1, 0.6}};
+    for (const KnownObject& o : objects) sim.addBox(o);
+    // The obstacle fault's box on position 1, seen by the laser only.
+    if (box) sim.addBox({"box", {7.0, 3.0, 0.0}, 0.3, 0.3});
+    global.setStaticMap(towerRoom(0.1));
+    local.setStaticMap(towerRoom(0.1));
+    global.setKnownObjects(objects);
+    local.setKnownObjects(objects);
+    sim.setPose(start);
+  }
+};
+
+Pose2D towerPosition(int n) {
+  const double angle = (n - 1) * M_PI / 4;  // position 1 east of the tower, anticlockwise
+  return {6.0 + std::cos(angle), 3.0 + std::sin(angle), normalizeAngle(angle + M_PI)};
+}
+}  // namespace
+
+TEST(DiagonalTowerPosition, TheBaseArrivesFacingTheTowerAtEveryDiagonalPosition) {
+  // Positions 2, 4, 6 and 8, with and without the obstacle fault's box on position 1. With the
+  // final approach no longer than the straight run (0.5 m), a base that passed the run's start
+  // a few centimetres out was left to the rollouts, which turned it onto position 2 sideways
+  // (from the heap position at y 4 with the box): there it cannot turn.
+  // From the heap positions (west, facing the heap) and from the far side (east).
+  const Pose2D starts[] = {{2.34, 3.0, M_PI}, {2.34, 4.0, M_PI}, {8.5, 4.5, M_PI}};
+  const char* only = std::getenv("DIAGONAL_ONLY");  // "start,n,box" to run one case
+  for (int box = 0; box <= 1; ++box)
+    for (int si = 0; si < 3; ++si) {
+      const Pose2D& start = starts[si];
+      for (int n : {2, 4, 6, 8}) {
+        if (only &&
+            std::to_string(si) + "," + std::to_string(n) + "," + std::to_string(box) != only)
+          continue;
+        if (box && si == 2) continue;  // the box stands in the way east
+        DiagonalTower w(start, box);
+        ASSERT_FALSE(w.sim.inCollision());
+        Navigator nav(missionArrival(), w.global, w.local, w.planner, w.controller);
+        const Pose2D goal = towerPosition(n);
+        nav.setGoal(goal, 0.0);
+        NavStatus status = NavStatus::kActive;
+        std::string message;
+        int collisions = 0;
+        for (double t = 0.0; t < 180.0 && status == NavStatus::kActive; t += kDt) {
+          const LaserScan scan = toScan(w.sim);
+          w.global.addScan(scan);
+          w.local.addScan(scan);
+          const NavOutput out = nav.step(t, w.sim.pose(), w.sim.velocity());
+          status = out.status;
+          message = out.message;
+          if (std::getenv("NAV_DEBUG") && int(std::lround(t / kDt)) % 20 == 0) {
+            std::printf("n %d t %.1f state %s pose %.3f %.3f %.3f cmd %.2f %.2f %s\n", n, t,
+                        navStateName(nav.state()), w.sim.pose().x, w.sim.pose().y, w.sim.pose().yaw,
+                        out.cmd.v, out.cmd.w, out.message.c_str());
+          }
+          w.sim.setCommand(out.cmd, t);
+          w.sim.step(t, kDt);
+          if (w.sim.inCollision()) ++collisions;
+        }
+        const std::string where = "position " + std::to_string(n) + " from start " +
+                                  std::to_string(si) + (box ? " with the box: " : ": ") + message;
+        EXPECT_EQ(status, NavStatus::kSucceeded) << where;
+        EXPECT_EQ(collisions, 0) << where;
+        EXPECT_TRUE(nav.recoveriesRun().empty()) << where;
+        EXPECT_LE(distance(w.sim.pose(), goal), kMissionXyTolerance + 1e-9) << where;
+        EXPECT_LE(std::abs(normalizeAngle(w.sim.pose().yaw - goal.yaw)),
+                  kMissionYawTolerance + 1e-9)
+            << where;
+      }
+    }
 }

@@ -294,3 +294,16 @@ TEST(MoveBaseConfig, TopLevelGlobalFrameSetsBothCostmapsUnlessTheLocalHasItsOwn)
   EXPECT_FALSE(c.local_costmap.params.use_static_layer);
   EXPECT_TRUE(warned(warnings, "/mb/local_costmap")) << joined(warnings);
 }
+
+TEST(MoveBaseConfig, WarnsWhenTheFinalApproachEndsBeforeTheStraightRunsStart) {
+  std::vector<std::string> warnings;
+  readMoveBaseConfig(YAML::Load("{goal_approach_distance: 0.5, DWAPlannerROS: "
+                                "{final_approach_distance: 0.5}}"),
+                     "/move_base/", warnings);
+  EXPECT_TRUE(warned(warnings, "/move_base/DWAPlannerROS/final_approach_distance"))
+      << joined(warnings);
+  readMoveBaseConfig(YAML::Load("{goal_approach_distance: 0.5, DWAPlannerROS: "
+                                "{final_approach_distance: 0.7}}"),
+                     "/move_base/", warnings);
+  EXPECT_TRUE(warnings.empty()) << joined(warnings);
+}
