@@ -44,15 +44,14 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(bad_input/planner_server_kill.test)
   add_rostest(bad_input/move_base_frozen.test)
   # The whole mission in simulation (test/mission/): the four environments of thesis 6.2 and
-  # the block-slip and arm-goal faults, 2.5-6.5 minutes of wall time each on a 2-core machine
-  # (see docs/BENCHMARKS.md, Mission). The obstacle fault (mission_obstacle.test) runs only in
-  # `make test-missions`: it is the longest (6-10 minutes, two replans) and a diagonal tower
-  # position can still fail (test/README.md).
+  # the block-slip, arm-goal and obstacle faults, 2-5 minutes of wall time each on a 2-core
+  # machine (see test/README.md).
   add_rostest(mission/mission_env1.test)
   add_rostest(mission/mission_env2.test)
   add_rostest(mission/mission_env3.test)
   add_rostest(mission/mission_env4.test)
   add_rostest(mission/mission_block_slip.test)
   add_rostest(mission/mission_arm_goal_fails.test)
+  add_rostest(mission/mission_obstacle.test)
   # --- end of rostest system tests ------------------------------------------------------
 endif()
