@@ -55,6 +55,15 @@ LaserScan toScan(const DiffDriveSim& sim) {
   scan.ranges_m = sim.scan();
   return scan;
 }
+
+// One control cycle as move_base runs it: the scan into both costmaps, then the navigator.
+NavOutput senseAndStep(const DiffDriveSim& sim, LayeredCostmap& global, LayeredCostmap& local,
+                       Navigator& nav, double t) {
+  const LaserScan scan = toScan(sim);
+  global.addScan(scan);
+  local.addScan(scan);
+  return nav.step(t, sim.pose(), sim.velocity());
+}
 }  // namespace
 
 TEST(FootprintCost, LethalInscribedAndOffMap) {
@@ -692,10 +701,7 @@ TEST(Navigator, StopsWhenAnObstacleAppearsOnTheGoal) {
   double closest_m = 1e9;
   for (double t = 0.0; t < 120.0 && status == NavStatus::kActive; t += kDt) {
     if (std::abs(t - 2.0) < kDt / 2) w.sim.addBox({"box", goal, 0.3, 0.3});
-    const LaserScan scan = toScan(w.sim);
-    w.global.addScan(scan);
-    w.local.addScan(scan);
-    const NavOutput out = nav.step(t, w.sim.pose(), w.sim.velocity());
+    const NavOutput out = senseAndStep(w.sim, w.global, w.local, nav, t);
     status = out.status;
     message = out.message;
     w.sim.setCommand(out.cmd, t);
@@ -769,10 +775,7 @@ TEST(DiagonalTowerPosition, TheBaseArrivesFacingTheTowerAtEveryDiagonalPosition)
         std::string message;
         int collisions = 0;
         for (double t = 0.0; t < 180.0 && status == NavStatus::kActive; t += kDt) {
-          const LaserScan scan = toScan(w.sim);
-          w.global.addScan(scan);
-          w.local.addScan(scan);
-          const NavOutput out = nav.step(t, w.sim.pose(), w.sim.velocity());
+          const NavOutput out = senseAndStep(w.sim, w.global, w.local, nav, t);
           status = out.status;
           message = out.message;
           if (std::getenv("NAV_DEBUG") && int(std::lround(t / kDt)) % 20 == 0) {
