@@ -6,26 +6,49 @@
 #include <std_msgs/Bool.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
+#include <stdexcept>
 
+#include "shoring_common/ros_param.h"
 #include "shoring_nav/ros/ros_glue.h"
 
 namespace shoring_nav {
 
+namespace {
+
+// A finite number in [low, high]: a NaN or zero rate would make a timer that never fires.
+double number(const ros::NodeHandle& pnh, const std::string& name, double fallback, double low,
+              double high) {
+  const double value = shoring_common::typedParam<double>(pnh, name, fallback);
+  if (!std::isfinite(value) || value < low || value > high) {
+    throw std::invalid_argument(pnh.resolveName(name) + " is " + std::to_string(value) +
+                                ": give a finite number in [" + std::to_string(low) + ", " +
+                                std::to_string(high) + "]");
+  }
+  return value;
+}
+
+}  // namespace
+
 DiffDriveSimNode::DiffDriveSimNode(const OccupancyMap& world, const ros::NodeHandle& pnh)
     : pnh_(pnh) {
   LaserParams laser;
-  pnh_.param("laser_x", laser.mount.x, 0.43);  // the URDF's laser_joint
-  pnh_.param("laser_beams", laser.beams, 541);
-  pnh_.param("laser_range_max", laser.range_max_m, 20.0);
-  pnh_.param("laser_noise", laser.noise_stddev_m, 0.0);
+  laser.mount.x = number(pnh_, "laser_x", 0.43, -10.0, 10.0);  // the URDF's laser_joint
+  const double beams = number(pnh_, "laser_beams", 541, 2, 100000);
+  if (beams != std::floor(beams)) {
+    throw std::invalid_argument(pnh_.resolveName("laser_beams") + " must be an integer");
+  }
+  laser.beams = int(beams);
+  laser.range_max_m = number(pnh_, "laser_range_max", 20.0, 0.01, 1000.0);
+  laser.noise_stddev_m = number(pnh_, "laser_noise", 0.0, 0.0, 10.0);
   DiffDriveParams params;
   params.footprint = readFootprint(pnh_, "footprint", 0.3);
   sim_ = std::make_unique<DiffDriveSim>(world, params, laser);
   Pose2D start;
-  pnh_.param("x", start.x, 1.0);
-  pnh_.param("y", start.y, 1.0);
-  pnh_.param("yaw", start.yaw, 0.0);
+  start.x = number(pnh_, "x", 1.0, -1e6, 1e6);
+  start.y = number(pnh_, "y", 1.0, -1e6, 1e6);
+  start.yaw = number(pnh_, "yaw", 0.0, -100.0, 100.0);
   sim_->setPose(start);
   XmlRpc::XmlRpcValue boxes;
   if (pnh_.getParam("boxes", boxes)) {
@@ -40,14 +63,13 @@ DiffDriveSimNode::DiffDriveSimNode(const OccupancyMap& world, const ros::NodeHan
       sim_->addBox({"box" + std::to_string(i), {num(0), num(1), num(2)}, num(3), num(4)});
     }
   }
-  pnh_.param<std::string>("odom_frame", odom_frame_, "odom");
-  pnh_.param<std::string>("base_frame", base_frame_, "base_link");
-  pnh_.param<std::string>("laser_frame", laser_frame_, "laser_link");  // the URDF's
-  bool publish_laser_tf = true;  // off when robot_state_publisher sends the URDF's mount
-  pnh_.param("publish_laser_tf", publish_laser_tf, true);
-  double rate = 50.0, scan_rate = 10.0;
-  pnh_.param("rate", rate, 50.0);
-  pnh_.param("scan_rate", scan_rate, 10.0);
+  odom_frame_ = shoring_common::typedParam(pnh_, "odom_frame", "odom");
+  base_frame_ = shoring_common::typedParam(pnh_, "base_frame", "base_link");
+  laser_frame_ = shoring_common::typedParam(pnh_, "laser_frame", "laser_link");  // the URDF's
+  // off when robot_state_publisher sends the URDF's mount
+  const bool publish_laser_tf = shoring_common::typedParam<bool>(pnh_, "publish_laser_tf", true);
+  const double rate = number(pnh_, "rate", 50.0, 0.1, 1000.0);
+  const double scan_rate = number(pnh_, "scan_rate", 10.0, 0.1, 1000.0);
   odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
   truth_pub_ = pnh_.advertise<nav_msgs::Odometry>("ground_truth", 10);
   scan_pub_ = nh_.advertise<sensor_msgs::LaserScan>("scan", 5);
