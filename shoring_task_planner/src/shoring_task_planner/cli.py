@@ -168,6 +168,7 @@ def result_to_dict(problem, result, verifier_name, verifier_calls=None):
         "heuristic": result.extra.get("heuristic"),
         "checks": result.extra.get("checks"),
         "plans": result.extra.get("plans"),
+        "parallel": result.extra.get("parallel"),
         "iterations": [
             {
                 "length_bound": it.length_bound,

@@ -50,12 +50,16 @@ class _Run:
         self.expansions = 0
         self.plan = []
 
-    def result(self, search_name):
+    def result(self, search_name, prefix=(), table=None):
+        """Search from the initial state, or from the node that ``prefix`` (the plan so far)
+        reaches in ``table`` (a subtree of parallel deepening)."""
         status, message = "exhausted", ""
+        self.plan = list(prefix)
         old_limit = sys.getrecursionlimit()
         sys.setrecursionlimit(max(old_limit, 2 * self.limits.max_depth + 200))
         try:
-            if self._solve(self.compiled.initial, 0):
+            start = self.compiled.initial if table is None else table
+            if self._solve(start, len(self.plan)):
                 status = "found"
             elif self.bound is not None:
                 message = (
