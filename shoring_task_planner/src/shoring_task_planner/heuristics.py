@@ -413,6 +413,12 @@ class LMCut(_IntRelaxation):
     A condition with several alternative facts is a node of its own, reached from each of
     them by an operator of cost 0 (never in a cut, as it lies in the goal zone with its
     effect). The goal is an operator of cost 0 adding a goal node.
+
+    As Fast Downward computes it: hmax once per state with a supporter (the precondition
+    of highest hmax, the one met last) per operator; after each cut only the cut's
+    operators are cheaper, so hmax is updated from their effects on (values only fall,
+    and an operator is looked at again only when its supporter fell). The operators are
+    flat tables of ints built once; a call allocates a few lists of their size.
     """
 
     name = "lmcut"
@@ -442,103 +448,125 @@ class LMCut(_IntRelaxation):
                 add.append((self.goal_node,))
                 base_cost.append(0)
             else:
-                add.append(self.op_add[op_index])
+                add.append(tuple(self.op_add[op_index]))
                 base_cost.append(1)
         for f, node in link_ops:
             pre.append((f,))
             add.append((node,))
             base_cost.append(0)
-        self.pre, self.add, self.base_cost = pre, add, base_cost
-        self.node_ops = [[] for _ in range(self.n_nodes)]
+        self.pre, self.add, self.base_cost = tuple(pre), tuple(add), base_cost
+        self.n_pre = [len(p) for p in pre]
+        node_ops = [[] for _ in range(self.n_nodes)]
+        achievers = [[] for _ in range(self.n_nodes)]
         for op_index, nodes in enumerate(pre):
             for node in nodes:
-                self.node_ops[node].append(op_index)
-
-    def _hmax(self, state_nodes, cost, left_out):
-        """hmax of every node under ``cost``, and the unmet conditions of each operator."""
-        INF = math.inf
-        value = [INF] * self.n_nodes
-        counter = [len(p) for p in self.pre]
-        for op_index in left_out:
-            counter[op_index] = -1
-        op_value = [0] * len(self.pre)
-        heap = [(0, node) for node in state_nodes]
-        for node in state_nodes:
-            value[node] = 0
-        done = [False] * self.n_nodes
-        add, node_ops = self.add, self.node_ops
-        push, pop = heapq.heappush, heapq.heappop
-        while heap:
-            v, node = pop(heap)
-            if done[node]:
-                continue
-            done[node] = True
-            for op_index in node_ops[node]:
-                if v > op_value[op_index]:
-                    op_value[op_index] = v
-                counter[op_index] -= 1
-                if counter[op_index] == 0:
-                    reached = op_value[op_index] + cost[op_index]
-                    for e in add[op_index]:
-                        if reached < value[e]:
-                            value[e] = reached
-                            push(heap, (reached, e))
-        return value, counter
+                node_ops[node].append(op_index)
+            for node in add[op_index]:
+                achievers[node].append(op_index)
+        self.node_ops = tuple(tuple(ops) for ops in node_ops)
+        self.achievers = tuple(tuple(ops) for ops in achievers)
 
     def __call__(self, state):
         if self.goal_unreachable:
             return math.inf
-        cost = list(self.base_cost)
         state, left_out = self._reduced(state)
-        state_nodes = _bits(state) + [self.start_node]
-        pre, add = self.pre, self.add
+        state_nodes = _bits(state)
+        state_nodes.append(self.start_node)
+        pre, add, node_ops, achievers = self.pre, self.add, self.node_ops, self.achievers
+        push, pop = heapq.heappush, heapq.heappop
+        INF = math.inf
+        cost = self.base_cost[:]
+        # -- hmax from the state, with supporters ------------------------------------------
+        value = [INF] * self.n_nodes
+        counter = self.n_pre[:]
+        for op_index in left_out:
+            counter[op_index] = -1  # never reaches 0
+        supporter = [-1] * len(pre)  # -1: not reached
+        support_value = [0] * len(pre)
+        for node in state_nodes:
+            value[node] = 0
+        heap = [(0, node) for node in state_nodes]
+        while heap:
+            v, node = pop(heap)
+            if v > value[node]:
+                continue  # an older entry
+            for op_index in node_ops[node]:
+                left = counter[op_index] - 1
+                counter[op_index] = left
+                if left:
+                    continue
+                # Nodes leave the heap in order of value: the last precondition met is
+                # one of highest hmax.
+                supporter[op_index] = node
+                support_value[op_index] = v
+                reached = v + cost[op_index]
+                for e in add[op_index]:
+                    if reached < value[e]:
+                        value[e] = reached
+                        push(heap, (reached, e))
+        goal_node = self.goal_node
+        if value[goal_node] == INF:
+            return INF
         total = 0
-        while True:
-            value, counter = self._hmax(state_nodes, cost, left_out)
-            if value[self.goal_node] == math.inf:
-                return math.inf
-            if value[self.goal_node] == 0:
-                return total
-            # Precondition choice: the precondition of highest hmax of each reached operator.
-            pcf = [
-                max(p, key=value.__getitem__) if counter[i] == 0 else None
-                for i, p in enumerate(pre)
-            ]
-            by_pcf = [[] for _ in range(self.n_nodes)]
-            for i, node in enumerate(pcf):
-                if node is not None:
-                    by_pcf[node].append(i)
-            # Goal zone: backwards from the goal over operators of cost 0.
-            goal_zone = {self.goal_node}
-            achievers = {}
-            for i, node in enumerate(pcf):
-                if node is not None:
-                    for e in add[i]:
-                        achievers.setdefault(e, []).append(i)
-            stack = [self.goal_node]
+        while value[goal_node]:
+            # -- the goal zone: backwards from the goal over operators of cost 0 ------------
+            zone = bytearray(self.n_nodes)  # 1: goal zone, 2: before the cut
+            zone[goal_node] = 1
+            stack = [goal_node]
             while stack:
-                e = stack.pop()
-                for i in achievers.get(e, ()):
-                    if cost[i] == 0 and pcf[i] not in goal_zone:
-                        goal_zone.add(pcf[i])
-                        stack.append(pcf[i])
-            # Before the cut: forwards from the state without entering the goal zone.
-            before = set(state_nodes)
-            stack = list(state_nodes)
-            cut = set()
+                for op_index in achievers[stack.pop()]:
+                    node = supporter[op_index]
+                    if node >= 0 and not cost[op_index] and zone[node] != 1:
+                        zone[node] = 1
+                        stack.append(node)
+            # -- the cut: forwards from the state, over supporters, up to the goal zone -----
+            cut = []
+            stack = state_nodes[:]
+            for node in stack:
+                zone[node] = 2
             while stack:
                 node = stack.pop()
-                for i in by_pcf[node]:
-                    for e in add[i]:
-                        if e in goal_zone:
-                            cut.add(i)
-                        elif e not in before:
-                            before.add(e)
-                            stack.append(e)
-            m = min(cost[i] for i in cut)
+                for op_index in node_ops[node]:
+                    if supporter[op_index] != node:
+                        continue
+                    effects = add[op_index]
+                    for e in effects:
+                        if zone[e] == 1:
+                            cut.append(op_index)
+                            break
+                    else:
+                        for e in effects:
+                            if not zone[e]:
+                                zone[e] = 2
+                                stack.append(e)
+            m = min(cost[op_index] for op_index in cut)
             total += m
-            for i in cut:
-                cost[i] -= m
+            # -- hmax again, from the effects of the cheaper operators ----------------------
+            for op_index in cut:
+                cost[op_index] -= m
+                reached = support_value[op_index] + cost[op_index]
+                for e in add[op_index]:
+                    if reached < value[e]:
+                        value[e] = reached
+                        heap.append((reached, e))
+            heapq.heapify(heap)
+            while heap:
+                v, node = pop(heap)
+                if v > value[node]:
+                    continue
+                for op_index in node_ops[node]:
+                    if supporter[op_index] != node or support_value[op_index] <= v:
+                        continue
+                    best = max(pre[op_index], key=value.__getitem__)
+                    new_value = value[best]
+                    supporter[op_index] = best
+                    support_value[op_index] = new_value
+                    reached = new_value + cost[op_index]
+                    for e in add[op_index]:
+                        if reached < value[e]:
+                            value[e] = reached
+                            push(heap, (reached, e))
+        return total
 
 
 class Blind:
