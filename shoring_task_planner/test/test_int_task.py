@@ -266,3 +266,52 @@ def test_lazy_astar_learns_from_the_last_search_and_stays_optimal():
     # together expand fewer states than the first one did.
     first = run_search("astar", problem, NONE, None, heuristic="blind")
     assert lazy.expansions < 2 * first.expansions
+
+
+@pytest.mark.parametrize(
+    "problem",
+    [
+        tower(1),
+        tower(2),
+        tower(2, positions=4, grab=1),
+        tower(1, positions=6, per_level=3),
+        load_problem_text(
+            make_problem_text(2, 2, 4, 2, ["possiblePos(tower,n,2)", "possiblePos(heap,b1,1)"]),
+            "infeasible.yaml",
+        ),
+        load_problem(problem_path("jenga_two_levels.yaml")),
+    ],
+    ids=["1_level", "2_levels", "2_levels_p4_g1", "jenga_1_level", "infeasible", "jenga_2"],
+)
+def test_trips_is_admissible_and_exact_at_the_start(problem):
+    """The trips bound never exceeds the optimal cost (breadth-first over the orbits) on
+    states of random walks, is above hmax and LM-cut on most of them, and is the optimal
+    length in the initial state."""
+    task = IntTask(problem)
+    reference = ground(problem)
+    trips, lmcut = make_heuristic("trips", task), make_heuristic("lmcut", task)
+    stronger = 0
+    states = _random_states(reference, 80, seed=13)
+    for state in states:
+        bits = task.mask(state)
+        value, optimal = trips(bits), _distances_to_goal(task, bits)
+        assert value <= optimal, (sorted(map(str, state)), value, optimal)
+        stronger += value > lmcut(bits)
+    assert stronger > len(states) // 2
+    assert trips(task.initial) == _distances_to_goal(task, task.initial)
+
+
+def test_trips_needs_a_shoring_tower():
+    with pytest.raises(ValueError, match="trips needs a shoring problem with the goal done"):
+        make_heuristic(
+            "trips", IntTask(load_problem(problem_path("logistics_table6_3_variant1.yaml")))
+        )
+
+
+def test_astar_with_trips_expands_little_more_than_the_plan():
+    for levels in (2, 5):
+        problem = tower(levels)
+        trips = run_search("astar", problem, NONE, None, heuristic="trips")
+        hmax = run_search("astar", problem, NONE, None, heuristic="hmax")
+        assert len(trips.plan) == len(hmax.plan) == 9 * levels
+        assert trips.expansions < hmax.expansions // 5

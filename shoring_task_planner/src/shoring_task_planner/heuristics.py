@@ -14,6 +14,8 @@ alternatives; it is reached with its cheapest alternative.
 - ``lmcut``: Helmert and Domshlak's landmark-cut heuristic (int task only); admissible
   and at least ``hmax``.
 - ``blind``: 0 in a goal state, else 1; admissible, and costs nothing to evaluate.
+- ``trips`` (shoring only, int task): the robot's trips to the heap, one block at a time;
+  admissible, and exact on a tower no check turns down (see :class:`Trips`).
 
 Each works on the set-based task of :mod:`.grounding` (the reference) and on the int task
 of :mod:`.int_task` (what the searches use; a test checks that the two give the same
@@ -26,8 +28,8 @@ import math
 
 from .int_task import _bits
 
-HEURISTICS = ("hadd", "hff", "hmax", "lmcut", "blind")
-ADMISSIBLE = ("hmax", "lmcut", "blind")
+HEURISTICS = ("hadd", "hff", "hmax", "lmcut", "blind", "trips")
+ADMISSIBLE = ("hmax", "lmcut", "blind", "trips")
 
 
 class _Relaxation:
@@ -204,6 +206,8 @@ def make_heuristic(name, task):
         raise ValueError(f"unknown heuristic {name!r} (choose from {', '.join(HEURISTICS)})")
     if name == "blind":
         return Blind(task)
+    if name == "trips":
+        return Trips(task)
     if hasattr(task, "goal_masks"):  # an int_task.IntTask
         return {"hadd": IntHAdd, "hff": IntHFF, "hmax": IntHMax, "lmcut": LMCut}[name](task)
     if name == "lmcut":
@@ -579,3 +583,78 @@ class Blind:
 
     def __call__(self, state):
         return 0 if self.task.goal_reached(state) else 1
+
+
+class Trips:
+    """A lower bound for the shoring domain that sees what the delete relaxation does not:
+    the robot holds one block at a time, grabs at the heap and puts at the tower.
+
+    With ``d`` the highest level done, ``L`` the goal's (``done(L)``), ``k`` blocks per
+    level, ``r`` the blocks still to put (``k (L - d)`` less those on level ``d + 1``) and
+    ``g = r - held`` those still to grab, every plan has ``L - d`` finishLevel, ``r`` puts,
+    ``g`` grabs and moves between them: a grab needs the robot at the heap, a put and
+    finishLevel at the tower, two grabs need a put between them (grabFromHeap wants the
+    gripper empty), and the plan ends with finishLevel, at the tower. So each of the ``g``
+    visits to the heap costs a move there and one back, less the move there when the robot
+    stands at the heap with the gripper empty (its first grab may be there), plus the move
+    back when it stands at the heap now: moves >= ``2g`` from the tower, ``2g + 1`` from the
+    heap holding a block, ``max(2g - 1, 1)`` from the heap without one. The sum is ``9L``
+    in the initial state of a 2-block tower, the length of its shortest plan. Rejected
+    checks and infeasible positions only remove actions, so it stays a lower bound. A state
+    with fewer blocks on the heap than ``g`` (blocks never go back) is a dead end.
+    """
+
+    name = "trips"
+
+    def __init__(self, task):
+        problem = task.problem
+        tower = problem.parameters.get("tower")
+        goal = problem.goal
+        if (
+            not problem.domain.name.startswith("shoring")
+            or tower is None
+            or len(goal) != 1
+            or goal[0][0] != "done"
+            or type(goal[0][1]) is not int
+        ):
+            raise ValueError(
+                f"trips needs a shoring problem with the goal done(L) (problem {problem.name})"
+            )
+        self.task = task
+        self.goal_level = goal[0][1]
+        self.per_level = tower.blocks_per_level
+        # Per fact bit: what it says (kind, level); facts of no interest are left out.
+        self.done_level, self.tower_level = {}, {}
+        self.held = self.heap = self.at_heap = 0
+        for bit, fact in enumerate(task.facts):
+            if fact[0] == "done":
+                self.done_level[bit] = fact[1]
+            elif fact[0] == "block" and fact[2] == "tower":
+                self.tower_level[bit] = fact[3]
+            elif fact[0] == "block" and fact[2] == "grab":
+                self.held |= 1 << bit
+            elif fact[0] == "block" and fact[2] == "heap":
+                self.heap |= 1 << bit
+            elif fact[0] == "position" and fact[1] == "heap":
+                self.at_heap |= 1 << bit
+        self.done_mask = sum(1 << b for b in self.done_level)
+        self.tower_mask = sum(1 << b for b in self.tower_level)
+
+    def __call__(self, state):
+        done = max((self.done_level[b] for b in _bits(state & self.done_mask)), default=0)
+        finishes = self.goal_level - done
+        if finishes <= 0:
+            return 0
+        placed = sum(1 for b in _bits(state & self.tower_mask) if self.tower_level[b] > done)
+        puts = self.per_level * finishes - placed
+        held = 1 if state & self.held else 0
+        grabs = max(0, puts - held)
+        if grabs > (state & self.heap).bit_count():
+            return math.inf
+        if not state & self.at_heap:
+            moves = 2 * grabs
+        elif held:
+            moves = 2 * grabs + 1
+        else:
+            moves = max(2 * grabs - 1, 1)
+        return finishes + puts + grabs + moves
