@@ -421,8 +421,10 @@ class LMCut(_IntRelaxation):
     As Fast Downward computes it: hmax once per state with a supporter (the precondition
     of highest hmax, the one met last) per operator; after each cut only the cut's
     operators are cheaper, so hmax is updated from their effects on (values only fall,
-    and an operator is looked at again only when its supporter fell). The operators are
-    flat tables of ints built once; a call allocates a few lists of their size.
+    and an operator is looked at again only when its supporter fell). Each node keeps the
+    operators it supports, so the search for the cut follows only the justification
+    graph's edges. The operators are flat tables of ints built once; a call allocates a
+    few lists of their size.
     """
 
     name = "lmcut"
@@ -487,6 +489,7 @@ class LMCut(_IntRelaxation):
             counter[op_index] = -1  # never reaches 0
         supporter = [-1] * len(pre)  # -1: not reached
         support_value = [0] * len(pre)
+        supported = [[] for _ in range(self.n_nodes)]  # node -> operators it supports
         for node in state_nodes:
             value[node] = 0
         heap = [(0, node) for node in state_nodes]
@@ -503,6 +506,7 @@ class LMCut(_IntRelaxation):
                 # one of highest hmax.
                 supporter[op_index] = node
                 support_value[op_index] = v
+                supported[node].append(op_index)
                 reached = v + cost[op_index]
                 for e in add[op_index]:
                     if reached < value[e]:
@@ -529,10 +533,7 @@ class LMCut(_IntRelaxation):
             for node in stack:
                 zone[node] = 2
             while stack:
-                node = stack.pop()
-                for op_index in node_ops[node]:
-                    if supporter[op_index] != node:
-                        continue
+                for op_index in supported[stack.pop()]:
                     effects = add[op_index]
                     for e in effects:
                         if zone[e] == 1:
@@ -558,12 +559,15 @@ class LMCut(_IntRelaxation):
                 v, node = pop(heap)
                 if v > value[node]:
                     continue
-                for op_index in node_ops[node]:
-                    if supporter[op_index] != node or support_value[op_index] <= v:
+                for op_index in tuple(supported[node]):
+                    if support_value[op_index] <= v:
                         continue
                     best = max(pre[op_index], key=value.__getitem__)
                     new_value = value[best]
-                    supporter[op_index] = best
+                    if best != node:
+                        supported[node].remove(op_index)
+                        supported[best].append(op_index)
+                        supporter[op_index] = best
                     support_value[op_index] = new_value
                     reached = new_value + cost[op_index]
                     for e in add[op_index]:
