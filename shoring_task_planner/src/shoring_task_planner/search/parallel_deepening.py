@@ -12,9 +12,11 @@ the same bound and the same optimizations (which see only the plan so far).
 The answer is that of ``id``: the first subtree, in the order (bound, DFS order), whose run
 did not exhaust it. A worker that finds a plan in a later subtree waits (its result is held)
 until every earlier one is exhausted; the runs of later subtrees are stopped as soon as an
-earlier one has a plan. The split depth of a bound is the smallest that gives about one
-subtree per ``TASK_STEPS`` steps the bound is expected to take (from the growth of the
-bounds before), at most ``TASKS_PER_WORKER`` per worker: small bounds are one subtree each.
+earlier one has a plan. A bound's subtrees go out in messages of consecutive subtrees,
+about one per ``TASK_STEPS`` steps the bound is expected to take (from the growth of the
+bounds before; a bound is split once the one two below it is complete), at most
+``TASKS_PER_WORKER`` per worker; the split depth is the smallest with at least as many
+subtrees as messages. Small bounds are one subtree each.
 
 Counts (``SearchResult.extra["parallel"]["counts"] == "id"``): the parent records, for each
 subtree, the steps, checks and expansions its own search had spent above the split depth
