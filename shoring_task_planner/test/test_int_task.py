@@ -166,7 +166,12 @@ def test_int_heuristics_agree_with_the_reference_and_lmcut_is_admissible(problem
 
 
 @pytest.mark.parametrize(
-    "levels, heuristics", [(1, ("lmcut", "hmax", "blind")), (2, ("lmcut", "hmax")), (4, ("hmax",))]
+    "levels, heuristics",
+    [
+        (1, ("lmcut", "hmax", "blind", "trips")),
+        (2, ("lmcut", "hmax", "trips")),
+        (4, ("hmax", "trips")),
+    ],
 )
 def test_astar_plans_small_towers_in_the_known_optimal_length(levels, heuristics):
     problem = tower(levels)
