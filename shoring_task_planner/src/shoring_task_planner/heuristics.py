@@ -62,6 +62,7 @@ class _Relaxation:
             for cid in ids:
                 self.condition_ops[cid].append(op_index)
         self.op_conditions = op_conditions
+        self.op_n_conditions = [len(ids) for ids in op_conditions]  # copied per evaluation
         self.op_add = [tuple(add) for _, add in relaxed_ops]
         self.n_conditions = len(self.condition_ops)
         self.free_ops = [i for i, ids in enumerate(op_conditions) if not ids]
@@ -69,7 +70,7 @@ class _Relaxation:
     def explore(self, state, combine_max, left_out=()):
         """Costs of facts from ``state``; returns (goal cost, fact costs, achievers, supports).
         Operators in ``left_out`` never fire."""
-        counter = [len(ids) for ids in self.op_conditions]
+        counter = self.op_n_conditions[:]
         for op_index in left_out:
             counter[op_index] = -1
         op_cost = [0] * len(counter)
