@@ -16,7 +16,12 @@ from shoring_task_planner.cli import main
 from shoring_task_planner.domains.shoring import ThesisPlacementRule
 from shoring_task_planner.generate import make_problem_text
 from shoring_task_planner.problem_io import load_problem, load_problem_text
-from shoring_task_planner.search import SearchOptions, parallel_iterative_deepening, run_search
+from shoring_task_planner.search import (
+    SearchLimits,
+    SearchOptions,
+    parallel_iterative_deepening,
+    run_search,
+)
 from shoring_task_planner.strips import Domain, Operator, Problem
 
 
@@ -114,6 +119,14 @@ def test_pid_reports_no_plan_within_the_bound():
     assert "no plan with at most 6 actions (bounds 1..5 tried)" in result.message
     assert [i.length_bound for i in result.iterations] == [1, 2, 3, 4, 5]
     assert_same_as_id(run_search("id", problem, length_bound=5), result)
+
+
+def test_pid_stops_at_the_time_cap_and_names_it():
+    problem = load_problem(problem_path("logistics_table6_3_variant3.yaml"))
+    options = SearchOptions.parse("length,toggle")  # 7 million steps without the cap
+    result = run_search("pid", problem, options, limits=SearchLimits(max_seconds=0.3), workers=2)
+    assert result.status == "capped" and result.message == "time cap of 0.3 s reached"
+    assert multiprocessing.active_children() == []
 
 
 def test_pid_settings_are_checked():

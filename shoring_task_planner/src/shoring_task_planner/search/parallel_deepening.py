@@ -332,7 +332,20 @@ class _Search:
             bound, first, end = task = self.queue.pop(0)
             nodes = [node[:2] for node in self.bounds[bound].nodes[first:end]]
             worker.tasks.append(task)
-            worker.connection.send((bound, nodes, self._remaining_s()))
+            try:
+                worker.connection.send((bound, nodes, self._remaining_s()))
+            except OSError:  # it died before this message: name what it was searching
+                raise self._died(worker) from None
+
+    def _died(self, worker):
+        """The error for a worker that is gone, naming the subtrees it was searching."""
+        worker.process.join()
+        bound, first, end = worker.tasks[0]
+        where = _describe_subtrees(bound, first, end, self.bounds[bound].nodes[first][0])
+        return RuntimeError(
+            f"parallel deepening: {worker.describe()} died (exit code "
+            f"{worker.process.exitcode}) searching {where}"
+        )
 
     def run(self, start, last):
         self.first, self.next_bound, self.last = start, start, last
@@ -347,16 +360,12 @@ class _Search:
                 if not worker.tasks or worker.connection not in ready:
                     continue  # stopped meanwhile: its answer is not needed
                 bound, first, end = worker.tasks[0]
-                where = _describe_subtrees(bound, first, end, self.bounds[bound].nodes[first][0])
                 try:
                     results = worker.connection.recv()
                 except (EOFError, OSError):
-                    worker.process.join()
-                    raise RuntimeError(
-                        f"parallel deepening: {worker.describe()} died (exit code "
-                        f"{worker.process.exitcode}) searching {where}"
-                    ) from None
+                    raise self._died(worker) from None
                 worker.tasks.pop(0)
+                where = _describe_subtrees(bound, first, end, self.bounds[bound].nodes[first][0])
                 if isinstance(results, str):
                     raise RuntimeError(
                         f"parallel deepening: {worker.describe()} failed searching {where}: "
@@ -400,6 +409,9 @@ class _Search:
             message = f"no plan with at most {last + 1} actions (bounds {start}..{last} tried)"
         else:
             status, plan, message = final.status, final.plan, final.message
+            if status == "capped" and "time cap" in message:
+                # A subtree's run had only what was left of the cap: name the whole cap.
+                message = f"time cap of {self.limits.max_seconds:g} s reached"
         splits = {str(b): self.bounds[b].split for b in sorted(self.bounds)}
         return SearchResult(
             status=status,
