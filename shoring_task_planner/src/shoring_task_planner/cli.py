@@ -25,7 +25,7 @@ from .search import (
     run_search,
 )
 from .strips import DomainError
-from .verifiers import VERIFIERS, CachingVerifier, make_verifier
+from .verifiers import SPEC_HELP, CachingVerifier, make_verifier
 
 EXIT_FOUND, EXIT_NO_PLAN, EXIT_BAD_INPUT = 0, 1, 2
 MAX_LENGTH_BOUND = 100_000
@@ -114,7 +114,13 @@ def build_parser():
         help="comma-separated optimizations: length, toggle, action; 'none' for none "
         "(default: all)",
     )
-    parser.add_argument("--verifier", choices=VERIFIERS, default="none")
+    parser.add_argument(
+        "--verifier",
+        default="none",
+        metavar="SPEC",
+        help=f"{SPEC_HELP} (default: none); a reach table that proves the tower impossible "
+        "ends the run before any search (status impossible, exit 1)",
+    )
     parser.add_argument(
         "--max-length",
         type=bounded_int(0, MAX_LENGTH_BOUND),
@@ -263,6 +269,11 @@ def main(argv=None):
         return EXIT_BAD_INPUT
     if args.pddl_out is not None:
         return _write_pddl(problem, args.pddl_out, args.json)
+    impossible = getattr(verifier, "impossibility", None)  # answered before any search
+    impossible = impossible(problem) if impossible else None
+    if impossible is not None:
+        bound = problem.length_bound if args.max_length is None else args.max_length
+        return _report(problem, impossible.as_result(args.search, options, bound), args, 0)
     limits = SearchLimits(max_depth=args.max_depth, max_seconds=args.max_seconds)
     if args.cache_checks and verifier is not None:
         verifier = CachingVerifier(verifier)
@@ -285,7 +296,13 @@ def main(argv=None):
     calls = verifier.calls if isinstance(verifier, CachingVerifier) else None
     if verifier is None:
         calls = 0
+    return _report(problem, result, args, calls)
+
+
+def _report(problem, result, args, calls):
     summary = result_to_dict(problem, result, args.verifier, calls)
+    if "impossible" in result.extra:
+        summary["impossible"] = result.extra["impossible"]
     if not write_stdout((json.dumps(summary) if args.json else format_report(summary)) + "\n"):
         return stdout_closed("plan")
     if not result.found and not args.json:
