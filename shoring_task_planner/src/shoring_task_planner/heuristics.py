@@ -14,6 +14,8 @@ alternatives; it is reached with its cheapest alternative.
 - ``lmcut``: Helmert and Domshlak's landmark-cut heuristic (int task only); admissible
   and at least ``hmax``.
 - ``blind``: 0 in a goal state, else 1; admissible, and costs nothing to evaluate.
+- ``trips`` (shoring only, int task): the robot's trips to the heap, one block at a time;
+  admissible, and exact on a tower no check turns down (see :class:`Trips`).
 
 Each works on the set-based task of :mod:`.grounding` (the reference) and on the int task
 of :mod:`.int_task` (what the searches use; a test checks that the two give the same
@@ -26,8 +28,8 @@ import math
 
 from .int_task import _bits
 
-HEURISTICS = ("hadd", "hff", "hmax", "lmcut", "blind")
-ADMISSIBLE = ("hmax", "lmcut", "blind")
+HEURISTICS = ("hadd", "hff", "hmax", "lmcut", "blind", "trips")
+ADMISSIBLE = ("hmax", "lmcut", "blind", "trips")
 
 
 class _Relaxation:
@@ -60,6 +62,7 @@ class _Relaxation:
             for cid in ids:
                 self.condition_ops[cid].append(op_index)
         self.op_conditions = op_conditions
+        self.op_n_conditions = [len(ids) for ids in op_conditions]  # copied per evaluation
         self.op_add = [tuple(add) for _, add in relaxed_ops]
         self.n_conditions = len(self.condition_ops)
         self.free_ops = [i for i, ids in enumerate(op_conditions) if not ids]
@@ -67,7 +70,7 @@ class _Relaxation:
     def explore(self, state, combine_max, left_out=()):
         """Costs of facts from ``state``; returns (goal cost, fact costs, achievers, supports).
         Operators in ``left_out`` never fire."""
-        counter = [len(ids) for ids in self.op_conditions]
+        counter = self.op_n_conditions[:]
         for op_index in left_out:
             counter[op_index] = -1
         op_cost = [0] * len(counter)
@@ -204,6 +207,8 @@ def make_heuristic(name, task):
         raise ValueError(f"unknown heuristic {name!r} (choose from {', '.join(HEURISTICS)})")
     if name == "blind":
         return Blind(task)
+    if name == "trips":
+        return Trips(task)
     if hasattr(task, "goal_masks"):  # an int_task.IntTask
         return {"hadd": IntHAdd, "hff": IntHFF, "hmax": IntHMax, "lmcut": LMCut}[name](task)
     if name == "lmcut":
@@ -413,6 +418,14 @@ class LMCut(_IntRelaxation):
     A condition with several alternative facts is a node of its own, reached from each of
     them by an operator of cost 0 (never in a cut, as it lies in the goal zone with its
     effect). The goal is an operator of cost 0 adding a goal node.
+
+    As Fast Downward computes it: hmax once per state with a supporter (the precondition
+    of highest hmax, the one met last) per operator; after each cut only the cut's
+    operators are cheaper, so hmax is updated from their effects on (values only fall,
+    and an operator is looked at again only when its supporter fell). Each node keeps the
+    operators it supports, so the search for the cut follows only the justification
+    graph's edges. The operators are flat tables of ints built once; a call allocates a
+    few lists of their size.
     """
 
     name = "lmcut"
@@ -442,103 +455,127 @@ class LMCut(_IntRelaxation):
                 add.append((self.goal_node,))
                 base_cost.append(0)
             else:
-                add.append(self.op_add[op_index])
+                add.append(tuple(self.op_add[op_index]))
                 base_cost.append(1)
         for f, node in link_ops:
             pre.append((f,))
             add.append((node,))
             base_cost.append(0)
-        self.pre, self.add, self.base_cost = pre, add, base_cost
-        self.node_ops = [[] for _ in range(self.n_nodes)]
+        self.pre, self.add, self.base_cost = tuple(pre), tuple(add), base_cost
+        self.n_pre = [len(p) for p in pre]
+        node_ops = [[] for _ in range(self.n_nodes)]
+        achievers = [[] for _ in range(self.n_nodes)]
         for op_index, nodes in enumerate(pre):
             for node in nodes:
-                self.node_ops[node].append(op_index)
-
-    def _hmax(self, state_nodes, cost, left_out):
-        """hmax of every node under ``cost``, and the unmet conditions of each operator."""
-        INF = math.inf
-        value = [INF] * self.n_nodes
-        counter = [len(p) for p in self.pre]
-        for op_index in left_out:
-            counter[op_index] = -1
-        op_value = [0] * len(self.pre)
-        heap = [(0, node) for node in state_nodes]
-        for node in state_nodes:
-            value[node] = 0
-        done = [False] * self.n_nodes
-        add, node_ops = self.add, self.node_ops
-        push, pop = heapq.heappush, heapq.heappop
-        while heap:
-            v, node = pop(heap)
-            if done[node]:
-                continue
-            done[node] = True
-            for op_index in node_ops[node]:
-                if v > op_value[op_index]:
-                    op_value[op_index] = v
-                counter[op_index] -= 1
-                if counter[op_index] == 0:
-                    reached = op_value[op_index] + cost[op_index]
-                    for e in add[op_index]:
-                        if reached < value[e]:
-                            value[e] = reached
-                            push(heap, (reached, e))
-        return value, counter
+                node_ops[node].append(op_index)
+            for node in add[op_index]:
+                achievers[node].append(op_index)
+        self.node_ops = tuple(tuple(ops) for ops in node_ops)
+        self.achievers = tuple(tuple(ops) for ops in achievers)
 
     def __call__(self, state):
         if self.goal_unreachable:
             return math.inf
-        cost = list(self.base_cost)
         state, left_out = self._reduced(state)
-        state_nodes = _bits(state) + [self.start_node]
-        pre, add = self.pre, self.add
+        state_nodes = _bits(state)
+        state_nodes.append(self.start_node)
+        pre, add, node_ops, achievers = self.pre, self.add, self.node_ops, self.achievers
+        push, pop = heapq.heappush, heapq.heappop
+        INF = math.inf
+        cost = self.base_cost[:]
+        # -- hmax from the state, with supporters ------------------------------------------
+        value = [INF] * self.n_nodes
+        counter = self.n_pre[:]
+        for op_index in left_out:
+            counter[op_index] = -1  # never reaches 0
+        supporter = [-1] * len(pre)  # -1: not reached
+        support_value = [0] * len(pre)
+        supported = [[] for _ in range(self.n_nodes)]  # node -> operators it supports
+        for node in state_nodes:
+            value[node] = 0
+        heap = [(0, node) for node in state_nodes]
+        while heap:
+            v, node = pop(heap)
+            if v > value[node]:
+                continue  # an older entry
+            for op_index in node_ops[node]:
+                left = counter[op_index] - 1
+                counter[op_index] = left
+                if left:
+                    continue
+                # Nodes leave the heap in order of value: the last precondition met is
+                # one of highest hmax.
+                supporter[op_index] = node
+                support_value[op_index] = v
+                supported[node].append(op_index)
+                reached = v + cost[op_index]
+                for e in add[op_index]:
+                    if reached < value[e]:
+                        value[e] = reached
+                        push(heap, (reached, e))
+        goal_node = self.goal_node
+        if value[goal_node] == INF:
+            return INF
         total = 0
-        while True:
-            value, counter = self._hmax(state_nodes, cost, left_out)
-            if value[self.goal_node] == math.inf:
-                return math.inf
-            if value[self.goal_node] == 0:
-                return total
-            # Precondition choice: the precondition of highest hmax of each reached operator.
-            pcf = [
-                max(p, key=value.__getitem__) if counter[i] == 0 else None
-                for i, p in enumerate(pre)
-            ]
-            by_pcf = [[] for _ in range(self.n_nodes)]
-            for i, node in enumerate(pcf):
-                if node is not None:
-                    by_pcf[node].append(i)
-            # Goal zone: backwards from the goal over operators of cost 0.
-            goal_zone = {self.goal_node}
-            achievers = {}
-            for i, node in enumerate(pcf):
-                if node is not None:
-                    for e in add[i]:
-                        achievers.setdefault(e, []).append(i)
-            stack = [self.goal_node]
+        while value[goal_node]:
+            # -- the goal zone: backwards from the goal over operators of cost 0 ------------
+            zone = bytearray(self.n_nodes)  # 1: goal zone, 2: before the cut
+            zone[goal_node] = 1
+            stack = [goal_node]
             while stack:
-                e = stack.pop()
-                for i in achievers.get(e, ()):
-                    if cost[i] == 0 and pcf[i] not in goal_zone:
-                        goal_zone.add(pcf[i])
-                        stack.append(pcf[i])
-            # Before the cut: forwards from the state without entering the goal zone.
-            before = set(state_nodes)
-            stack = list(state_nodes)
-            cut = set()
+                for op_index in achievers[stack.pop()]:
+                    node = supporter[op_index]
+                    if node >= 0 and not cost[op_index] and zone[node] != 1:
+                        zone[node] = 1
+                        stack.append(node)
+            # -- the cut: forwards from the state, over supporters, up to the goal zone -----
+            cut = []
+            stack = state_nodes[:]
+            for node in stack:
+                zone[node] = 2
             while stack:
-                node = stack.pop()
-                for i in by_pcf[node]:
-                    for e in add[i]:
-                        if e in goal_zone:
-                            cut.add(i)
-                        elif e not in before:
-                            before.add(e)
-                            stack.append(e)
-            m = min(cost[i] for i in cut)
+                for op_index in supported[stack.pop()]:
+                    effects = add[op_index]
+                    for e in effects:
+                        if zone[e] == 1:
+                            cut.append(op_index)
+                            break
+                    else:
+                        for e in effects:
+                            if not zone[e]:
+                                zone[e] = 2
+                                stack.append(e)
+            m = min(cost[op_index] for op_index in cut)
             total += m
-            for i in cut:
-                cost[i] -= m
+            # -- hmax again, from the effects of the cheaper operators ----------------------
+            for op_index in cut:
+                cost[op_index] -= m
+                reached = support_value[op_index] + cost[op_index]
+                for e in add[op_index]:
+                    if reached < value[e]:
+                        value[e] = reached
+                        heap.append((reached, e))
+            heapq.heapify(heap)
+            while heap:
+                v, node = pop(heap)
+                if v > value[node]:
+                    continue
+                for op_index in tuple(supported[node]):
+                    if support_value[op_index] <= v:
+                        continue
+                    best = max(pre[op_index], key=value.__getitem__)
+                    new_value = value[best]
+                    if best != node:
+                        supported[node].remove(op_index)
+                        supported[best].append(op_index)
+                        supporter[op_index] = best
+                    support_value[op_index] = new_value
+                    reached = new_value + cost[op_index]
+                    for e in add[op_index]:
+                        if reached < value[e]:
+                            value[e] = reached
+                            push(heap, (reached, e))
+        return total
 
 
 class Blind:
@@ -551,3 +588,78 @@ class Blind:
 
     def __call__(self, state):
         return 0 if self.task.goal_reached(state) else 1
+
+
+class Trips:
+    """A lower bound for the shoring domain that sees what the delete relaxation does not:
+    the robot holds one block at a time, grabs at the heap and puts at the tower.
+
+    With ``d`` the highest level done, ``L`` the goal's (``done(L)``), ``k`` blocks per
+    level, ``r`` the blocks still to put (``k (L - d)`` less those on level ``d + 1``) and
+    ``g = r - held`` those still to grab, every plan has ``L - d`` finishLevel, ``r`` puts,
+    ``g`` grabs and moves between them: a grab needs the robot at the heap, a put and
+    finishLevel at the tower, two grabs need a put between them (grabFromHeap wants the
+    gripper empty), and the plan ends with finishLevel, at the tower. So each of the ``g``
+    visits to the heap costs a move there and one back, less the move there when the robot
+    stands at the heap with the gripper empty (its first grab may be there), plus the move
+    back when it stands at the heap now: moves >= ``2g`` from the tower, ``2g + 1`` from the
+    heap holding a block, ``max(2g - 1, 1)`` from the heap without one. The sum is ``9L``
+    in the initial state of a 2-block tower, the length of its shortest plan. Rejected
+    checks and infeasible positions only remove actions, so it stays a lower bound. A state
+    with fewer blocks on the heap than ``g`` (blocks never go back) is a dead end.
+    """
+
+    name = "trips"
+
+    def __init__(self, task):
+        problem = task.problem
+        tower = problem.parameters.get("tower")
+        goal = problem.goal
+        if (
+            not problem.domain.name.startswith("shoring")
+            or tower is None
+            or len(goal) != 1
+            or goal[0][0] != "done"
+            or type(goal[0][1]) is not int
+        ):
+            raise ValueError(
+                f"trips needs a shoring problem with the goal done(L) (problem {problem.name})"
+            )
+        self.task = task
+        self.goal_level = goal[0][1]
+        self.per_level = tower.blocks_per_level
+        # Per fact bit: what it says (kind, level); facts of no interest are left out.
+        self.done_level, self.tower_level = {}, {}
+        self.held = self.heap = self.at_heap = 0
+        for bit, fact in enumerate(task.facts):
+            if fact[0] == "done":
+                self.done_level[bit] = fact[1]
+            elif fact[0] == "block" and fact[2] == "tower":
+                self.tower_level[bit] = fact[3]
+            elif fact[0] == "block" and fact[2] == "grab":
+                self.held |= 1 << bit
+            elif fact[0] == "block" and fact[2] == "heap":
+                self.heap |= 1 << bit
+            elif fact[0] == "position" and fact[1] == "heap":
+                self.at_heap |= 1 << bit
+        self.done_mask = sum(1 << b for b in self.done_level)
+        self.tower_mask = sum(1 << b for b in self.tower_level)
+
+    def __call__(self, state):
+        done = max((self.done_level[b] for b in _bits(state & self.done_mask)), default=0)
+        finishes = self.goal_level - done
+        if finishes <= 0:
+            return 0
+        placed = sum(1 for b in _bits(state & self.tower_mask) if self.tower_level[b] > done)
+        puts = self.per_level * finishes - placed
+        held = 1 if state & self.held else 0
+        grabs = max(0, puts - held)
+        if grabs > (state & self.heap).bit_count():
+            return math.inf
+        if not state & self.at_heap:
+            moves = 2 * grabs
+        elif held:
+            moves = 2 * grabs + 1
+        else:
+            moves = max(2 * grabs - 1, 1)
+        return finishes + puts + grabs + moves
