@@ -31,6 +31,7 @@
   <exec_depend>shoring_msgs</exec_depend>
   <exec_depend>shoring_task_planner</exec_depend>
   <exec_depend>std_srvs</exec_depend>
+  <exec_depend>tf2_msgs</exec_depend>
   <exec_depend>tf2_ros</exec_depend>
 
   <test_depend>rostest</test_depend>

@@ -13,18 +13,19 @@ import sys
 import tempfile
 import threading
 import time
+import warnings
 
 import actionlib
 import numpy as np
 import rospy
 import rospy.impl.simtime
 import rospy.rostime
-import tf2_ros
 from geometry_msgs.msg import Point, Pose, Quaternion, TransformStamped, Twist
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState, LaserScan
 from std_srvs.srv import Trigger, TriggerResponse
+from tf2_msgs.msg import TFMessage
 
 from shoring_grounding.transforms import matrix_of, quaternion_of
 from shoring_msgs.msg import (
@@ -102,6 +103,20 @@ def map_to_odom(truth, odom):
     x = truth[0] - (c * odom[0] - s * odom[1])
     y = truth[1] - (s * odom[0] + c * odom[1])
     return x, y, math.atan2(math.sin(yaw), math.cos(yaw))
+
+
+def sync_publisher(name, data_class):
+    """A publisher that writes each message to its subscribers' sockets in the calling thread.
+
+    rospy's queued publishers hand every message for every subscriber to a writer thread and
+    then yield the processor (``time.sleep(0)`` in ``QueuedConnection.write_data``): at the
+    mission's ~1,250 deliveries per simulated second that hand-over was a third of the node's
+    CPU (py-spy). A loopback socket takes a message at once; only a subscriber that stops
+    reading altogether would hold the stepping thread back (once its socket buffer is full).
+    """
+    with warnings.catch_warnings():  # queue_size=None is rospy's synchronous mode, on purpose
+        warnings.simplefilter("ignore", SyntaxWarning)
+        return rospy.Publisher(name, data_class, queue_size=None)
 
 
 def _pose_msg(matrix):
@@ -263,13 +278,14 @@ class SimNode:
     # -- wiring ----------------------------------------------------------------------------
 
     def _wire(self):
-        self.clock_pub = rospy.Publisher("/clock", Clock, queue_size=10)
-        self.odom_pub = rospy.Publisher("odom", Odometry, queue_size=10)
-        self.truth_pub = rospy.Publisher("sim/ground_truth", Odometry, queue_size=10)
-        self.scan_pub = rospy.Publisher("scan", LaserScan, queue_size=5)
-        self.joints_pub = rospy.Publisher("joint_states", JointState, queue_size=10)
-        self.blocks_pub = rospy.Publisher("sim/blocks", BlockStates, queue_size=5)
-        self.tf = tf2_ros.TransformBroadcaster()
+        self.clock_pub = sync_publisher("/clock", Clock)
+        self.odom_pub = sync_publisher("odom", Odometry)
+        self.truth_pub = sync_publisher("sim/ground_truth", Odometry)
+        self.scan_pub = sync_publisher("scan", LaserScan)
+        self.joints_pub = sync_publisher("joint_states", JointState)
+        self.blocks_pub = sync_publisher("sim/blocks", BlockStates)
+        self.tf_pub = sync_publisher("/tf", TFMessage)
+        self._messages()
         rospy.Subscriber("cmd_vel", Twist, self._on_cmd_vel, queue_size=10)
         self.services = []
         if self.drivers == "direct":
@@ -306,6 +322,35 @@ class SimNode:
             auto_start=False,
         )
         self.server.start()
+
+    def _messages(self):
+        """The messages sent again and again, built once: each step fills in what changes."""
+        self.clock_msg = Clock()
+        self.odom_msgs = {}
+        for key, frame in (("odom", self.frames["odom"]), ("truth", self.frames["map"])):
+            msg = Odometry()
+            msg.header.frame_id = frame
+            msg.child_frame_id = self.frames["base"]
+            for i in (0, 7, 35):
+                msg.pose.covariance[i] = msg.twist.covariance[i] = 0.01
+            for i in (14, 21, 28):
+                msg.pose.covariance[i] = msg.twist.covariance[i] = 1e6
+            self.odom_msgs[key] = msg
+        self.tf_msg = TFMessage([self._transform(self.frames["odom"], self.frames["base"])])
+        if self.publish_map_odom:
+            self.tf_msg.transforms.append(self._transform(self.frames["map"], self.frames["odom"]))
+        laser = self.world.params.laser
+        scan = LaserScan()
+        scan.header.frame_id = "laser_link"
+        scan.angle_min = laser.angle_min_rad
+        scan.angle_increment = laser.angle_increment_rad
+        scan.angle_max = laser.angle_min_rad + laser.angle_increment_rad * (laser.beams - 1)
+        scan.scan_time = self.periods["scan"]
+        scan.time_increment = 0.0
+        scan.range_min = laser.range_min_m
+        scan.range_max = laser.range_max_m
+        self.scan_msg = scan
+        self.joints_msg = JointState()
 
     def _own_clock(self):
         """This node makes the simulated time: rospy's own /clock subscriber (every node with
@@ -665,12 +710,13 @@ class SimNode:
             self.part_told = part
             self._tell_gripper(part)
         if self.publish_clock and due["clock"]:
-            self.clock_pub.publish(Clock(clock=rospy.Time.from_sec(now)))
+            self.clock_msg.clock = rospy.Time.from_sec(now)
+            self.clock_pub.publish(self.clock_msg)
         if due["odom"]:
             self._publish_odom(stamp, truth, odom, wheels)
         if joints is not None:
-            names, positions, velocities, efforts = joints
-            msg = JointState(name=names, position=positions, velocity=velocities, effort=efforts)
+            msg = self.joints_msg
+            msg.name, msg.position, msg.velocity, msg.effort = joints
             msg.header.stamp = stamp
             self.joints_pub.publish(msg)
         if ranges is not None:
@@ -683,57 +729,36 @@ class SimNode:
         return now
 
     def _publish_odom(self, stamp, truth, odom, twist):
-        for pose, frame, pub in (
-            (odom, self.frames["odom"], self.odom_pub),
-            (truth, self.frames["map"], self.truth_pub),
-        ):
+        for pose, key, pub in ((odom, "odom", self.odom_pub), (truth, "truth", self.truth_pub)):
             if pub.get_num_connections() == 0:
                 continue
-            msg = Odometry()
+            msg = self.odom_msgs[key]
             msg.header.stamp = stamp
-            msg.header.frame_id = frame
-            msg.child_frame_id = self.frames["base"]
             msg.pose.pose.position = Point(pose[0], pose[1], 0.0)
             msg.pose.pose.orientation = _yaw_quaternion(pose[2])
             msg.twist.twist.linear.x, msg.twist.twist.angular.z = twist
-            for i in (0, 7, 35):
-                msg.pose.covariance[i] = msg.twist.covariance[i] = 0.01
-            for i in (14, 21, 28):
-                msg.pose.covariance[i] = msg.twist.covariance[i] = 1e6
             pub.publish(msg)
-        if self.tf.pub_tf.get_num_connections() == 0:
+        if self.tf_pub.get_num_connections() == 0:
             return
-        transforms = [self._transform(stamp, self.frames["odom"], self.frames["base"], odom)]
-        if self.publish_map_odom:
-            transforms.append(
-                self._transform(
-                    stamp, self.frames["map"], self.frames["odom"], map_to_odom(truth, odom)
-                )
-            )
-        self.tf.sendTransform(transforms)
+        # one tf message per instant with every frame the node sends
+        poses = [odom] + ([map_to_odom(truth, odom)] if self.publish_map_odom else [])
+        for t, pose in zip(self.tf_msg.transforms, poses):
+            t.header.stamp = stamp
+            t.transform.translation.x, t.transform.translation.y = pose[0], pose[1]
+            t.transform.rotation = _yaw_quaternion(pose[2])
+        self.tf_pub.publish(self.tf_msg)
 
     @staticmethod
-    def _transform(stamp, parent, child, pose):
+    def _transform(parent, child):
         t = TransformStamped()
-        t.header.stamp = stamp
         t.header.frame_id = parent
         t.child_frame_id = child
-        t.transform.translation.x, t.transform.translation.y = pose[0], pose[1]
-        t.transform.rotation = _yaw_quaternion(pose[2])
+        t.transform.rotation.w = 1.0
         return t
 
     def _publish_scan(self, stamp, ranges):
-        laser = self.world.params.laser
-        msg = LaserScan()
+        msg = self.scan_msg
         msg.header.stamp = stamp
-        msg.header.frame_id = "laser_link"
-        msg.angle_min = laser.angle_min_rad
-        msg.angle_increment = laser.angle_increment_rad
-        msg.angle_max = laser.angle_min_rad + laser.angle_increment_rad * (laser.beams - 1)
-        msg.scan_time = self.periods["scan"]
-        msg.time_increment = 0.0
-        msg.range_min = laser.range_min_m
-        msg.range_max = laser.range_max_m
         msg.ranges = ranges.tolist()
         self.scan_pub.publish(msg)
 
