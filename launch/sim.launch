@@ -45,6 +45,13 @@
     <arg name="drivers" value="$(arg drivers)" />
     <arg name="use_sim_time" value="true" />
     <arg name="publish_map_odom" value="$(eval not localization)" />
+    <!-- Every message goes to several nodes, most of them Python (the tf listeners of
+         dispatcher and executor decode each tf message): rates a robot uses, in simulated
+         time, so that a higher real-time factor costs no more than it must. Odometry and its
+         tf at 25 Hz, with the scan (move_base's controller runs at 20 Hz); the links' tf at
+         25 Hz (only base_link is looked up; rviz draws the arm); joint_states stays at 50 Hz. -->
+    <arg name="odom_rate_hz" value="25.0" />
+    <arg name="link_tf_rate_hz" value="25.0" />
   </include>
 
   <!-- navigation: shoring_nav's own parameter files -->

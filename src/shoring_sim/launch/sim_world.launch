@@ -15,6 +15,12 @@
   <!-- /clock messages per simulated second (at most one per physics step, 200 Hz); empty: the
        node's default, 50 Hz, and every step with drivers:=can (their timers run on ROS time) -->
   <arg name="clock_rate_hz" default="" />
+  <!-- odom (with its tf and ground truth) per simulated second; empty: the node's default,
+       50 Hz as base_driver -->
+  <arg name="odom_rate_hz" default="" />
+  <!-- robot_state_publisher's tf of the arm, finger and wheel links per simulated second (at
+       most one per joint_states message, 50 Hz) -->
+  <arg name="link_tf_rate_hz" default="50.0" />
   <param name="/use_sim_time" value="$(arg use_sim_time)" />
   <param name="robot_description" textfile="$(find shoring_description)/urdf/shoring_robot.urdf" />
   <!-- can: the laser goes through the real driver as well. The simulator's ray-cast scan is
@@ -43,6 +49,7 @@
     <param name="drivers" value="$(arg drivers)" />
     <param name="publish_map_odom" value="$(arg publish_map_odom)" />
     <param if="$(eval clock_rate_hz != '')" name="clock_rate_hz" value="$(arg clock_rate_hz)" />
+    <param if="$(eval odom_rate_hz != '')" name="odom_rate_hz" value="$(arg odom_rate_hz)" />
   </node>
   <group if="$(eval drivers == 'can')">
     <node pkg="shoring_can_driver" type="arm_driver" name="arm_driver" output="screen">
@@ -60,5 +67,7 @@
       <param name="sim_part_width_mm" value="100.0" />
     </node>
   </group>
-  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher" />
+  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher">
+    <param name="publish_frequency" value="$(arg link_tf_rate_hz)" />
+  </node>
 </launch>

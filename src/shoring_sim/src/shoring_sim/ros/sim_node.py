@@ -229,10 +229,12 @@ class SimNode:
             "joints": 1.0 / _number("~joint_states_rate_hz", 50.0, 0.0, rate, exclusive=True),
             "odom": 1.0 / _number("~odom_rate_hz", 50.0, 0.0, rate, exclusive=True),
             "blocks": 1.0 / _number("~blocks_rate_hz", 10.0, 0.0, rate, exclusive=True),
-            # the CAN drivers' update timers run on ROS time: with them, /clock at every step
+            # 40 Hz: /clock goes to every node (11 in the mission), and a 20 Hz controller
+            # (move_base) or 10 Hz timer sees its period as whole ticks; the CAN drivers'
+            # update timers run on ROS time: with them, /clock at every step
             "clock": 1.0
             / _number(
-                "~clock_rate_hz", rate if self.drivers == "can" else 50.0, 0.0, rate, exclusive=True
+                "~clock_rate_hz", rate if self.drivers == "can" else 40.0, 0.0, rate, exclusive=True
             ),
         }
         self.next_at = dict.fromkeys(self.periods, 0.0)
