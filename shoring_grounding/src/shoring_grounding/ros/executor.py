@@ -71,6 +71,31 @@ def _matrix(transform):
     return matrix_of((t.x, t.y, t.z), (q.x, q.y, q.z, q.w))
 
 
+TF_ERRORS = (
+    tf2_ros.LookupException,
+    tf2_ros.ConnectivityException,
+    tf2_ros.ExtrapolationException,
+    tf2_ros.TimeoutException,
+)
+
+
+def lookup_matrix(buffer, target, source, stamp, timeout_s):
+    """The transform ``target`` <- ``source`` at ``stamp`` as a matrix.
+
+    The observation compares the blocks of one BlockStates message with the gripper and the
+    base, so all are looked up at that message's stamp: the latest transform (Time(0)) can lag
+    the block poses by a tf period, which while the arm moves puts a held block centimetres
+    from the gripper. When the buffer holds nothing at the stamp, even after ``timeout_s``, the
+    latest transform is taken. Raises one of TF_ERRORS when there is none.
+    """
+    timeout = rospy.Duration(timeout_s)
+    try:
+        stamped = buffer.lookup_transform(target, source, stamp, timeout)
+    except tf2_ros.ExtrapolationException:
+        stamped = buffer.lookup_transform(target, source, rospy.Time(0), timeout)
+    return _matrix(stamped.transform)
+
+
 def _pose_matrix(pose):
     p, q = pose.position, pose.orientation
     return matrix_of((p.x, p.y, p.z), (q.x, q.y, q.z, q.w))
@@ -185,20 +210,12 @@ class ExecutorNode:
                 self._lock.wait(min(left, 0.1))
             return predicate()
 
-    def _lookup(self, frame):
+    def _lookup(self, frame, stamp):
         try:
-            stamped = self.tf_buffer.lookup_transform(
-                self.global_frame, frame, rospy.Time(0), rospy.Duration(1.0)
-            )
-        except (
-            tf2_ros.LookupException,
-            tf2_ros.ConnectivityException,
-            tf2_ros.ExtrapolationException,
-            tf2_ros.TimeoutException,
-        ) as error:
+            return lookup_matrix(self.tf_buffer, self.global_frame, frame, stamp, 1.0)
+        except TF_ERRORS as error:
             rospy.logwarn("executor: no %s -> %s: %s", self.global_frame, frame, error)
             return None
-        return _matrix(stamped.transform)
 
     def observe(self):
         """The latest block poses after the action (and a short settling time), robot, gripper."""
@@ -211,6 +228,9 @@ class ExecutorNode:
         )
         with self._lock:
             msg = self._blocks
+        stamp = rospy.Time(0)  # the latest, when the blocks carry no stamp
+        if msg is not None and not msg.header.stamp.is_zero():
+            stamp = msg.header.stamp
         if msg is None:
             rospy.logwarn("executor: no block poses on %s", self.names["blocks"])
             blocks = {}
@@ -226,7 +246,7 @@ class ExecutorNode:
                 )
             blocks = {n: _pose_matrix(p) for n, p in zip(msg.names, msg.poses)}
         observation = ex.Observation(
-            blocks, self._lookup(self.base_frame), self._lookup(self.gripper_frame)
+            blocks, self._lookup(self.base_frame, stamp), self._lookup(self.gripper_frame, stamp)
         )
         return ex.observe_state(self.grounding, self.spec, observation, self.tolerances)
 
