@@ -21,4 +21,6 @@
 
   <!-- Python unit tests run with pytest from the workspace's virtual environment. -->
   <test_depend>rosconsole</test_depend>
+  <test_depend>roscpp</test_depend>
+  <test_depend>rostest</test_depend>
 </package>

@@ -1346,6 +1346,56 @@ NODE_CASES = [
         "frame_id must be a text",
         {"host": "127.0.0.1", "frame_id": ["laser_link"]},
     ),
+    # whole numbers are whole before they are narrowed, never rounded or truncated
+    Case(
+        "lms100 fractional port",
+        "shoring_lms100",
+        "lms100",
+        [],
+        1,
+        "port is 2111.7: give an integer in [1, 65535]",
+        {"host": "127.0.0.1", "port": 2111.7},
+    ),
+    Case(
+        "diff_drive_sim fractional beam count",
+        "shoring_nav",
+        "diff_drive_sim",
+        [],
+        1,
+        "laser_beams is 540.5: give an integer",
+        {"world": str(ROOM_MAP), "laser_beams": 540.5},
+    ),
+    Case(
+        "gripper_driver fractional homing failures",
+        "shoring_can_driver",
+        "gripper_driver",
+        [],
+        1,
+        "sim_homing_failures is 1.5: give an integer",
+        {"simulate": True, "sim_homing_failures": 1.5},
+    ),
+    Case(
+        "device_simulator one CAN id for command and reply",
+        "shoring_can_driver",
+        "device_simulator",
+        [],
+        1,
+        "must be two different identifiers",
+        {
+            "bus": lambda tmp: f"udp:{free_port()}/bad_input",
+            "gripper_command_can_id": 0x300,
+            "gripper_reply_can_id": 0x300,
+        },
+    ),
+    Case(
+        "arm_driver heartbeat factor a text",
+        "shoring_can_driver",
+        "arm_driver",
+        [],
+        1,
+        "heartbeat_timeout_factor must be a number",
+        {"simulate": True, "heartbeat_timeout_factor": "high"},
+    ),
 ]
 
 

@@ -22,16 +22,16 @@ ArmDriverNode::ArmDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh
   // Limits are a safety matter: never wider than the URDF's (the set-points are clamped to them).
   ros_glue::checkUrdfLimits(nh_, pnh_, config_, sameNameJoints(config_));
   const double sim_speed_factor =
-      ros_glue::numberParameter(pnh_, "sim_speed_factor", 1.5, 0.1, 100);
+      shoring_common::numberParam(pnh_, "sim_speed_factor", 1.5, 0.1, 100);
   TrajectoryDefaults defaults;
   // < 0: no check (control_msgs' JointTolerance)
   defaults.goal_tolerance_rad =
-      ros_glue::numberParameter(pnh_, "goal_tolerance_rad", defaults.goal_tolerance_rad, -1, 10);
-  defaults.goal_time_tolerance_s = ros_glue::numberParameter(
+      shoring_common::numberParam(pnh_, "goal_tolerance_rad", defaults.goal_tolerance_rad, -1, 10);
+  defaults.goal_time_tolerance_s = shoring_common::numberParam(
       pnh_, "goal_time_tolerance_s", defaults.goal_time_tolerance_s, -1, 3600);
   defaults.path_tolerance_rad =
-      ros_glue::numberParameter(pnh_, "path_tolerance_rad", defaults.path_tolerance_rad, -1, 10);
-  const double rate = ros_glue::numberParameter(
+      shoring_common::numberParam(pnh_, "path_tolerance_rad", defaults.path_tolerance_rad, -1, 10);
+  const double rate = shoring_common::numberParam(
       pnh_, "publish_rate_hz", 1000.0 / double(config_.sync_period.count()), 0.1, 1000);
   const shoring_common::BusUri bus = ros_glue::busParameter(pnh_, "virtual:arm");
   if (shoring_common::typedParam<bool>(pnh_, "simulate", false)) {

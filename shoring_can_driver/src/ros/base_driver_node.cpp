@@ -36,16 +36,16 @@ BaseDriverNode::BaseDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(
                             {{left, left_wheel_joints_}, {right, right_wheel_joints_}});
   DiffDriveGeometry geometry;
   geometry.wheel_radius_m =
-      ros_glue::numberParameter(pnh_, "wheel_radius_m", geometry.wheel_radius_m, 0.01, 2.0);
+      shoring_common::numberParam(pnh_, "wheel_radius_m", geometry.wheel_radius_m, 0.01, 2.0);
   geometry.track_width_m =
-      ros_glue::numberParameter(pnh_, "track_width_m", geometry.track_width_m, 0.05, 10.0);
+      shoring_common::numberParam(pnh_, "track_width_m", geometry.track_width_m, 0.05, 10.0);
   const double drive_max_rad_s =
       std::min(config_.find(left)->max_velocity_rad_s, config_.find(right)->max_velocity_rad_s);
-  geometry.max_wheel_speed_rad_s = ros_glue::numberParameter(
+  geometry.max_wheel_speed_rad_s = shoring_common::numberParam(
       pnh_, "max_wheel_speed_rad_s", drive_max_rad_s, 1e-3, drive_max_rad_s);
-  const double cmd_timeout_s = ros_glue::numberParameter(pnh_, "cmd_timeout_s", 0.5, 0.01, 60.0);
+  const double cmd_timeout_s = shoring_common::numberParam(pnh_, "cmd_timeout_s", 0.5, 0.01, 60.0);
   const double publish_rate_hz =
-      ros_glue::numberParameter(pnh_, "publish_rate_hz", 50.0, 0.1, 1000.0);
+      shoring_common::numberParam(pnh_, "publish_rate_hz", 50.0, 0.1, 1000.0);
   odom_frame_ = shoring_common::typedParam<std::string>(pnh_, "odom_frame", "odom");
   base_frame_ = shoring_common::typedParam<std::string>(pnh_, "base_frame", "base_link");
   publish_tf_ = shoring_common::typedParam<bool>(pnh_, "publish_tf", true);

@@ -40,28 +40,21 @@ std::unique_ptr<CanTransport> openBus(ros::NodeHandle& pnh, const shoring_common
 }
 
 void applyBusOverrides(ros::NodeHandle& pnh, BusConfig& config) {
-  double factor = 0.0;
-  if (!pnh.getParam("heartbeat_timeout_factor", factor)) return;
-  if (!std::isfinite(factor) || factor < 1.0 || factor > 1000.0) {
-    throw CanError(pnh.resolveName("heartbeat_timeout_factor") + " is " + std::to_string(factor) +
-                   ": give a finite factor in 1..1000");
-  }
-  config.heartbeat_timeout_factor = factor;
+  // only when set; a text is refused, not taken for "not set"
+  if (!pnh.hasParam("heartbeat_timeout_factor")) return;
+  config.heartbeat_timeout_factor =
+      shoring_common::numberParam(pnh, "heartbeat_timeout_factor", 0.0, 1.0, 1000.0);
 }
 
-double numberParameter(const ros::NodeHandle& pnh, const std::string& name, double fallback,
-                       double low, double high) {
-  double value = fallback;
-  if (pnh.hasParam(name) && !pnh.getParam(name, value)) {
-    throw CanError(pnh.resolveName(name) + " must be a number");
+CanIdPair canIdParameters(const ros::NodeHandle& pnh, const std::string& command_name,
+                          const std::string& reply_name) {
+  const CanIdPair ids{shoring_common::integerParam<uint32_t>(pnh, command_name, 0x300, 0, 0x7FF),
+                      shoring_common::integerParam<uint32_t>(pnh, reply_name, 0x301, 0, 0x7FF)};
+  if (ids.command == ids.reply) {
+    throw CanError(pnh.resolveName(command_name) + " and " + pnh.resolveName(reply_name) +
+                   " must be two different identifiers");
   }
-  if (!std::isfinite(value) || value < low || value > high) {
-    std::ostringstream text;
-    text << pnh.resolveName(name) << " is " << value << ", not a finite number in [" << low << ", "
-         << high << "]";
-    throw CanError(text.str());
-  }
-  return value;
+  return ids;
 }
 
 BusConfig busConfigParameter(ros::NodeHandle& pnh, const std::string& default_file) {
@@ -224,7 +217,8 @@ BootRetry::BootRetry(ros::NodeHandle& nh, ros::NodeHandle& private_nh, DriveChai
                      std::string node_name)
     : chain_(chain), node_name_(std::move(node_name)) {
   // checked before the boot: NaN would switch the retries off, 1e300 make the timer throw
-  const double retry_s = numberParameter(private_nh, "init_retry_period_s", 2.0, 0.0, 3600.0);
+  const double retry_s =
+      shoring_common::numberParam(private_nh, "init_retry_period_s", 2.0, 0.0, 3600.0);
   try {
     chain_.init();
   } catch (const std::exception& e) {

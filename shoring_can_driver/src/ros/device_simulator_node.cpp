@@ -2,8 +2,6 @@
 
 #include <std_srvs/Trigger.h>
 
-#include <cmath>
-
 #include "shoring_can_driver/candump_log.h"
 #include "shoring_common/ros_param.h"
 
@@ -17,18 +15,11 @@ DeviceSimulatorNode::DeviceSimulatorNode(ros::NodeHandle&, ros::NodeHandle& pnh)
   }
   // Every number checked before anything starts, as the drivers check theirs (arm_driver's
   // ~sim_speed_factor range; the gripper's 11-bit ids, two different ones; its stroke).
-  const double speed_factor = ros_glue::numberParameter(pnh_, "sim_speed_factor", 1.5, 0.1, 100);
-  const double command_value =
-      ros_glue::numberParameter(pnh_, "gripper_command_can_id", 0x300, 0, 0x7FF);
-  const double reply_value =
-      ros_glue::numberParameter(pnh_, "gripper_reply_can_id", 0x301, 0, 0x7FF);
+  const double speed_factor = shoring_common::numberParam(pnh_, "sim_speed_factor", 1.5, 0.1, 100);
+  const ros_glue::CanIdPair gripper_ids =
+      ros_glue::canIdParameters(pnh_, "gripper_command_can_id", "gripper_reply_can_id");
   const double part_width_mm =
-      ros_glue::numberParameter(pnh_, "sim_part_width_mm", 80.0, 0.0, 110.0);
-  if (command_value != std::floor(command_value) || reply_value != std::floor(reply_value) ||
-      command_value == reply_value) {
-    throw CanError(pnh_.resolveName("gripper_command_can_id") + " and " +
-                   pnh_.resolveName("gripper_reply_can_id") + " must be two different integers");
-  }
+      shoring_common::numberParam(pnh_, "sim_part_width_mm", 80.0, 0.0, 110.0);
   internal_ = std::make_shared<VirtualBus>(ros::this_node::getName());
   outside_ = makeTransport(bus);
   bridge_ = std::make_unique<BusBridge>(internal_, *outside_);
@@ -43,8 +34,7 @@ DeviceSimulatorNode::DeviceSimulatorNode(ros::NodeHandle&, ros::NodeHandle& pnh)
              config_path.c_str(), outside_->name().c_str());
   }
   if (shoring_common::typedParam<bool>(pnh_, "gripper", false)) {
-    gripper_ =
-        std::make_unique<SimWsgGripper>(internal_, uint32_t(command_value), uint32_t(reply_value));
+    gripper_ = std::make_unique<SimWsgGripper>(internal_, gripper_ids.command, gripper_ids.reply);
     gripper_runner_.add([this](SimulationRunner::Clock::time_point now) { gripper_->tick(now); });
     gripper_runner_.start();
     using Req = std_srvs::Trigger::Request;

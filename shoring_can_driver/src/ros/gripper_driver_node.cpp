@@ -14,32 +14,24 @@ namespace shoring_can_driver {
 
 GripperDriverNode::GripperDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
     : nh_(nh), pnh_(pnh) {
-  using ros_glue::numberParameter;
-  // 11-bit identifiers (checked as numbers before the narrowing), and two different ones.
-  const double command_value = numberParameter(pnh_, "command_can_id", 0x300, 0, 0x7FF);
-  const double reply_value = numberParameter(pnh_, "reply_can_id", 0x301, 0, 0x7FF);
-  const uint32_t command_id = uint32_t(command_value), reply_id = uint32_t(reply_value);
-  if (command_id != command_value || reply_id != reply_value || command_id == reply_id) {
-    throw CanError(pnh_.resolveName("command_can_id") + " and " + pnh_.resolveName("reply_can_id") +
-                   " must be two different integers");
-  }
+  using shoring_common::numberParam;
+  const auto [command_id, reply_id] =
+      ros_glue::canIdParameters(pnh_, "command_can_id", "reply_can_id");
   // The WSG 50's stroke is 110 mm and its rating 80 N (the simulator's limits).
   wsg::GripperLimits limits;
-  limits.max_force_n = numberParameter(pnh_, "max_force_n", limits.max_force_n, 1.0, 80.0);
-  limits.open_width_mm = numberParameter(pnh_, "open_width_mm", limits.open_width_mm, 0.0, 110.0);
-  limits.closed_width_mm =
-      numberParameter(pnh_, "closed_width_mm", limits.closed_width_mm, 0.0, 110.0);
-  limits.speed_mm_s = numberParameter(pnh_, "speed_mm_s", limits.speed_mm_s, 0.1, 420.0);
+  limits.max_force_n = numberParam(pnh_, "max_force_n", limits.max_force_n, 1.0, 80.0);
+  limits.open_width_mm = numberParam(pnh_, "open_width_mm", limits.open_width_mm, 0.0, 110.0);
+  limits.closed_width_mm = numberParam(pnh_, "closed_width_mm", limits.closed_width_mm, 0.0, 110.0);
+  limits.speed_mm_s = numberParam(pnh_, "speed_mm_s", limits.speed_mm_s, 0.1, 420.0);
   if (!(limits.closed_width_mm < limits.open_width_mm)) {
     throw std::invalid_argument("~closed_width_mm must be below ~open_width_mm");
   }
-  const double publish_rate_hz = numberParameter(pnh_, "publish_rate_hz", 10.0, 0.1, 1000.0);
-  const double part_width_mm = numberParameter(pnh_, "sim_part_width_mm", 80.0, 0.0, 110.0);
-  numberParameter(pnh_, "grasp_force_n", limits.max_force_n, 1.0, limits.max_force_n);
-  home_timeout_s_ = ros_glue::numberParameter(pnh_, "home_timeout_s", 10.0, 0.1, 600.0);
-  home_retry_s_ = ros_glue::numberParameter(pnh_, "home_retry_s", 1.0, 0.0, 3600.0);
-  home_retry_max_s_ =
-      ros_glue::numberParameter(pnh_, "home_retry_max_s", 30.0, home_retry_s_, 3600.0);
+  const double publish_rate_hz = numberParam(pnh_, "publish_rate_hz", 10.0, 0.1, 1000.0);
+  const double part_width_mm = numberParam(pnh_, "sim_part_width_mm", 80.0, 0.0, 110.0);
+  numberParam(pnh_, "grasp_force_n", limits.max_force_n, 1.0, limits.max_force_n);
+  home_timeout_s_ = numberParam(pnh_, "home_timeout_s", 10.0, 0.1, 600.0);
+  home_retry_s_ = numberParam(pnh_, "home_retry_s", 1.0, 0.0, 3600.0);
+  home_retry_max_s_ = numberParam(pnh_, "home_retry_max_s", 30.0, home_retry_s_, 3600.0);
   // The URDF's two prismatic fingers; each moves half the opening width.
   finger_joints_ = {shoring_common::typedParam<std::string>(pnh_, "left_finger_joint",
                                                             "gripper_finger_left_joint"),
@@ -58,7 +50,7 @@ GripperDriverNode::GripperDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
     sim_ = std::make_unique<SimWsgGripper>(VirtualBus::get(bus.name), command_id, reply_id);
     // Fault injection for tests: the first ~sim_homing_failures homings fail, "blocked"
     // (E_AXIS_BLOCKED) or "silent" (no reply, as a gripper gone from the bus).
-    const int failures = int(ros_glue::numberParameter(pnh_, "sim_homing_failures", 0.0, 0.0, 1e6));
+    const int failures = shoring_common::integerParam(pnh_, "sim_homing_failures", 0, 0, 1000000);
     const std::string fault =
         shoring_common::typedParam<std::string>(pnh_, "sim_homing_fault", "blocked");
     if (fault != "blocked" && fault != "silent")
@@ -112,8 +104,8 @@ GripperDriverNode::GripperDriverNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
   });
   add("grasp", [this] {
     // read at each call (the force for the next part); checked, a bad one fails the grasp
-    const double force = ros_glue::numberParameter(
-        pnh_, "grasp_force_n", gripper_->limits().max_force_n, 1.0, gripper_->limits().max_force_n);
+    const double force = numberParam(pnh_, "grasp_force_n", gripper_->limits().max_force_n, 1.0,
+                                     gripper_->limits().max_force_n);
     if (!gripper_->graspWithForce(force)) throw std::runtime_error("no part between the fingers");
     return "holding a part with " + std::to_string(gripper_->forceN()) + " N at " +
            std::to_string(gripper_->openingWidthMm()) + " mm";

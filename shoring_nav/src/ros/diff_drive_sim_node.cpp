@@ -6,7 +6,6 @@
 #include <std_msgs/Bool.h>
 
 #include <algorithm>
-#include <cmath>
 #include <limits>
 #include <stdexcept>
 
@@ -15,40 +14,23 @@
 
 namespace shoring_nav {
 
-namespace {
-
-// A finite number in [low, high]: a NaN or zero rate would make a timer that never fires.
-double number(const ros::NodeHandle& pnh, const std::string& name, double fallback, double low,
-              double high) {
-  const double value = shoring_common::typedParam<double>(pnh, name, fallback);
-  if (!std::isfinite(value) || value < low || value > high) {
-    throw std::invalid_argument(pnh.resolveName(name) + " is " + std::to_string(value) +
-                                ": give a finite number in [" + std::to_string(low) + ", " +
-                                std::to_string(high) + "]");
-  }
-  return value;
-}
-
-}  // namespace
+// A NaN or zero rate would make a timer that never fires: every number is checked.
+using shoring_common::numberParam;
 
 DiffDriveSimNode::DiffDriveSimNode(const OccupancyMap& world, const ros::NodeHandle& pnh)
     : pnh_(pnh) {
   LaserParams laser;
-  laser.mount.x = number(pnh_, "laser_x", 0.43, -10.0, 10.0);  // the URDF's laser_joint
-  const double beams = number(pnh_, "laser_beams", 541, 2, 100000);
-  if (beams != std::floor(beams)) {
-    throw std::invalid_argument(pnh_.resolveName("laser_beams") + " must be an integer");
-  }
-  laser.beams = int(beams);
-  laser.range_max_m = number(pnh_, "laser_range_max", 20.0, 0.01, 1000.0);
-  laser.noise_stddev_m = number(pnh_, "laser_noise", 0.0, 0.0, 10.0);
+  laser.mount.x = numberParam(pnh_, "laser_x", 0.43, -10.0, 10.0);  // the URDF's laser_joint
+  laser.beams = shoring_common::integerParam(pnh_, "laser_beams", 541, 2, 100000);
+  laser.range_max_m = numberParam(pnh_, "laser_range_max", 20.0, 0.01, 1000.0);
+  laser.noise_stddev_m = numberParam(pnh_, "laser_noise", 0.0, 0.0, 10.0);
   DiffDriveParams params;
   params.footprint = readFootprint(pnh_, "footprint", 0.3);
   sim_ = std::make_unique<DiffDriveSim>(world, params, laser);
   Pose2D start;
-  start.x = number(pnh_, "x", 1.0, -1e6, 1e6);
-  start.y = number(pnh_, "y", 1.0, -1e6, 1e6);
-  start.yaw = number(pnh_, "yaw", 0.0, -100.0, 100.0);
+  start.x = numberParam(pnh_, "x", 1.0, -1e6, 1e6);
+  start.y = numberParam(pnh_, "y", 1.0, -1e6, 1e6);
+  start.yaw = numberParam(pnh_, "yaw", 0.0, -100.0, 100.0);
   sim_->setPose(start);
   XmlRpc::XmlRpcValue boxes;
   if (pnh_.getParam("boxes", boxes)) {
@@ -68,8 +50,8 @@ DiffDriveSimNode::DiffDriveSimNode(const OccupancyMap& world, const ros::NodeHan
   laser_frame_ = shoring_common::typedParam(pnh_, "laser_frame", "laser_link");  // the URDF's
   // off when robot_state_publisher sends the URDF's mount
   const bool publish_laser_tf = shoring_common::typedParam<bool>(pnh_, "publish_laser_tf", true);
-  const double rate = number(pnh_, "rate", 50.0, 0.1, 1000.0);
-  const double scan_rate = number(pnh_, "scan_rate", 10.0, 0.1, 1000.0);
+  const double rate = numberParam(pnh_, "rate", 50.0, 0.1, 1000.0);
+  const double scan_rate = numberParam(pnh_, "scan_rate", 10.0, 0.1, 1000.0);
   odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
   truth_pub_ = pnh_.advertise<nav_msgs::Odometry>("ground_truth", 10);
   scan_pub_ = nh_.advertise<sensor_msgs::LaserScan>("scan", 5);

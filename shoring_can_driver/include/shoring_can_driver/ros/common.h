@@ -32,14 +32,18 @@ std::unique_ptr<CanTransport> openBus(ros::NodeHandle& private_nh,
                                       const shoring_common::BusUri& bus);
 
 // ~heartbeat_timeout_factor, when set, replaces the bus configuration's (finite, 1..1000;
-// CanError naming the parameter otherwise): how many producer periods without a heartbeat
-// make a drive lost, and how long the drives wait for the master's.
+// std::invalid_argument naming the parameter otherwise): how many producer periods without a
+// heartbeat make a drive lost, and how long the drives wait for the master's.
 void applyBusOverrides(ros::NodeHandle& private_nh, BusConfig& config);
 
-// ~name as a finite number in [low, high] (`fallback` when unset); CanError naming the
-// parameter and the range otherwise.
-double numberParameter(const ros::NodeHandle& private_nh, const std::string& name, double fallback,
-                       double low, double high);
+// The gripper's command and reply CAN identifiers, ~<command_name> (default 0x300) and
+// ~<reply_name> (0x301): 11-bit integers (std::invalid_argument naming the parameter
+// otherwise) and two different ones (CanError otherwise).
+struct CanIdPair {
+  uint32_t command, reply;
+};
+CanIdPair canIdParameters(const ros::NodeHandle& private_nh, const std::string& command_name,
+                          const std::string& reply_name);
 
 // The bus configuration of ~bus_config (default: config/<default_file> of this package);
 // CanError naming the parameter and the file's fault.

@@ -3,7 +3,6 @@
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <sensor_msgs/LaserScan.h>
 
-#include <cmath>
 #include <stdexcept>
 
 #include "shoring_common/ros_param.h"
@@ -11,20 +10,6 @@
 namespace shoring_lms100 {
 
 namespace {
-
-double number(ros::NodeHandle& pnh, const char* name, double fallback, double min, double max) {
-  double value = fallback;
-  // A parameter of the wrong type is an error, never the default.
-  if (pnh.hasParam(name) && !pnh.getParam(name, value)) {
-    throw std::invalid_argument(pnh.resolveName(name) + " must be a number");
-  }
-  if (!std::isfinite(value) || value < min || value > max) {
-    throw std::invalid_argument(pnh.resolveName(name) + " is " + std::to_string(value) +
-                                ": give a finite number in [" + std::to_string(min) + ", " +
-                                std::to_string(max) + "]");
-  }
-  return value;
-}
 
 diagnostic_msgs::KeyValue keyValue(const std::string& key, const std::string& value) {
   diagnostic_msgs::KeyValue kv;
@@ -41,19 +26,13 @@ Lms100Node::Lms100Node(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
                                 " is required: the scanner's address (no default)");
   }
   // read as a number: roscpp would round 2111.7 into an int without a word
-  const double port_value = number(pnh, "port", 2111, 1, 65535);
-  const int port = static_cast<int>(port_value);
-  if (port != port_value) {
-    throw std::invalid_argument(pnh.resolveName("port") + " is " + std::to_string(port_value) +
-                                ": give an integer in 1..65535");
-  }
-  options_.port = static_cast<uint16_t>(port);
+  options_.port = shoring_common::integerParam<uint16_t>(pnh, "port", 2111, 1, 65535);
   // a parameter that holds the port, read before every connect (the simulator's bound_port)
   port_param_ = shoring_common::typedParam(pnh, "port_param", "");
   frame_id_ = shoring_common::typedParam(pnh, "frame_id", "laser_link");
   if (frame_id_.empty()) throw std::invalid_argument(pnh.resolveName("frame_id") + " is empty");
-  limits_.range_min_m = number(pnh, "range_min_m", 0.05, 0.0, 100.0);
-  limits_.range_max_m = number(pnh, "range_max_m", 20.0, 0.0, 100.0);
+  limits_.range_min_m = shoring_common::numberParam(pnh, "range_min_m", 0.05, 0.0, 100.0);
+  limits_.range_max_m = shoring_common::numberParam(pnh, "range_max_m", 20.0, 0.0, 100.0);
   if (!(limits_.range_min_m < limits_.range_max_m)) {
     throw std::invalid_argument(pnh.resolveName("range_min_m") + " must be below " +
                                 pnh.resolveName("range_max_m"));
@@ -64,11 +43,14 @@ Lms100Node::Lms100Node(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(pnh.resolveName("echo") + ": " + e.what());
   }
-  options_.reconnect_delay_s = number(pnh, "reconnect_delay_s", 1.0, 0.01, 3600.0);
-  options_.connect_timeout_s = number(pnh, "connect_timeout_s", 3.0, 0.01, 3600.0);
-  options_.reply_timeout_s = number(pnh, "reply_timeout_s", 2.0, 0.01, 3600.0);
-  options_.scan_timeout_s = number(pnh, "scan_timeout_s", 1.0, 0.01, 3600.0);
-  options_.ready_timeout_s = number(pnh, "ready_timeout_s", 10.0, 0.01, 3600.0);
+  options_.reconnect_delay_s =
+      shoring_common::numberParam(pnh, "reconnect_delay_s", 1.0, 0.01, 3600.0);
+  options_.connect_timeout_s =
+      shoring_common::numberParam(pnh, "connect_timeout_s", 3.0, 0.01, 3600.0);
+  options_.reply_timeout_s = shoring_common::numberParam(pnh, "reply_timeout_s", 2.0, 0.01, 3600.0);
+  options_.scan_timeout_s = shoring_common::numberParam(pnh, "scan_timeout_s", 1.0, 0.01, 3600.0);
+  options_.ready_timeout_s =
+      shoring_common::numberParam(pnh, "ready_timeout_s", 10.0, 0.01, 3600.0);
 
   scan_pub_ = nh.advertise<sensor_msgs::LaserScan>("scan", 10);
   diagnostics_pub_ = nh.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 5);
@@ -88,10 +70,11 @@ Lms100Node::Lms100Node(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
     publishScan(telegram, config);
   });
   diagnostics_timer_ = nh.createTimer(ros::Duration(1.0), &Lms100Node::publishDiagnostics, this);
-  ROS_INFO("%s: LMS100 at %s:%s, frame %s, ranges %.2f-%.2f m", ros::this_node::getName().c_str(),
-           options_.host.c_str(),
-           port_param_.empty() ? std::to_string(port).c_str() : ("$" + port_param_).c_str(),
-           frame_id_.c_str(), limits_.range_min_m, limits_.range_max_m);
+  ROS_INFO(
+      "%s: LMS100 at %s:%s, frame %s, ranges %.2f-%.2f m", ros::this_node::getName().c_str(),
+      options_.host.c_str(),
+      port_param_.empty() ? std::to_string(options_.port).c_str() : ("$" + port_param_).c_str(),
+      frame_id_.c_str(), limits_.range_min_m, limits_.range_max_m);
   thread_ = std::thread([this] { driver_->run(); });
 }
 
