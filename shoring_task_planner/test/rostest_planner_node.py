@@ -12,6 +12,7 @@ import unittest
 
 import rospy
 import rostest
+from shoring_common.terms import parse_atom
 
 from shoring_msgs.msg import Plan
 
@@ -44,6 +45,8 @@ class PlannerNodeTest(unittest.TestCase):
         if expect_steps >= 0:
             self.assertEqual(plan.planning_steps, expect_steps)
         for forbidden in rospy.get_param("~forbidden", []):
+            # a whole action: an unquoted YAML list splits moveTo(tower,n,2) at its commas
+            parse_atom(forbidden)
             self.assertNotIn(forbidden, plan.action_strings)
         direction = rospy.get_param("~expect_first_level_direction", -1)
         if direction >= 0:

@@ -144,3 +144,25 @@ def test_node_offline_verifier_errors_name_the_parameter_and_the_key(tmp_path, s
         offline_verifier_from_parameters({"offline_verifier": spec}, problem)
     assert fragment in str(error.value)
     assert str(error.value).startswith("~offline_verifier")
+
+
+def test_rejected_actions_keep_the_reach_tables_impossibility():
+    """A replan that turns actions down (one failed when it was executed) only takes plans
+    away: what the reach table proves impossible stays so, and is answered before a search."""
+    from shoring_task_planner.generate import make_problem_text
+    from shoring_task_planner.problem_io import load_problem_text
+    from shoring_task_planner.ros.planner_node import (
+        RejectingVerifier,
+        offline_verifier_from_parameters,
+    )
+
+    problem = load_problem_text(make_problem_text(8, 2, 4, 2), "tower8.yaml")
+    _, reach = offline_verifier_from_parameters({"offline_verifier": f"reach:{REACH_P4}"}, problem)
+    expected = reach.impossibility(problem)
+    assert expected is not None and expected.level == 8
+    rejecting = RejectingVerifier(reach, [("moveTo", "tower", "n", 1)])
+    assert rejecting.impossibility(problem).message == expected.message
+    # a verifier that proves nothing, or none at all: the search decides
+    thesis = RejectingVerifier(make_verifier("thesis", problem), [("moveTo", "tower", "n", 1)])
+    assert thesis.impossibility(problem) is None
+    assert RejectingVerifier(None, []).impossibility(problem) is None

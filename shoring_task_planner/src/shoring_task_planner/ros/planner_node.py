@@ -15,7 +15,8 @@ Parameters (private):
                                  | thesis+reach:TABLE.yaml (a reachability table, path as the
                                  CLI's: absolute, e.g. $(find pkg)/..., or relative to the
                                  node's working directory); a reach table that proves the
-                                 tower impossible publishes that before any search
+                                 tower impossible publishes that before any search (also
+                                 for ~plan_from_state, with rejected_actions or not)
   ~server_wait_s (float, 5.0)    how long to wait for the server to come up
   ~answer_timeout_s (float, 30.0)  how long to wait for one check
   ~fault_retry_s (float, 0.0)    on a fault of the geometric check (server missing, died, frozen,
@@ -93,6 +94,12 @@ class RejectingVerifier:
         self.verifier = verifier
         self.rejected = frozenset(tuple(a) for a in rejected)
         self.rejected_calls = 0
+
+    def impossibility(self, problem):
+        """The wrapped verifier's proof that ``problem`` has no plan, or None: turning actions
+        down only takes plans away, so what it proves impossible stays impossible."""
+        inner = getattr(self.verifier, "impossibility", None)
+        return inner(problem) if inner else None
 
     def __call__(self, state, action):
         if action in self.rejected:
@@ -235,7 +242,8 @@ class PlannerNode:
             verifier = RejectingVerifier(verifier, rejected_actions)
         max_length = self.max_length if problem is self.problem else -1
         max_seconds = self.max_seconds
-        impossible = getattr(verifier, "impossibility", None)  # the offline reach table's
+        # the offline reach table's, also through RejectingVerifier
+        impossible = getattr(verifier, "impossibility", None)
         impossible = impossible(problem) if impossible else None
         if impossible is not None:
             bound = problem.length_bound if max_length < 0 else max_length
