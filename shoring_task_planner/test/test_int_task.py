@@ -19,7 +19,10 @@ from shoring_task_planner.search.best_first import best_first
 from shoring_task_planner.verifiers import CachingVerifier
 
 NONE = SearchOptions.parse("none")
-RULE = shoring.ThesisPlacementRule()
+# The rule numbers positions as make_problem and the grounding do: tower()'s 8 positions,
+# of which the odd ones face a slot, and the 4 of the thesis (all four face one).
+RULE = shoring.ThesisPlacementRule(robot_positions=8)
+RULE_P4 = shoring.ThesisPlacementRule(robot_positions=4)
 FILES = [
     "shoring_table6_1_variant2.yaml",
     "shoring_table6_1_variant4.yaml",
@@ -193,11 +196,11 @@ def test_astar_proves_no_shorter_plan_of_a_3_level_tower_exists():
 def test_symmetry_gives_the_same_length_as_the_plain_search():
     problem = tower(2, positions=4)
     task = IntTask(problem, symmetric=False)
-    with_symmetry = run_search("astar", problem, NONE, RULE, heuristic="hmax")
+    with_symmetry = run_search("astar", problem, NONE, RULE_P4, heuristic="hmax")
     plain = best_first(
         problem,
         NONE,
-        RULE,
+        RULE_P4,
         None,
         SearchLimits(),
         None,
@@ -217,12 +220,12 @@ class _NoHeapB1:
     declaring ``symmetric``."""
 
     def query_key(self, state, action):
-        return (action,) if action[0] == "moveTo" else RULE.query_key(state, action)
+        return (action,) if action[0] == "moveTo" else RULE_P4.query_key(state, action)
 
     def __call__(self, state, action):
         if action[:3] == ("moveTo", "heap", "b1"):
             return Verdict(False, "b1 is out of reach")
-        return RULE(state, action)
+        return RULE_P4(state, action)
 
 
 @pytest.mark.parametrize("checks", ["lazy", "eager"])
@@ -235,7 +238,7 @@ def test_a_verifier_that_tells_blocks_apart_turns_symmetry_off(checks):
     assert result.found and len(result.plan) == 9
     assert not any(a[:3] == ("moveTo", "heap", "b1") for a in result.plan)
     # The thesis rule through the cache keeps its symmetry.
-    cached = run_search("astar", problem, NONE, CachingVerifier(RULE), heuristic="hmax")
+    cached = run_search("astar", problem, NONE, CachingVerifier(RULE_P4), heuristic="hmax")
     assert cached.extra["symmetric_objects"] == 3 and len(cached.plan) == 9
 
 
@@ -320,3 +323,15 @@ def test_astar_with_trips_expands_little_more_than_the_plan():
         hmax = run_search("astar", problem, NONE, None, heuristic="hmax")
         assert len(trips.plan) == len(hmax.plan) == 9 * levels
         assert trips.expansions < hmax.expansions // 5
+
+
+@pytest.mark.parametrize("checks", ["lazy", "eager"])
+def test_astar_places_from_the_positions_that_face_the_slots_of_8(checks):
+    """Of 8 tower positions the odd ones face the slots (the grounding's numbering): a plan
+    that stood at 2 or 4 to put a block, as the thesis's numbering of 4 would, could not be
+    executed."""
+    problem = tower(2)
+    result = run_search("astar", problem, NONE, RULE, heuristic="hmax", checks=checks)
+    assert result.found and reaches_goal(problem, result.plan)
+    stands = {a[3] for a in result.plan if a[:3] == ("moveTo", "tower", "n")}
+    assert stands and stands <= {1, 3, 5, 7}, result.plan
