@@ -6,6 +6,7 @@
 #include <std_msgs/Bool.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 
@@ -16,6 +17,40 @@ namespace shoring_nav {
 
 // A NaN or zero rate would make a timer that never fires: every number is checked.
 using shoring_common::numberParam;
+
+void DiffDriveSimNode::readBoxes() {
+  XmlRpc::XmlRpcValue boxes;
+  if (!pnh_.getParam("boxes", boxes)) return;
+  // XmlRpcValue's conversions throw XmlRpcException, no std::exception, on a value of another
+  // type: every type is checked before a value is taken.
+  const std::string form = pnh_.resolveName("boxes") + ": give [[x, y, yaw, size_x, size_y], ...]";
+  if (boxes.getType() != XmlRpc::XmlRpcValue::TypeArray) throw std::invalid_argument(form);
+  for (int i = 0; i < boxes.size(); ++i) {
+    XmlRpc::XmlRpcValue& box = boxes[i];
+    if (box.getType() != XmlRpc::XmlRpcValue::TypeArray || box.size() != 5) {
+      throw std::invalid_argument(form + "; box " + std::to_string(i) + " is not 5 numbers");
+    }
+    double v[5];
+    for (int k = 0; k < 5; ++k) {
+      const auto type = box[k].getType();
+      if (type == XmlRpc::XmlRpcValue::TypeInt) {
+        v[k] = int(box[k]);
+      } else if (type == XmlRpc::XmlRpcValue::TypeDouble) {
+        v[k] = double(box[k]);
+      } else {
+        throw std::invalid_argument(form + "; box " + std::to_string(i) + " holds no number");
+      }
+    }
+    // within the start pose's bounds, and a box of some size
+    const bool placed = std::abs(v[0]) <= 1e6 && std::abs(v[1]) <= 1e6 && std::abs(v[2]) <= 100;
+    if (!placed || !(v[3] > 0 && v[3] <= 1e6) || !(v[4] > 0 && v[4] <= 1e6)) {
+      throw std::invalid_argument(form + "; box " + std::to_string(i) +
+                                  " is out of range or not finite (|x|, |y| <= 1e6 m, |yaw| <= "
+                                  "100 rad, sizes in (0, 1e6] m)");
+    }
+    sim_->addBox({"box" + std::to_string(i), {v[0], v[1], v[2]}, v[3], v[4]});
+  }
+}
 
 DiffDriveSimNode::DiffDriveSimNode(const OccupancyMap& world, const ros::NodeHandle& pnh)
     : pnh_(pnh) {
@@ -32,19 +67,7 @@ DiffDriveSimNode::DiffDriveSimNode(const OccupancyMap& world, const ros::NodeHan
   start.y = numberParam(pnh_, "y", 1.0, -1e6, 1e6);
   start.yaw = numberParam(pnh_, "yaw", 0.0, -100.0, 100.0);
   sim_->setPose(start);
-  XmlRpc::XmlRpcValue boxes;
-  if (pnh_.getParam("boxes", boxes)) {
-    for (int i = 0; i < boxes.size(); ++i) {
-      auto num = [&](int k) {
-        XmlRpc::XmlRpcValue& v = boxes[i][k];
-        return v.getType() == XmlRpc::XmlRpcValue::TypeInt ? double(int(v)) : double(v);
-      };
-      if (boxes[i].size() != 5) {
-        throw std::invalid_argument("~boxes: each box is [x, y, yaw, size_x, size_y]");
-      }
-      sim_->addBox({"box" + std::to_string(i), {num(0), num(1), num(2)}, num(3), num(4)});
-    }
-  }
+  readBoxes();
   odom_frame_ = shoring_common::typedParam(pnh_, "odom_frame", "odom");
   base_frame_ = shoring_common::typedParam(pnh_, "base_frame", "base_link");
   laser_frame_ = shoring_common::typedParam(pnh_, "laser_frame", "laser_link");  // the URDF's

@@ -25,6 +25,7 @@ class DiffDriveSimNode {
   DiffDriveSimNode(const OccupancyMap& world, const ros::NodeHandle& pnh);
 
  private:
+  void readBoxes();  // ~boxes into the simulation, every number checked
   void onCmd(const geometry_msgs::Twist::ConstPtr& msg);
   void step();
   void publishScan();
