@@ -15,61 +15,66 @@
 
 namespace shoring_nav {
 
-namespace {
+// A NaN or zero rate would make a timer that never fires: every number is checked.
+using shoring_common::numberParam;
 
-// A finite number in [low, high]: a NaN or zero rate would make a timer that never fires.
-double number(const ros::NodeHandle& pnh, const std::string& name, double fallback, double low,
-              double high) {
-  const double value = shoring_common::typedParam<double>(pnh, name, fallback);
-  if (!std::isfinite(value) || value < low || value > high) {
-    throw std::invalid_argument(pnh.resolveName(name) + " is " + std::to_string(value) +
-                                ": give a finite number in [" + std::to_string(low) + ", " +
-                                std::to_string(high) + "]");
+void DiffDriveSimNode::readBoxes() {
+  XmlRpc::XmlRpcValue boxes;
+  if (!pnh_.getParam("boxes", boxes)) return;
+  // XmlRpcValue's conversions throw XmlRpcException, no std::exception, on a value of another
+  // type: every type is checked before a value is taken.
+  const std::string form = pnh_.resolveName("boxes") + ": give [[x, y, yaw, size_x, size_y], ...]";
+  if (boxes.getType() != XmlRpc::XmlRpcValue::TypeArray) throw std::invalid_argument(form);
+  for (int i = 0; i < boxes.size(); ++i) {
+    XmlRpc::XmlRpcValue& box = boxes[i];
+    if (box.getType() != XmlRpc::XmlRpcValue::TypeArray || box.size() != 5) {
+      throw std::invalid_argument(form + "; box " + std::to_string(i) + " is not 5 numbers");
+    }
+    double v[5];
+    for (int k = 0; k < 5; ++k) {
+      const auto type = box[k].getType();
+      if (type == XmlRpc::XmlRpcValue::TypeInt) {
+        v[k] = int(box[k]);
+      } else if (type == XmlRpc::XmlRpcValue::TypeDouble) {
+        v[k] = double(box[k]);
+      } else {
+        throw std::invalid_argument(form + "; box " + std::to_string(i) + " holds no number");
+      }
+    }
+    // within the start pose's bounds, and a box of some size
+    const bool placed = std::abs(v[0]) <= 1e6 && std::abs(v[1]) <= 1e6 && std::abs(v[2]) <= 100;
+    if (!placed || !(v[3] > 0 && v[3] <= 1e6) || !(v[4] > 0 && v[4] <= 1e6)) {
+      throw std::invalid_argument(form + "; box " + std::to_string(i) +
+                                  " is out of range or not finite (|x|, |y| <= 1e6 m, |yaw| <= "
+                                  "100 rad, sizes in (0, 1e6] m)");
+    }
+    sim_->addBox({"box" + std::to_string(i), {v[0], v[1], v[2]}, v[3], v[4]});
   }
-  return value;
 }
-
-}  // namespace
 
 DiffDriveSimNode::DiffDriveSimNode(const OccupancyMap& world, const ros::NodeHandle& pnh)
     : pnh_(pnh) {
   LaserParams laser;
-  laser.mount.x = number(pnh_, "laser_x", 0.43, -10.0, 10.0);  // the URDF's laser_joint
-  const double beams = number(pnh_, "laser_beams", 541, 2, 100000);
-  if (beams != std::floor(beams)) {
-    throw std::invalid_argument(pnh_.resolveName("laser_beams") + " must be an integer");
-  }
-  laser.beams = int(beams);
-  laser.range_max_m = number(pnh_, "laser_range_max", 20.0, 0.01, 1000.0);
-  laser.noise_stddev_m = number(pnh_, "laser_noise", 0.0, 0.0, 10.0);
+  laser.mount.x = numberParam(pnh_, "laser_x", 0.43, -10.0, 10.0);  // the URDF's laser_joint
+  laser.beams = shoring_common::integerParam(pnh_, "laser_beams", 541, 2, 100000);
+  laser.range_max_m = numberParam(pnh_, "laser_range_max", 20.0, 0.01, 1000.0);
+  laser.noise_stddev_m = numberParam(pnh_, "laser_noise", 0.0, 0.0, 10.0);
   DiffDriveParams params;
   params.footprint = readFootprint(pnh_, "footprint", 0.3);
   sim_ = std::make_unique<DiffDriveSim>(world, params, laser);
   Pose2D start;
-  start.x = number(pnh_, "x", 1.0, -1e6, 1e6);
-  start.y = number(pnh_, "y", 1.0, -1e6, 1e6);
-  start.yaw = number(pnh_, "yaw", 0.0, -100.0, 100.0);
+  start.x = numberParam(pnh_, "x", 1.0, -1e6, 1e6);
+  start.y = numberParam(pnh_, "y", 1.0, -1e6, 1e6);
+  start.yaw = numberParam(pnh_, "yaw", 0.0, -100.0, 100.0);
   sim_->setPose(start);
-  XmlRpc::XmlRpcValue boxes;
-  if (pnh_.getParam("boxes", boxes)) {
-    for (int i = 0; i < boxes.size(); ++i) {
-      auto num = [&](int k) {
-        XmlRpc::XmlRpcValue& v = boxes[i][k];
-        return v.getType() == XmlRpc::XmlRpcValue::TypeInt ? double(int(v)) : double(v);
-      };
-      if (boxes[i].size() != 5) {
-        throw std::invalid_argument("~boxes: each box is [x, y, yaw, size_x, size_y]");
-      }
-      sim_->addBox({"box" + std::to_string(i), {num(0), num(1), num(2)}, num(3), num(4)});
-    }
-  }
+  readBoxes();
   odom_frame_ = shoring_common::typedParam(pnh_, "odom_frame", "odom");
   base_frame_ = shoring_common::typedParam(pnh_, "base_frame", "base_link");
   laser_frame_ = shoring_common::typedParam(pnh_, "laser_frame", "laser_link");  // the URDF's
   // off when robot_state_publisher sends the URDF's mount
   const bool publish_laser_tf = shoring_common::typedParam<bool>(pnh_, "publish_laser_tf", true);
-  const double rate = number(pnh_, "rate", 50.0, 0.1, 1000.0);
-  const double scan_rate = number(pnh_, "scan_rate", 10.0, 0.1, 1000.0);
+  const double rate = numberParam(pnh_, "rate", 50.0, 0.1, 1000.0);
+  const double scan_rate = numberParam(pnh_, "scan_rate", 10.0, 0.1, 1000.0);
   odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
   truth_pub_ = pnh_.advertise<nav_msgs::Odometry>("ground_truth", 10);
   scan_pub_ = nh_.advertise<sensor_msgs::LaserScan>("scan", 5);
