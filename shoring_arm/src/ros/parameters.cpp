@@ -2,10 +2,12 @@
 
 #include <ros/package.h>
 
-#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
+
+#include "shoring_common/ros_param.h"
 
 namespace shoring_arm::ros_parameters {
 
@@ -29,20 +31,15 @@ std::string robotDescription(ros::NodeHandle& nh, ros::NodeHandle& private_nh) {
   return text.str();
 }
 
-// ~name, checked: finite and within [low, high].
+// ~name, checked by shoring_common's reader (a text, NaN, an infinity or a number out of
+// [low, high] named with its range), as the InputError the node stops on.
 double number(const ros::NodeHandle& nh, const std::string& name, double fallback, double low,
               double high) {
-  double value = fallback;
-  if (nh.hasParam(name) && !nh.getParam(name, value)) {
-    throw InputError("~" + name + " must be a number");
+  try {
+    return shoring_common::numberParam(nh, name, fallback, low, high);
+  } catch (const std::invalid_argument& error) {
+    throw InputError(error.what());
   }
-  if (!std::isfinite(value) || value < low || value > high) {
-    std::ostringstream text;
-    text << "~" << name << " is " << value << ", not a finite number in [" << low << ", " << high
-         << "]";
-    throw InputError(text.str());
-  }
-  return value;
 }
 
 std::vector<std::string> unknownParameters(const ros::NodeHandle& nh,

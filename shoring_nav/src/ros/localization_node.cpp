@@ -8,33 +8,21 @@
 #include <stdexcept>
 #include <vector>
 
+#include "shoring_common/ros_param.h"
 #include "shoring_nav/ros/ros_glue.h"
 
 namespace shoring_nav {
 
 namespace {
-// Typed reads: a parameter of the wrong type is an error naming it, never the default.
+using shoring_common::integerParam;
+using shoring_common::numberParam;
+
+// A frame name or mode: a text, and not an empty one.
 std::string text(const ros::NodeHandle& pnh, const std::string& name, const std::string& fallback) {
-  std::string value = fallback;
-  if (pnh.hasParam(name) && (!pnh.getParam(name, value) || value.empty()))
+  const std::string value = shoring_common::typedParam(pnh, name, fallback);
+  if (value.empty())
     throw std::invalid_argument(pnh.resolveName(name) + " must be a non-empty text");
   return value;
-}
-
-double number(const ros::NodeHandle& pnh, const std::string& name, double fallback) {
-  double value = fallback;
-  if (pnh.hasParam(name) && !pnh.getParam(name, value))
-    throw std::invalid_argument(pnh.resolveName(name) + " must be a number");
-  return value;
-}
-
-// Read as a number first: roscpp would round a double into an int without a word.
-int integer(const ros::NodeHandle& pnh, const std::string& name, int fallback) {
-  const double value = number(pnh, name, fallback);
-  if (!(std::abs(value) <= 1e9) || value != std::floor(value))
-    throw std::invalid_argument(pnh.resolveName(name) + " is " + std::to_string(value) +
-                                ": give an integer");
-  return static_cast<int>(value);
 }
 }  // namespace
 
@@ -42,48 +30,40 @@ LocalizationNode::LocalizationNode() : pnh_("~"), tf_listener_(tf_buffer_) {
   global_frame_ = text(pnh_, "global_frame_id", "map");
   odom_frame_ = text(pnh_, "odom_frame_id", "odom");
   base_frame_ = text(pnh_, "base_frame_id", "base_link");
-  transform_tolerance_ = number(pnh_, "transform_tolerance", 0.1);
-  if (!(transform_tolerance_ >= 0.0 && transform_tolerance_ <= 100.0))
-    throw std::invalid_argument(pnh_.resolveName("transform_tolerance") + " is " +
-                                std::to_string(transform_tolerance_) + ": give 0..100 s");
-  params_.min_particles = integer(pnh_, "min_particles", params_.min_particles);
-  params_.max_particles = integer(pnh_, "max_particles", params_.max_particles);
-  params_.kld_err = number(pnh_, "kld_err", params_.kld_err);
-  params_.kld_z = number(pnh_, "kld_z", params_.kld_z);
-  params_.update_min_d = number(pnh_, "update_min_d", params_.update_min_d);
-  params_.update_min_a = number(pnh_, "update_min_a", params_.update_min_a);
-  params_.resample_interval = integer(pnh_, "resample_interval", params_.resample_interval);
-  params_.odom_alpha1 = number(pnh_, "odom_alpha1", params_.odom_alpha1);
-  params_.odom_alpha2 = number(pnh_, "odom_alpha2", params_.odom_alpha2);
-  params_.odom_alpha3 = number(pnh_, "odom_alpha3", params_.odom_alpha3);
-  params_.odom_alpha4 = number(pnh_, "odom_alpha4", params_.odom_alpha4);
-  params_.laser_z_hit = number(pnh_, "laser_z_hit", params_.laser_z_hit);
-  params_.laser_z_rand = number(pnh_, "laser_z_rand", params_.laser_z_rand);
-  params_.laser_sigma_hit = number(pnh_, "laser_sigma_hit", params_.laser_sigma_hit);
-  params_.laser_likelihood_max_dist =
-      number(pnh_, "laser_likelihood_max_dist", params_.laser_likelihood_max_dist);
-  params_.laser_max_beams = integer(pnh_, "laser_max_beams", params_.laser_max_beams);
+  transform_tolerance_ = numberParam(pnh_, "transform_tolerance", 0.1, 0.0, 100.0);
+  // The particle filter's ranges (checkParticleFilterParams), so that the error names the
+  // parameter as set; that check still refuses the open bounds and min_particles >
+  // max_particles.
+  ParticleFilterParams& p = params_;
+  p.min_particles = integerParam(pnh_, "min_particles", p.min_particles, 1, kMaxParticles);
+  p.max_particles = integerParam(pnh_, "max_particles", p.max_particles, 1, kMaxParticles);
+  p.kld_err = numberParam(pnh_, "kld_err", p.kld_err, 0.0, 1.0);
+  p.kld_z = numberParam(pnh_, "kld_z", p.kld_z, 0.0, 1.0);
+  p.update_min_d = numberParam(pnh_, "update_min_d", p.update_min_d, 0.0, 100.0);
+  p.update_min_a = numberParam(pnh_, "update_min_a", p.update_min_a, 0.0, 2 * M_PI);
+  p.resample_interval = integerParam(pnh_, "resample_interval", p.resample_interval, 1, 1000);
+  p.odom_alpha1 = numberParam(pnh_, "odom_alpha1", p.odom_alpha1, 0.0, 10.0);
+  p.odom_alpha2 = numberParam(pnh_, "odom_alpha2", p.odom_alpha2, 0.0, 10.0);
+  p.odom_alpha3 = numberParam(pnh_, "odom_alpha3", p.odom_alpha3, 0.0, 10.0);
+  p.odom_alpha4 = numberParam(pnh_, "odom_alpha4", p.odom_alpha4, 0.0, 10.0);
+  p.laser_z_hit = numberParam(pnh_, "laser_z_hit", p.laser_z_hit, 0.0, 1.0);
+  p.laser_z_rand = numberParam(pnh_, "laser_z_rand", p.laser_z_rand, 0.0, 1.0);
+  p.laser_sigma_hit = numberParam(pnh_, "laser_sigma_hit", p.laser_sigma_hit, 0.0, 10.0);
+  p.laser_likelihood_max_dist =
+      numberParam(pnh_, "laser_likelihood_max_dist", p.laser_likelihood_max_dist, 0.0, 100.0);
+  p.laser_max_beams = integerParam(pnh_, "laser_max_beams", p.laser_max_beams, 1, 100000);
   const std::string resampling = text(pnh_, "resampling", "kld");
   if (resampling != "kld" && resampling != "fixed") {
     throw std::invalid_argument("~resampling must be 'kld' or 'fixed', not '" + resampling + "'");
   }
   params_.adaptive = resampling == "kld";
   checkParticleFilterParams(params_);  // at start-up, not when the map arrives
-  initial_.x = number(pnh_, "initial_pose_x", 0.0);
-  initial_.y = number(pnh_, "initial_pose_y", 0.0);
-  initial_.yaw = number(pnh_, "initial_pose_a", 0.0);
-  initial_cov_[0] = number(pnh_, "initial_cov_xx", 0.25);
-  initial_cov_[1] = number(pnh_, "initial_cov_yy", 0.25);
-  initial_cov_[2] = number(pnh_, "initial_cov_aa", std::pow(M_PI / 12, 2));
-  const char* names[] = {"initial_pose_x", "initial_pose_y", "initial_pose_a",
-                         "initial_cov_xx", "initial_cov_yy", "initial_cov_aa"};
-  const double values[] = {initial_.x,      initial_.y,      initial_.yaw,
-                           initial_cov_[0], initial_cov_[1], initial_cov_[2]};
-  for (int k = 0; k < 6; ++k) {
-    if (!(std::abs(values[k]) <= 1e6) || (k >= 3 && values[k] < 0.0))
-      throw std::invalid_argument(pnh_.resolveName(names[k]) + " is " + std::to_string(values[k]) +
-                                  ": give a finite number" + (k >= 3 ? " >= 0" : ""));
-  }
+  initial_.x = numberParam(pnh_, "initial_pose_x", 0.0, -1e6, 1e6);
+  initial_.y = numberParam(pnh_, "initial_pose_y", 0.0, -1e6, 1e6);
+  initial_.yaw = numberParam(pnh_, "initial_pose_a", 0.0, -1e6, 1e6);
+  initial_cov_[0] = numberParam(pnh_, "initial_cov_xx", 0.25, 0.0, 1e6);
+  initial_cov_[1] = numberParam(pnh_, "initial_cov_yy", 0.25, 0.0, 1e6);
+  initial_cov_[2] = numberParam(pnh_, "initial_cov_aa", std::pow(M_PI / 12, 2), 0.0, 1e6);
   pose_pub_ = nh_.advertise<geometry_msgs::PoseWithCovarianceStamped>("amcl_pose", 2, true);
   cloud_pub_ = nh_.advertise<geometry_msgs::PoseArray>("particlecloud", 2, true);
   map_sub_ = nh_.subscribe("map", 1, &LocalizationNode::onMap, this);
