@@ -843,6 +843,27 @@ NODE_CASES = [
         },
     ),
     Case(
+        "arm_driver replay speed below 0.001 on a simulated bus",
+        "shoring_can_driver",
+        "arm_driver",
+        [],
+        1,
+        "replay_speed is 1e-04: give 0 (as fast as possible) or a speed factor in [0.001, 1e+06]",
+        {"simulate": True, "replay_speed": 0.0001},
+    ),
+    Case(
+        "arm_driver replay speed above 1e6",
+        "shoring_can_driver",
+        "arm_driver",
+        [],
+        1,
+        "replay_speed is 1e+07",
+        {
+            "bus": lambda tmp: "replay:" + written("f.log", "(1.0) can0 123#00\n")(tmp),
+            "replay_speed": 1e7,
+        },
+    ),
+    Case(
         "base_driver wheel speed above the drives'",
         "shoring_can_driver",
         "base_driver",

@@ -2,7 +2,6 @@
 
 #include <ros/package.h>
 
-#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -28,9 +27,12 @@ shoring_common::BusUri busParameter(ros::NodeHandle& pnh, const std::string& def
 std::unique_ptr<CanTransport> openBus(ros::NodeHandle& pnh, const shoring_common::BusUri& bus) {
   const std::string record = shoring_common::typedParam<std::string>(pnh, "record", "");
   const double speed = shoring_common::typedParam<double>(pnh, "replay_speed", 1.0);
-  if (!std::isfinite(speed) || speed < 0) {
-    throw CanError(pnh.resolveName("replay_speed") + " is " + std::to_string(speed) +
-                   ": give a finite speed >= 0 (0: as fast as possible)");
+  // Checked whatever the bus, so that a wrong speed stops the node before a replay would.
+  if (speed != 0.0 && !(speed >= kMinReplaySpeed && speed <= kMaxReplaySpeed)) {
+    throw CanError(pnh.resolveName("replay_speed") + " is " + shoring_common::numberText(speed) +
+                   ": give 0 (as fast as possible) or a speed factor in [" +
+                   shoring_common::numberText(kMinReplaySpeed) + ", " +
+                   shoring_common::numberText(kMaxReplaySpeed) + "]");
   }
   auto transport = makeTransport(bus, record, speed);
   transport->open();
