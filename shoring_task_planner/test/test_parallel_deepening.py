@@ -23,6 +23,7 @@ from shoring_task_planner.search import (
     run_search,
 )
 from shoring_task_planner.strips import Domain, Operator, Problem
+from shoring_task_planner.verifiers import CachingVerifier
 
 
 def assert_same_as_id(sequential, parallel):
@@ -110,6 +111,65 @@ def test_pid_equals_id_on_random_small_problems():
             subtrees=rng.choice([None, 1, 3, 50]),
         )
         assert_same_as_id(sequential, parallel)
+
+
+class CountingVerifier:
+    """Counts the checks it is asked and turns down (its COUNTERS), in whichever process."""
+
+    COUNTERS = ("asked", "turned_down")
+
+    def __init__(self, verifier):
+        self.verifier = verifier
+        self.asked = self.turned_down = 0
+
+    def __call__(self, state, action):
+        self.asked += 1
+        feasible = self.verifier(state, action)
+        self.turned_down += not feasible
+        return feasible
+
+
+@pytest.mark.parametrize("workers", [1, 2, 3])
+def test_pid_verifier_counts_cover_the_workers(workers):
+    """Bounds 1..6, all exhausted, each one subtree: the workers search the same trees as
+    id, so the verifier is asked the same checks as by id, though in other processes."""
+    problem = load_problem(problem_path("logistics_table6_3_variant3.yaml"))
+    sequential = CountingVerifier(HashedVerifier(3, 0.2))
+    expected = run_search("id", problem, verifier=sequential, length_bound=6)
+    assert expected.status == "exhausted" and sequential.turned_down > 0
+    parallel = CountingVerifier(HashedVerifier(3, 0.2))
+    result = parallel_iterative_deepening(
+        problem, verifier=parallel, length_bound=6, workers=workers, subtrees=1
+    )
+    assert_same_as_id(expected, result)
+    assert (parallel.asked, parallel.turned_down) == (sequential.asked, sequential.turned_down)
+    assert parallel.asked == expected.geometric_checks
+    assert result.extra["parallel"]["stopped_runs"] == 0
+
+
+def test_pid_counts_of_a_caching_verifier_cover_the_worker():
+    """One worker forked before any check: its cache sees the checks of id in id's order."""
+    problem = load_problem(problem_path("logistics_table6_3_variant3.yaml"))
+    sequential = CachingVerifier(CountingVerifier(HashedVerifier(5, 0.2)))
+    run_search("id", problem, verifier=sequential, length_bound=6)
+    parallel = CachingVerifier(CountingVerifier(HashedVerifier(5, 0.2)))
+    parallel_iterative_deepening(problem, verifier=parallel, length_bound=6, workers=1, subtrees=1)
+    assert sequential.hits > 0
+    assert (parallel.calls, parallel.hits) == (sequential.calls, sequential.hits)
+    assert parallel.verifier.asked == sequential.verifier.asked == sequential.calls
+
+
+def test_cli_pid_reports_the_verifier_calls_of_every_process(capsys):
+    """Per-process caches can only ask more than id's one cache, never fewer."""
+    path = problem_path("shoring_table6_1_variant3.yaml")
+    common = ["--verifier", "thesis", "--cache-checks", "--max-length", "7", "--json"]
+    main([path, "--search", "id", *common])
+    expected = json.loads(capsys.readouterr().out)
+    main([path, "--search", "pid", "--workers", "2", *common])
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["geometric_checks"] == expected["geometric_checks"]
+    assert summary["verifier_calls"] >= expected["verifier_calls"] > 0
+    assert summary["parallel"]["stopped_runs"] == 0
 
 
 def test_pid_reports_no_plan_within_the_bound():

@@ -105,8 +105,11 @@ class CachingVerifier:
     needs (``query_key(state, action)``: the same base goal among the same obstacles,
     the same put over the same tower) is keyed by that instead, so one answer serves
     every pair that needs the same geometry. Counts: ``calls`` reached the wrapped
-    verifier, ``hits`` were answered from memory. Exceptions are not kept. Thread-safe.
+    verifier, ``hits`` were answered from memory (``COUNTERS``: pid adds its workers' to
+    them). Exceptions are not kept. Thread-safe.
     """
+
+    COUNTERS = ("calls", "hits")
 
     def __init__(self, verifier):
         self.verifier = verifier

@@ -90,6 +90,8 @@ class RejectingVerifier:
     ``verifier`` (None: no check) about all others. ROS-free; ``rejected_calls`` counts the
     candidates it turned down itself."""
 
+    COUNTERS = ("rejected_calls",)  # parallel deepening adds its workers' to it
+
     def __init__(self, verifier, rejected):
         self.verifier = verifier
         self.rejected = frozenset(tuple(a) for a in rejected)

@@ -27,7 +27,13 @@ did); stopped runs report nothing.
 
 The processes are forked (POSIX), so the problem and the verifier are inherited, not
 pickled; a verifier that talks to a server from its process cannot be used (the planner
-node does not offer ``pid``). A ``CachingVerifier`` then caches per process.
+node does not offer ``pid``). A ``CachingVerifier`` then caches per process. A verifier's
+own counters (the integer attributes its class names in ``COUNTERS``, such as a
+``CachingVerifier``'s ``calls`` and ``hits``, and those of the verifiers it wraps as
+``.verifier``) would count only the parent's checks: each worker sends what its runs added
+with their results, and the parent adds it to its verifier, so they count the checks of the
+whole search. A stopped worker's runs report nothing (``extra["parallel"]["stopped_runs"]``
+counts the messages of subtrees it had; 0: the counters are complete).
 ``SearchLimits.max_steps`` caps each subtree's run.
 """
 
@@ -84,12 +90,33 @@ class _Bound:
     ended: float = 0.0
 
 
+def _verifier_counts(verifier):
+    """The counters of ``verifier`` and of the verifiers it wraps: {(depth, name): value}."""
+    counts, depth = {}, 0
+    while verifier is not None:
+        for name in getattr(type(verifier), "COUNTERS", ()):
+            counts[(depth, name)] = getattr(verifier, name)
+        verifier, depth = getattr(verifier, "verifier", None), depth + 1
+    return counts
+
+
+def _add_counts(verifier, added):
+    """Add a worker's ``_verifier_counts`` differences to the parent's verifier."""
+    depth = 0
+    while verifier is not None:
+        for name in getattr(type(verifier), "COUNTERS", ()):
+            setattr(verifier, name, getattr(verifier, name) + added.get((depth, name), 0))
+        verifier, depth = getattr(verifier, "verifier", None), depth + 1
+
+
 def _worker_loop(compiled, options, verifier, limits, connection):
     """Search the subtrees of each message in order, up to the first that is not exhausted,
-    and send their results back in one message (a message costs a wake-up of the parent)."""
+    and send their results back in one message (a message costs a wake-up of the parent),
+    with what the runs added to the verifier's counters."""
     while True:
         bound, nodes, max_seconds = connection.recv()
         began = time.perf_counter()
+        before = _verifier_counts(verifier)
         results = []
         try:
             for prefix, table in nodes:
@@ -103,7 +130,8 @@ def _worker_loop(compiled, options, verifier, limits, connection):
                     break
         except Exception as error:  # noqa: BLE001 - reported to the parent, which raises it
             results = f"{type(error).__name__}: {error}"
-        connection.send(results)
+        after = _verifier_counts(verifier)
+        connection.send((results, {key: after[key] - before[key] for key in after}))
 
 
 class _Worker:
@@ -119,10 +147,13 @@ class _Worker:
         self.tasks = []  # (bound, first, end) of the subtrees sent to it, in its order
 
     def stop(self):
+        """Terminate it; the number of messages it had not answered."""
+        unanswered = len(self.tasks)
         self.tasks = []
         self.process.terminate()
         self.process.join()
         self.connection.close()
+        return unanswered
 
     def describe(self):
         return f"worker {self.number} (pid {self.process.pid})"
@@ -185,6 +216,7 @@ class _Search:
         self.answer = None  # smallest key whose run did not exhaust its subtree
         self.work_steps = 0
         self.subtrees = 0
+        self.stopped_runs = 0  # messages whose runs' verifier counts are lost
 
     # -- the order of subtrees -------------------------------------------------------------
     def _remaining_s(self):
@@ -263,7 +295,7 @@ class _Search:
         for slot, worker in enumerate(self.workers):
             # A worker searches its subtrees in order: all of them come after the answer.
             if worker is not None and worker.tasks and worker.tasks[0][:2] > key:
-                worker.stop()
+                self.stopped_runs += worker.stop()
                 self.workers[slot] = None
         self._check_ended(key[0])
 
@@ -361,10 +393,11 @@ class _Search:
                     continue  # stopped meanwhile: its answer is not needed
                 bound, first, end = worker.tasks[0]
                 try:
-                    results = worker.connection.recv()
+                    results, counts = worker.connection.recv()
                 except (EOFError, OSError):
                     raise self._died(worker) from None
                 worker.tasks.pop(0)
+                _add_counts(self.verifier, counts)
                 where = _describe_subtrees(bound, first, end, self.bounds[bound].nodes[first][0])
                 if isinstance(results, str):
                     raise RuntimeError(
@@ -380,7 +413,7 @@ class _Search:
     def shut_down(self):
         for worker in self.workers:
             if worker is not None:
-                worker.stop()
+                self.stopped_runs += worker.stop()
         self.workers = [None] * len(self.workers)
 
     # -- the result -------------------------------------------------------------------------
@@ -435,6 +468,7 @@ class _Search:
                     "split_depths": splits,
                     "work_steps": self.work_steps,
                     "processes_started": self.spawned,
+                    "stopped_runs": self.stopped_runs,
                 },
             },
         )
