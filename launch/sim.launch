@@ -46,12 +46,21 @@
     <arg name="use_sim_time" value="true" />
     <arg name="publish_map_odom" value="$(eval not localization)" />
     <!-- Every message goes to several nodes, most of them Python (the tf listeners of
-         dispatcher and executor decode each tf message): rates a robot uses, in simulated
-         time, so that a higher real-time factor costs no more than it must. Odometry and its
-         tf at 25 Hz, with the scan (move_base's controller runs at 20 Hz); the links' tf at
-         25 Hz (only base_link is looked up; rviz draws the arm); joint_states stays at 50 Hz. -->
+         dispatcher and executor decode each tf message): rates a robot uses, in simulated time, so that a
+         higher real-time factor costs no more than it must. Odometry and its tf at 25 Hz, with
+         the scan (move_base's controller runs at 20 Hz); the links' tf at 25 Hz (only
+         base_link and gripper_tcp are looked up; rviz draws the arm); joint_states at 25 Hz,
+         what the links' tf needs (robot_state_publisher publishes one tf per message at most;
+         the arm planner wants joint_states younger than 0.5 s, the dispatcher the arm's
+         latest position). -->
     <arg name="odom_rate_hz" value="25.0" />
     <arg name="link_tf_rate_hz" value="25.0" />
+    <arg name="joint_states_rate_hz" value="25.0" />
+    <!-- /clock goes to every node (11 here): 20 Hz, one tick per cycle of move_base's 20 Hz
+         controller timer (the fastest timer of the mission; world_model's block frames run at
+         10 Hz, the costmaps' publishers at 1-2 Hz; the other nodes wait on messages, or in
+         wall time). The stamps are whole 50 ms, so each tick is exactly one timer period. -->
+    <arg name="clock_rate_hz" value="20.0" />
   </include>
 
   <!-- navigation: shoring_nav's own parameter files -->

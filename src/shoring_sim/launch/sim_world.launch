@@ -18,8 +18,10 @@
   <!-- odom (with its tf and ground truth) per simulated second; empty: the node's default,
        50 Hz as base_driver -->
   <arg name="odom_rate_hz" default="" />
+  <!-- joint_states per simulated second; empty: the node's default, 50 Hz as base_driver -->
+  <arg name="joint_states_rate_hz" default="" />
   <!-- robot_state_publisher's tf of the arm, finger and wheel links per simulated second (at
-       most one per joint_states message, 50 Hz) -->
+       most one per joint_states message) -->
   <arg name="link_tf_rate_hz" default="50.0" />
   <param name="/use_sim_time" value="$(arg use_sim_time)" />
   <param name="robot_description" textfile="$(find shoring_description)/urdf/shoring_robot.urdf" />
@@ -50,6 +52,7 @@
     <param name="publish_map_odom" value="$(arg publish_map_odom)" />
     <param if="$(eval clock_rate_hz != '')" name="clock_rate_hz" value="$(arg clock_rate_hz)" />
     <param if="$(eval odom_rate_hz != '')" name="odom_rate_hz" value="$(arg odom_rate_hz)" />
+    <param if="$(eval joint_states_rate_hz != '')" name="joint_states_rate_hz" value="$(arg joint_states_rate_hz)" />
   </node>
   <group if="$(eval drivers == 'can')">
     <node pkg="shoring_can_driver" type="arm_driver" name="arm_driver" output="screen">

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 pytest.importorskip("shoring_msgs.msg")
-from shoring_sim.ros.sim_node import map_to_odom, next_multiple  # noqa: E402
+from shoring_sim.ros.sim_node import map_to_odom, next_multiple, sim_time  # noqa: E402
 
 from shoring_grounding.transforms import transform  # noqa: E402
 
@@ -43,3 +43,12 @@ def test_topics_with_related_rates_fall_due_at_the_same_steps():
     assert due[0.04][-3:] == [99_984, 99_992, 100_000]
     for period, steps in due.items():  # each keeps its rate (1 / 30 s is no multiple of 5 ms)
         assert len(steps) == pytest.approx(500.0 / period, abs=1)
+
+
+def test_stamps_of_a_period_are_a_whole_period_apart():
+    """robot_state_publisher takes a joint_states message only a whole period (40 ms at 25 Hz)
+    after the last one: stamps made of 5 ms steps must not come out a nanosecond short."""
+    dt, every = 0.005, 8
+    stamps = [sim_time(step * dt).to_nsec() for step in range(0, 200_001, every)]  # 1000 s
+    assert set(np.diff(stamps)) == {40_000_000}
+    assert sim_time(1234.5).secs == 1234 and sim_time(1234.5).nsecs == 500_000_000

@@ -207,6 +207,34 @@ def test_footprint_grid_check_matches_a_cell_by_cell_reference():
     assert 0 < sum(answers) < len(answers)  # both answers occur
 
 
+def test_the_base_skips_the_wall_check_only_where_no_wall_is_in_reach():
+    """SimWorld's early-out (no occupied cell near the base's cell) never hides a wall."""
+    from shoring_sim.base import footprint_hits_grid
+    from shoring_sim.occupancy import OccupancyMap, cells_near_occupied
+
+    rng = np.random.default_rng(4)
+    for res in (0.1, 0.05):
+        grid = OccupancyMap(rng.random((80, 80)) < 0.004, res, (0.0, 0.0))
+        reach = math.ceil(math.hypot(0.8, 0.5) / 2 / res) + 2  # as SimWorld's
+        near = cells_near_occupied(grid.occupied, reach)
+        rows, cols = np.nonzero(grid.occupied)
+        r, c = np.indices(grid.occupied.shape)
+        chebyshev = np.maximum(abs(r[..., None] - rows), abs(c[..., None] - cols)).min(
+            axis=-1
+        )  # to the nearest occupied cell, cell by cell
+        assert np.array_equal(near, chebyshev <= reach)
+        hits = skipped = 0
+        for _ in range(3000):
+            x, y = rng.uniform(0, 80 * res, 2)
+            pose = (x, y, rng.uniform(-math.pi, math.pi))
+            row, col = grid.cell_of(x, y)
+            if footprint_hits_grid(pose, 0.8, 0.5, grid):
+                hits += 1
+                assert near[row, col], pose
+            skipped += not near[row, col]
+        assert hits > 0 and skipped > 0  # both occur
+
+
 def block_speeds(world):
     return [
         max(map(abs, v + omega))
@@ -279,4 +307,28 @@ def test_a_standing_laser_casts_only_the_rays_a_moving_body_can_change():
     ranges = w.scan()
     assert same_ranges(ranges, w.scan_all_rays())
     assert ranges[270] == pytest.approx(1.5, abs=1e-3)
+    w.close()
+
+
+def test_a_moving_laser_gives_the_ranges_of_every_ray_cast():
+    """Driving and turning along the Willow corridor: each scan casts its rays near their last
+    ranges first and the rest over the whole range; the ranges are those of every ray cast."""
+    w = SimWorld(load_scenario(package_path("scenarios", "test_nav.yaml")), URDF)
+    scans, jumps = 0, 0
+    last = w.scan()
+    cast = w.scan_rays_cast
+    for k in range(75):  # 3 s at 25 Hz: ahead at 0.4 m/s, turning one way and back
+        for _ in range(8):
+            w.command_velocity(0.4, 0.3 if k < 38 else -0.3)
+            w.step()
+        ranges = w.scan()
+        scans += 1
+        assert same_ranges(ranges, w.scan_all_rays()), f"scan {scans} at {w.time_s:.2f} s"
+        both = np.isfinite(ranges) & np.isfinite(last)
+        jumps += np.count_nonzero(np.abs(ranges[both] - last[both]) > 0.5)
+        jumps += np.count_nonzero(np.isfinite(ranges) != np.isfinite(last))
+        last = ranges
+    assert w.base.pose[0] > 3.5  # it drove
+    assert jumps > 0  # ranges that grew past the first cast: cast again over the whole range
+    assert 541 * scans < w.scan_rays_cast - cast < 1.2 * 541 * scans
     w.close()

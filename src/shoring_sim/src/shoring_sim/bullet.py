@@ -36,4 +36,17 @@ except ImportError:
 
 from pybullet_utils import bullet_client  # noqa: E402
 
-__all__ = ["pybullet", "bullet_client"]
+
+class CachedBulletClient(bullet_client.BulletClient):
+    """A BulletClient that wraps each pybullet function once: the original builds a new
+    ``functools.partial`` on every attribute access (a few microseconds, about 1,300 times
+    per simulated second in the mission). ``disconnect`` is not kept (it ends the client)."""
+
+    def __getattr__(self, name):
+        attribute = super().__getattr__(name)
+        if name != "disconnect":
+            self.__dict__[name] = attribute
+        return attribute
+
+
+__all__ = ["pybullet", "bullet_client", "CachedBulletClient"]

@@ -230,3 +230,18 @@ def upsample(grid, factor):
     """The same map at resolution / factor (each cell split into factor x factor cells)."""
     occupied = np.repeat(np.repeat(grid.occupied, factor, axis=0), factor, axis=1)
     return OccupancyMap(occupied, grid.resolution_m / factor, grid.origin_xy_m, grid.source)
+
+
+def cells_near_occupied(occupied, reach_cells):
+    """True for each cell with an occupied cell at most ``reach_cells`` rows and columns away
+    (a square window, from 2-D prefix sums of the occupied cells)."""
+    rows, cols = occupied.shape
+    sums = np.zeros((rows + 1, cols + 1), np.int64)
+    sums[1:, 1:] = occupied.astype(np.int64).cumsum(axis=0).cumsum(axis=1)
+    r, c = np.arange(rows), np.arange(cols)
+    r0, r1 = np.clip(r - reach_cells, 0, rows), np.clip(r + reach_cells + 1, 0, rows)
+    c0, c1 = np.clip(c - reach_cells, 0, cols), np.clip(c + reach_cells + 1, 0, cols)
+    total = (
+        sums[np.ix_(r1, c1)] - sums[np.ix_(r0, c1)] - sums[np.ix_(r1, c0)] + sums[np.ix_(r0, c0)]
+    )
+    return total > 0

@@ -22,6 +22,7 @@ import logging
 import math
 import os
 from dataclasses import dataclass, field
+from operator import itemgetter
 
 import numpy as np
 
@@ -39,9 +40,9 @@ from .base import (
     footprint_hits_grid,
     rectangles_overlap,
 )
-from .bullet import bullet_client, pybullet
+from .bullet import CachedBulletClient, pybullet
 from .laser import rays_meeting_boxes
-from .occupancy import wall_boxes
+from .occupancy import cells_near_occupied, wall_boxes
 
 LOG = logging.getLogger("shoring_sim")
 
@@ -56,6 +57,9 @@ BASE_LINKS = ("forbot_body", "laser_link") + tuple(j[: -len("_joint")] for j in 
 # laser's rays skip it cheaply (rejected in the broadphase, before any narrow-phase test).
 BASE_GROUP = 0
 BASE_TOP_M = 0.36  # the URDF's forbot_body top: blocks centred higher pass over the base
+# A moving laser casts each ray first to NEAR_LAST_SCALE x its last range + NEAR_LAST_MARGIN_M
+NEAR_LAST_SCALE = 1.1
+NEAR_LAST_MARGIN_M = 0.2
 GEAR_RATIO = -1.0  # equal finger positions (the joints' axes point opposite ways)
 
 
@@ -205,7 +209,7 @@ class SimWorld:
         self.time_s = 0.0
         self.steps = 0
         self._rng = np.random.default_rng(self.params.seed)
-        self.client = bullet_client.BulletClient(connection_mode=pybullet.DIRECT)
+        self.client = CachedBulletClient(connection_mode=pybullet.DIRECT)
         c = self.client
         c.setGravity(0, 0, -self.params.gravity_m_s2)
         c.setPhysicsEngineParameter(
@@ -213,6 +217,12 @@ class SimWorld:
         )
         self._build_floor()
         self.wall_boxes = wall_boxes(scenario.grid)
+        # cells from which the footprint reaches no wall cell, whichever way the base turns:
+        # the base drives there without the cell-by-cell check (cell centres within the
+        # circumscribed radius plus a cell's half diagonal, and the centre's own cell)
+        res = scenario.grid.resolution_m
+        reach = math.ceil(math.hypot(*self.params.footprint_m) / 2 / res) + 2
+        self._near_wall = cells_near_occupied(scenario.grid.occupied, reach)
         self.wall_body = self._build_walls()
         self.obstacles = {}  # name -> (body, scenario Obstacle)
         self._static_version = 0  # counts obstacles added: the laser's static ranges change
@@ -248,6 +258,7 @@ class SimWorld:
         self._moving_bodies = np.array([self.robot, *self.blocks.values()])
         self._scan_key = None
         self._static_ranges = None
+        self._last_ranges = None  # the last scan's ranges without noise (where to cast first)
         self.scan_rays_cast = 0  # rays handed to Bullet (for the benchmark)
 
     # -- building ------------------------------------------------------------------------
@@ -422,7 +433,12 @@ class SimWorld:
     def footprint_collides(self, pose):
         """What the base footprint at ``pose`` would overlap: a wall, an obstacle, a block."""
         length, width = self.params.footprint_m
-        if footprint_hits_grid(pose, length, width, self.scenario.grid):
+        grid = self.scenario.grid
+        row, col = grid.cell_of(pose[0], pose[1])
+        inside = 0 <= row < grid.rows and 0 <= col < grid.cols
+        if (not inside or self._near_wall[row, col]) and footprint_hits_grid(
+            pose, length, width, grid
+        ):
             return "a wall"
         corners = None
         reach = math.hypot(length, width) / 2
@@ -810,11 +826,10 @@ class SimWorld:
         key = (self.base.pose, self._static_version)
         level = bool(np.all(np.abs(directions[:, 2]) < 1e-9))
         if key != self._scan_key or not level or self._static_ranges is None:
-            ranges, bodies = self._cast(origin, directions, laser.range_min_m, laser.range_max_m)
+            ranges, bodies = self._cast_near_last(origin, directions)
             moving = np.isin(bodies, self._moving_bodies)
             self._static_ranges = np.where(moving, np.nan, ranges)  # nan: a moving body hid it
             self._scan_key = key if level else None
-            self.scan_rays_cast += len(ranges)
         else:
             static = self._static_ranges
             reach = np.where(np.isnan(static), laser.range_max_m, static)
@@ -840,6 +855,7 @@ class SimWorld:
                     moving, static[rays], np.where(np.isnan(static[rays]), hit, static[rays])
                 )
                 self.scan_rays_cast += rays.size
+        self._last_ranges = ranges.copy()
         if laser.noise_std_m > 0:
             finite = np.isfinite(ranges)
             ranges[finite] += self._rng.normal(0.0, laser.noise_std_m, finite.sum())
@@ -854,6 +870,29 @@ class SimWorld:
         ranges, _ = self._cast(m[:3, 3], directions, laser.range_min_m, laser.range_max_m)
         return ranges
 
+    def _cast_near_last(self, origin, directions):
+        """(ranges, body ids) of every ray, as :meth:`_cast` over the whole range gives them.
+
+        Bullet walks its tree of the wall mesh along the whole ray, wherever the first hit
+        lies, so a ray is first cast only a little beyond its range of the last scan (the base
+        moves a few centimetres between scans); the few rays that meet nothing that far (a
+        corner passed, a return lost) are cast again over the whole range.
+        """
+        laser = self.params.laser
+        low, high = laser.range_min_m, laser.range_max_m
+        last = self._last_ranges
+        self.scan_rays_cast += len(directions)
+        if last is None or len(last) != len(directions):
+            return self._cast(origin, directions, low, high)
+        near = np.maximum(last * NEAR_LAST_SCALE, low) + NEAR_LAST_MARGIN_M
+        ends = np.minimum(np.where(np.isfinite(last), near, high), high)
+        ranges, bodies = self._cast(origin, directions, low, ends)
+        again = np.flatnonzero((bodies < 0) & (ends < high))
+        if again.size:
+            ranges[again], bodies[again] = self._cast(origin, directions[again], low, high)
+            self.scan_rays_cast += again.size
+        return ranges, bodies
+
     def _cast(self, origin, directions, start_m, end_m):
         """(ranges, body ids) of one rayTestBatch from ``start_m`` to ``end_m`` along each
         direction (inf and -1 without a hit)."""
@@ -864,8 +903,8 @@ class SimWorld:
         hits = self.client.rayTestBatch(
             np.ascontiguousarray(starts), np.ascontiguousarray(ends), numThreads=1
         )
-        fraction = np.fromiter((h[2] for h in hits), float, len(hits))
-        bodies = np.fromiter((h[0] for h in hits), int, len(hits))
+        fraction = np.fromiter(map(itemgetter(2), hits), float, len(hits))
+        bodies = np.fromiter(map(itemgetter(0), hits), int, len(hits))
         ranges = start_m + fraction * (end_m - start_m)
         ranges[bodies < 0] = np.inf
         return ranges, bodies

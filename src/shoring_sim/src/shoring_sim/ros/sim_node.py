@@ -96,6 +96,13 @@ def next_multiple(now_s, period_s):
     return (math.floor((now_s + 1e-9) / period_s) + 1) * period_s
 
 
+def sim_time(seconds):
+    """``seconds`` as a rospy.Time rounded to the nanosecond. ``Time.from_sec`` truncates, so
+    stamps 40 ms apart came out 1 ns short now and then, and robot_state_publisher, which
+    publishes a joint_states message only a whole period after the last one, dropped it."""
+    return rospy.Time(0, round(seconds * 1e9))
+
+
 def map_to_odom(truth, odom):
     """(x, y, yaw) of odom in map, from the base's true pose in map and its pose in odom."""
     yaw = truth[2] - odom[2]
@@ -368,11 +375,11 @@ class SimNode:
         sub.unregister()
         rospy.impl.simtime._clock_sub = None
         self.set_time = setter
-        setter(rospy.Time.from_sec(self.world.time_s))
+        setter(sim_time(self.world.time_s))
 
     def stamp(self):
         if self.use_sim_time:
-            return rospy.Time.from_sec(self.world.time_s)
+            return sim_time(self.world.time_s)
         return rospy.Time.now()
 
     # -- callbacks -------------------------------------------------------------------------
@@ -695,7 +702,7 @@ class SimNode:
             if due["clock"] and self.set_time is not None:
                 # the node's own ROS time ticks with the /clock it publishes (setting it wakes
                 # every thread sleeping on ROS time, so not at every step)
-                self.set_time(rospy.Time.from_sec(now))
+                self.set_time(sim_time(now))
             if self.active_goal is not None:
                 self._update_goal(stamp, due["joints"])
             # what nobody listens to is neither computed nor sent
@@ -712,7 +719,7 @@ class SimNode:
             self.part_told = part
             self._tell_gripper(part)
         if self.publish_clock and due["clock"]:
-            self.clock_msg.clock = rospy.Time.from_sec(now)
+            self.clock_msg.clock = sim_time(now)
             self.clock_pub.publish(self.clock_msg)
         if due["odom"]:
             self._publish_odom(stamp, truth, odom, wheels)
@@ -793,4 +800,17 @@ def main():
     except (ScenarioError, ParameterError, ValueError) as error:
         rospy.logfatal("shoring_sim: %s", error)
         sys.exit(EXIT_BAD_INPUT)
-    node.spin()
+    profile = os.environ.get("SHORING_SIM_PROFILE", "")
+    if not profile:
+        node.spin()
+        return
+    # SHORING_SIM_PROFILE=FILE: cProfile of the stepping thread, written when the node ends
+    import cProfile
+
+    profiler = cProfile.Profile()
+    profiler.enable()
+    try:
+        node.spin()
+    finally:
+        profiler.disable()
+        profiler.dump_stats(profile)
