@@ -46,15 +46,17 @@
     <arg name="use_sim_time" value="true" />
     <arg name="publish_map_odom" value="$(eval not localization)" />
     <!-- Every message goes to several nodes, most of them Python (the tf listeners of
-         dispatcher and executor decode each tf message): rates a robot uses, in simulated time, so that a
-         higher real-time factor costs no more than it must. Odometry and its tf at 25 Hz, with
-         the scan (move_base's controller runs at 20 Hz); the links' tf at 25 Hz (only
-         base_link and gripper_tcp are looked up; rviz draws the arm); joint_states at 25 Hz,
-         what the links' tf needs (robot_state_publisher publishes one tf per message at most;
-         the arm planner wants joint_states younger than 0.5 s, the dispatcher the arm's
-         latest position). -->
+         dispatcher and executor decode each tf message): rates a robot uses, in simulated
+         time, so that a higher real-time factor costs no more than it must. Odometry and its
+         tf at 25 Hz, with the scan (move_base's controller runs at 20 Hz). joint_states at
+         25 Hz (the arm planner wants them younger than 0.5 s, the dispatcher the arm's latest
+         position, robot_state_publisher one per link tf). The links' tf at 12.5 Hz, every
+         other joint_states message: only base_link (odom's tf) and gripper_tcp (the
+         executor, at the stamp of the block poses, with the arm standing) are looked up, and
+         rviz draws the arm at 12.5 Hz of simulated time, 60-100 Hz of wall time at 5-8x;
+         robot_state_publisher asks the master for ~tf_prefix (three calls) at each one. -->
     <arg name="odom_rate_hz" value="25.0" />
-    <arg name="link_tf_rate_hz" value="25.0" />
+    <arg name="link_tf_rate_hz" value="12.5" />
     <arg name="joint_states_rate_hz" value="25.0" />
     <!-- /clock goes to every node (11 here): 20 Hz, one tick per cycle of move_base's 20 Hz
          controller timer (the fastest timer of the mission; world_model's block frames run at
