@@ -13,7 +13,7 @@
   <arg name="use_sim_time" default="true" />
   <arg name="publish_map_odom" default="false" />
   <!-- /clock messages per simulated second (at most one per physics step, 200 Hz); empty: the
-       node's default, 50 Hz, and every step with drivers:=can (their timers run on ROS time) -->
+       node's default, 40 Hz, and every step with drivers:=can (their timers run on ROS time) -->
   <arg name="clock_rate_hz" default="" />
   <!-- odom (with its tf and ground truth) per simulated second; empty: the node's default,
        50 Hz as base_driver -->
