@@ -153,6 +153,35 @@ PickPlaceResult ArmPlanner::moveTo(const WorldState& state, const JointValues& s
   }
 }
 
+Status ArmPlanner::checkConfiguration(const WorldState& state, const JointValues& q,
+                                      const std::optional<Eigen::Vector3d>& held_size_m) const {
+  if (!arm_.model->withinLimits(q)) {
+    return {Failure::kInvalidInput, "the configuration is outside the joint limits"};
+  }
+  std::string contact;
+  try {
+    CollisionWorld world = this->world(state, false);
+    if (held_size_m) {
+      Box held;
+      held.id = "held_block";
+      held.size_m = held_size_m->isZero() ? config_.default_block_size_m : *held_size_m;
+      if (!held.size_m.allFinite() || !(held.size_m.minCoeff() > 0.0)) {
+        return {Failure::kInvalidInput, "the held block needs three finite sizes > 0"};
+      }
+      Box in_tool = planner_.clearedBox(held);
+      in_tool.pose = planner_.nominalGraspInTool();
+      world.attachBox(in_tool);
+      world.setGripperOpening(std::min(held.size_m.x(), arm_.model->maxGripperOpeningM()));
+    }
+    contact = world.firstContact(q);
+  } catch (const InputError& error) {
+    return {Failure::kInvalidInput, error.what()};
+  }
+  if (!contact.empty())
+    return {Failure::kStartInCollision, "the configuration collides: " + contact};
+  return Status::success();
+}
+
 void ArmPlanner::hold(const Box& block) {
   std::lock_guard<std::mutex> lock(held_mutex_);
   held_ = block;

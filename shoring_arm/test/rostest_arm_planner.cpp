@@ -6,6 +6,7 @@
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 #include <sensor_msgs/point_cloud2_iterator.h>
+#include <shoring_msgs/CheckArmConfiguration.h>
 #include <shoring_msgs/FollowJointTrajectoryAction.h>
 #include <shoring_msgs/MoveArmToAction.h>
 #include <shoring_msgs/PlanPickPlaceAction.h>
@@ -367,6 +368,43 @@ TEST_F(ArmPlannerNode, MovesToANamedConfiguration) {
   result = *move.getResult();
   EXPECT_EQ(result.reason, "invalid_input");
   EXPECT_NE(result.message.find("home"), std::string::npos) << result.message;
+}
+
+TEST(CheckConfiguration, AnswersWithTheGivenHeldBlockAndNamesTheContact) {
+  // A ledge where the held block's end hangs at transport, clear of the arm itself (the
+  // library test's ANamedMoveCarriesTheHeldBlock): in the way only when a block is held.
+  ros::NodeHandle nh;
+  ros::ServiceClient check =
+      nh.serviceClient<shoring_msgs::CheckArmConfiguration>("arm_planner/check_configuration");
+  ASSERT_TRUE(check.waitForExistence(ros::Duration(60.0))) << check.getService();
+  shoring_msgs::CheckArmConfiguration call;
+  call.request.positions = kTransport;
+  call.request.obstacles = {boxAt("ledge", 0.5, 0.28, 0.65, 0.0, 0.05, 0.05, 0.05)};
+  ASSERT_TRUE(check.call(call));
+  EXPECT_TRUE(call.response.collision_free) << call.response.message;
+  EXPECT_EQ(call.response.reason, "");
+  call.request.holding = true;  // the default block size
+  ASSERT_TRUE(check.call(call));
+  EXPECT_FALSE(call.response.collision_free);
+  EXPECT_EQ(call.response.reason, "start_in_collision");
+  // An obstacle is octree cells; the same box as a world block (an exact box) is named.
+  EXPECT_NE(call.response.message.find("held block with the octree"), std::string::npos)
+      << call.response.message;
+  call.request.world_blocks = call.request.obstacles;
+  call.request.obstacles.clear();
+  ASSERT_TRUE(check.call(call));
+  EXPECT_EQ(call.response.reason, "start_in_collision");
+  EXPECT_NE(call.response.message.find("held block with ledge"), std::string::npos)
+      << call.response.message;
+  // A box in a frame tf2 does not know.
+  call.request.world_blocks[0].pose.header.frame_id = "no_such_frame";
+  ASSERT_TRUE(check.call(call));
+  EXPECT_EQ(call.response.reason, "tf_lookup_failed") << call.response.message;
+  call.request.world_blocks.clear();
+  call.request.positions.pop_back();
+  ASSERT_TRUE(check.call(call));
+  EXPECT_EQ(call.response.reason, "invalid_input");
+  EXPECT_NE(call.response.message.find("six values"), std::string::npos) << call.response.message;
 }
 
 // The node's parameter readers on a real parameter server: every number finite and in range,

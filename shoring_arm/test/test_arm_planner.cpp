@@ -95,6 +95,64 @@ std::string configError(const ArmPlannerConfig& bad) {
   return "";
 }
 
+// The shoring tower (two blocks per level, directions alternating from East on level 1) of
+// `levels` complete levels, seen from tower position 2 of 8 (the first diagonal) 0.9 m from
+// its centre, facing it: the geometry of shoring_grounding and of the reach table.
+std::vector<Box> towerFromTheDiagonal(int levels) {
+  const double robot_yaw = M_PI / 4 + M_PI;  // at the angle pi/4 around the tower, facing it
+  const Eigen::Isometry3d tower = at(0.9, 0.0, 0.0, -robot_yaw);  // the tower in base_link
+  std::vector<Box> blocks;
+  for (int level = 1; level <= levels; ++level) {
+    const bool east = level % 2 == 1;
+    for (const double offset : {0.25, -0.25}) {
+      const double z = (level - 0.5) * 0.10;
+      Box b = east ? block("", offset, 0.0, z) : block("", 0.0, offset, z, M_PI / 2);
+      b.id = "block_l" + std::to_string(level) + (offset > 0 ? "_1" : "_2");
+      b.pose = tower * b.pose;
+      blocks.push_back(b);
+    }
+  }
+  return blocks;
+}
+
+TEST_F(Requests, TheHeldBlockInTransportHitsASixLevelTowerFromTheDiagonal) {
+  // What the dispatcher asks before a moveTo: the arm as it drives (transport) at the goal.
+  WorldState tall;
+  tall.blocks = towerFromTheDiagonal(6);
+  const Eigen::Vector3d held = Eigen::Vector3d::Zero();  // the default block
+  const Status hit = planner.checkConfiguration(tall, transport(), held);
+  EXPECT_EQ(hit.failure, Failure::kStartInCollision) << hit.message;
+  EXPECT_TRUE(contains(hit.message, "held block with block_l6")) << hit.message;
+  // The same tower with an empty gripper, and a tower of three levels with the block held.
+  EXPECT_TRUE(planner.checkConfiguration(tall, transport(), std::nullopt).ok());
+  WorldState low;
+  low.blocks = towerFromTheDiagonal(3);
+  EXPECT_TRUE(planner.checkConfiguration(low, transport(), held).ok());
+  // The block the node holds plays no part: the request says what is in the gripper.
+  planner.hold(block("a", 0.8, 0.0, 0.05));
+  EXPECT_TRUE(planner.checkConfiguration(tall, transport(), std::nullopt).ok());
+  planner.release();
+  // A place from the diagonal onto level 7 starts in the same collision (the reach table's
+  // start_in_collision there).
+  const PickPlaceResult place = planner.place(tall, transport(), towerFromTheDiagonal(7).back());
+  EXPECT_EQ(place.failure, Failure::kStartInCollision) << place.message;
+}
+
+TEST_F(Requests, AConfigurationCheckRefusesBadInputByName) {
+  JointValues beyond = transport();
+  beyond[1] = 100.0;
+  const Status outside = planner.checkConfiguration(WorldState(), beyond, std::nullopt);
+  EXPECT_EQ(outside.failure, Failure::kInvalidInput);
+  EXPECT_TRUE(contains(outside.message, "joint limits")) << outside.message;
+  const Status flat =
+      planner.checkConfiguration(WorldState(), transport(), Eigen::Vector3d(0.1, 0.0, 0.1));
+  EXPECT_EQ(flat.failure, Failure::kInvalidInput);
+  WorldState broken;
+  broken.obstacles = {box("broken", {1.0, 1.0, 0.5}, {0.1, std::nan(""), 1.0})};
+  EXPECT_EQ(planner.checkConfiguration(broken, transport(), std::nullopt).failure,
+            Failure::kInvalidInput);
+}
+
 TEST(ArmPlannerConfig, EveryNumberIsCheckedAndNamed) {
   EXPECT_EQ(configError(config()), "");
   ArmPlannerConfig bad = config();

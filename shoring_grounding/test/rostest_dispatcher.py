@@ -13,6 +13,7 @@ from nav_msgs.srv import GetPlan
 from visualization_msgs.msg import Marker, MarkerArray
 
 from shoring_grounding.grounding import HERE
+from shoring_msgs.msg import AbstractState
 
 
 def map_pose(x, y):
@@ -25,7 +26,6 @@ def map_pose(x, y):
 class DispatcherChecks(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        rospy.init_node("rostest_dispatcher")
         rospy.wait_for_service("/move_base/make_plan", timeout=60)
         make_plan = rospy.ServiceProxy("/move_base/make_plan", GetPlan)
         # move_base plans once it has the latched map
@@ -35,6 +35,9 @@ class DispatcherChecks(unittest.TestCase):
                 break
             rospy.sleep(0.5)
         cls.dispatcher = DispatcherClient()
+        # a listener on the tall dispatcher's markers, so that it need not wait for one
+        cls.tall_markers = rospy.Subscriber("/tall/known_objects", MarkerArray, lambda _m: None)
+        cls.tall = DispatcherClient("/tall_geometric_check")
 
     def check(self, state, *action, **kwargs):
         return self.dispatcher.check(state, *action, **kwargs)
@@ -128,6 +131,50 @@ class DispatcherChecks(unittest.TestCase):
         self.assertEqual(status, GoalStatus.ABORTED)
         self.assertIn("measured pose is not known", result.reason)
 
+    # -- the arm at a moveTo's goal (the tall dispatcher): the block held in transport
+    # reaches into a tower of six levels beside a diagonal position (the reach table's
+    # start_in_collision there)
+
+    def test_a_diagonal_position_beside_six_levels_is_rejected_with_the_block_held(self):
+        status, result = self.tall.check(tall_state(6), "moveTo", "tower", "n", 2)
+        self.assertEqual(status, GoalStatus.SUCCEEDED, result.reason)
+        self.assertFalse(result.feasible)
+        self.assertTrue(result.reason.startswith("arm_in_collision_at_goal: "), result.reason)
+        self.assertIn("holding m", result.reason)
+        self.assertIn("held block with block_", result.reason)
+        # Executed, it is refused before the base moves (no move_base goal: none runs here).
+        status, result = self.tall.check(tall_state(6), "moveTo", "tower", "n", 2, execute=True)
+        self.assertEqual(status, GoalStatus.SUCCEEDED, result.reason)
+        self.assertTrue(result.reason.startswith("arm_in_collision_at_goal: "), result.reason)
+
+    def test_the_same_move_without_the_block_or_beside_a_low_tower_is_feasible(self):
+        _, result = self.tall.check(tall_state(6, holding=False), "moveTo", "tower", "n", 2)
+        self.assertTrue(result.feasible, result.reason)
+        _, result = self.tall.check(tall_state(3), "moveTo", "tower", "n", 2)
+        self.assertTrue(result.feasible, result.reason)
+        # A position facing the tall tower's side: the held block stays clear of it.
+        _, result = self.tall.check(tall_state(6), "moveTo", "tower", "n", 3)
+        self.assertTrue(result.feasible, result.reason)
+
+
+def tall_state(levels, holding=True, robot=("position", "tower", "n", 5)):
+    """``levels`` full levels of the tall world's tower (directions alternating from East),
+    the next block (m for six levels) in the gripper or on the heap, the rest on the heap."""
+    names = "abcdefghijklmn"
+    atoms = []
+    for i, block in enumerate(names):
+        level, slot = i // 2 + 1, i % 2 + 1
+        if level <= levels:
+            atoms.append(atom("block", block, "tower", level, slot))
+        elif i == 2 * levels and holding:
+            atoms.append(atom("block", block, "grab", 0, 0))
+        else:
+            atoms.append(atom("block", block, "heap", 0, 0))
+    atoms += [atom("direction", level, 2 - level % 2) for level in range(1, levels + 1)]
+    atoms.append(atom(*robot))
+    return AbstractState(atoms=atoms)
+
 
 if __name__ == "__main__":
+    rospy.init_node("rostest_dispatcher")
     rostest.rosrun("shoring_grounding", "dispatcher_checks_actions", DispatcherChecks)

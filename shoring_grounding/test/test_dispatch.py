@@ -64,6 +64,29 @@ def test_move_to_has_every_placed_block_as_a_world_obstacle(grounding):
     )
 
 
+def test_move_to_checks_the_arm_at_the_goal_with_the_held_block(grounding):
+    # Block a on the tower, b in the gripper: seen from the goal, tower position 1, block a
+    # lies 0.65 m straight ahead (the placement rule), and b travels with the arm.
+    atoms = heap_state(robot=("position", "heap", "c", 1), holding="b")
+    atoms = [a for a in atoms if a != ("block", "a", "heap", 0, 0) and a[0] != "direction"]
+    atoms += [("block", "a", "tower", 1, 1), ("direction", 1, 1)]
+    crate = known_obstacles([{"name": "crate", "x": 13.0, "y": 5.0, "size_m": [0.4, 0.4, 0.5]}])
+    query = geometric_query(grounding, atoms, ("moveTo", "tower", "n", 1), None, crate)
+    at_goal = query.arm_at_goal
+    assert at_goal.robot_frame == "mpos_t1_1"
+    assert at_goal.held_block == "b"
+    assert at_goal.block_size_m == pytest.approx(BLOCK_SIZE)
+    assert [box.id for box in at_goal.world_blocks] == ["block_a", "block_c", "block_d", "block_e"]
+    assert at_goal.world_blocks[0].pose.position[:2] == pytest.approx((0.65, 0.0), abs=1e-9)
+    goal = grounding.world_matrix("mpos_t1_1")
+    [box] = at_goal.obstacles
+    assert np.allclose(goal @ box.pose.matrix, crate[0].pose.matrix)
+    # With an empty gripper the arm goes without a block; from the heap the same.
+    query = geometric_query(grounding, heap_state(), ("moveTo", "tower", "n", 2))
+    assert query.arm_at_goal.held_block is None
+    assert query.arm_at_goal.robot_frame == "mpos_t1_2"
+
+
 def test_move_to_without_a_robot_position_is_refused(grounding):
     with pytest.raises(DispatchError, match="no robot position"):
         geometric_query(grounding, heap_state(robot=None), ("moveTo", "tower", "n", 1))

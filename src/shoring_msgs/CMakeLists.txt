@@ -24,6 +24,7 @@ add_message_files(
 
 add_service_files(
   FILES
+  CheckArmConfiguration.srv
   CheckTower.srv
   GetAbstractState.srv
   PlanFromState.srv

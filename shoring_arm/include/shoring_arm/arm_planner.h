@@ -58,6 +58,14 @@ class ArmPlanner {
   PickPlaceResult moveTo(const WorldState& world, const JointValues& start,
                          const std::string& name) const;
 
+  // Whether the arm standing at `q` is free of itself, the floor and the world, with a block in
+  // the nominal grasp when `held_size_m` is given (zero: the default size), whatever the node
+  // holds: the start check of a plan, asked of a configuration at a base pose the robot has
+  // not reached yet. kStartInCollision names the first contact, kInvalidInput a q outside the
+  // limits or a malformed box.
+  Status checkConfiguration(const WorldState& world, const JointValues& q,
+                            const std::optional<Eigen::Vector3d>& held_size_m) const;
+
   // The block in the gripper, set after an executed pick and cleared after an executed place.
   void hold(const Box& block);
   void release();

@@ -122,10 +122,13 @@ ArmPlannerNode::ArmPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
       private_nh_, "move_to", [this](const auto& goal) { onMoveTo(goal); }, false);
   pick_place_server_->start();
   move_server_->start();
+  check_server_ = private_nh_.advertiseService("check_configuration",
+                                               &ArmPlannerNode::onCheckConfiguration, this);
   ROS_INFO_STREAM("arm_planner: " << options.planner.planner << " in frame " << base_frame_
                                   << ", actions " << private_nh_.resolveName("pick_place")
-                                  << " and " << private_nh_.resolveName("move_to")
-                                  << ", controller " << nh_.resolveName(controller_name_));
+                                  << " and " << private_nh_.resolveName("move_to") << ", service "
+                                  << check_server_.getService() << ", controller "
+                                  << nh_.resolveName(controller_name_));
 }
 
 void ArmPlannerNode::onJointStates(const sensor_msgs::JointState::ConstPtr& msg) {
@@ -219,7 +222,7 @@ Status ArmPlannerNode::toPlanningFrame(const std::string& frame, const geometry_
 
 Status ArmPlannerNode::worldState(const std::vector<shoring_msgs::CollisionBox>& blocks,
                                   const std::vector<shoring_msgs::CollisionBox>& obstacles,
-                                  const ros::Time& at, WorldState& out) const {
+                                  const ros::Time& at, WorldState& out, bool with_cloud) const {
   for (const auto* list : {&blocks, &obstacles}) {
     for (const auto& msg : *list) {
       Box box;
@@ -233,6 +236,7 @@ Status ArmPlannerNode::worldState(const std::vector<shoring_msgs::CollisionBox>&
       (list == &blocks ? out.blocks : out.obstacles).push_back(box);
     }
   }
+  if (!with_cloud) return Status::success();
   std::lock_guard<std::mutex> lock(state_mutex_);
   if (!cloud_cells_m_.empty() && (ros::Time::now() - cloud_received_).toSec() <= cloud_timeout_s_) {
     out.cloud_cells_m = cloud_cells_m_;
@@ -535,6 +539,41 @@ void ArmPlannerNode::onMoveTo(const shoring_msgs::MoveArmToGoalConstPtr& goal) {
     if (!status.ok()) return finish(status);
   }
   finish(Status::success());
+}
+
+bool ArmPlannerNode::onCheckConfiguration(shoring_msgs::CheckArmConfiguration::Request& request,
+                                          shoring_msgs::CheckArmConfiguration::Response& response) {
+  auto finish = [&](const Status& status) {
+    response.collision_free = status.ok();
+    response.reason = status.ok() ? "" : failureName(status.failure);
+    response.message = status.message;
+    return true;  // a refusal is an answer, not a failed call
+  };
+  // Without the cloud: the sensors see the world around the base as it stands now, while the
+  // boxes may describe it at a pose the base has not reached.
+  WorldState world;
+  if (const Status status =
+          worldState(request.world_blocks, request.obstacles, ros::Time::now(), world, false);
+      !status.ok()) {
+    return finish(status);
+  }
+  if (request.positions.size() != std::size_t(kArmDof)) {
+    return finish({Failure::kInvalidInput,
+                   "positions needs six values, got " + std::to_string(request.positions.size())});
+  }
+  JointValues q;
+  for (int i = 0; i < kArmDof; ++i) {
+    if (!std::isfinite(request.positions[i])) {
+      return finish({Failure::kInvalidInput, "positions is not finite"});
+    }
+    q[i] = request.positions[i];
+  }
+  std::optional<Eigen::Vector3d> held;
+  if (request.holding) {
+    const auto& size = request.held_block_size_m;
+    held = Eigen::Vector3d(size.x, size.y, size.z);
+  }
+  return finish(planner_->checkConfiguration(world, q, held));
 }
 
 }  // namespace shoring_arm

@@ -3,7 +3,9 @@
 ROS-free: from a planner state (atoms) and a ground action (a tuple) to one of
 
 - :class:`NavigationQuery`: a 2D plan from the robot's grounded pose to the target robot
-  position (moveTo), with the blocks as obstacle boxes in the world frame;
+  position (moveTo), with the blocks as obstacle boxes in the world frame, and
+  :class:`ArmAtGoal`, the arm as it drives (with the block the state puts in the gripper)
+  checked against the blocks and obstacles seen from the goal;
 - :class:`ArmQuery`: a pick (grabFromHeap) or place (putFirst, putParallel) of a block, its
   pose and the other blocks expressed in the robot frame of the state's robot position
   (T_robot^-1 * T_block: the robot is assumed to stand there, nothing is measured);
@@ -38,12 +40,26 @@ class Box:
 
 
 @dataclass(frozen=True)
+class ArmAtGoal:
+    """The arm at a moveTo's goal: whether the robot, standing there with the arm in the
+    configuration it drives in, touches a block or an obstacle (a held block in transport
+    reaches beyond the base's footprint, which is all that navigation checks)."""
+
+    robot_frame: str  # the goal's robot position frame, standing for base_link
+    held_block: str | None  # the block in the gripper, None when it is empty
+    block_size_m: tuple
+    world_blocks: tuple  # Box in the goal's robot frame: every block lying on tower or heap
+    obstacles: tuple = ()  # known obstacles, Box in the goal's robot frame
+
+
+@dataclass(frozen=True)
 class NavigationQuery:
     start: Pose  # robot base in the world frame
     goal: Pose
     start_atom: tuple
     goal_atom: tuple
     obstacles: tuple  # Box in the world frame
+    arm_at_goal: ArmAtGoal | None = None
 
 
 @dataclass(frozen=True)
@@ -173,12 +189,22 @@ def _move_to(grounding, grounded, action, obstacles=()):
         start = grounded.robot
     else:
         start = grounding.pose(_robot(grounding, grounded, action))
+    held = sorted(n for n, p in grounded.blocks.items() if p.where == "gripper")
+    goal_matrix = grounding.world_matrix(goal_frame)
+    to_goal = inverse(goal_matrix)
     return NavigationQuery(
         start=start,
         goal=grounding.pose(goal_frame),
         start_atom=grounded.robot_atom,
         goal_atom=goal_atom,
         obstacles=block_boxes(grounding, grounded) + tuple(obstacles),
+        arm_at_goal=ArmAtGoal(
+            robot_frame=goal_frame,
+            held_block=held[0] if held else None,
+            block_size_m=block_size_m(grounding),
+            world_blocks=block_boxes(grounding, grounded, relative_to=goal_matrix),
+            obstacles=tuple(Box(b.id, Pose(to_goal @ b.pose.matrix), b.size_m) for b in obstacles),
+        ),
     )
 
 

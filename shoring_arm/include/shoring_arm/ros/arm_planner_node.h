@@ -8,6 +8,7 @@
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <shoring_msgs/CheckArmConfiguration.h>
 #include <shoring_msgs/CollisionBox.h>
 #include <shoring_msgs/FollowJointTrajectoryAction.h>
 #include <shoring_msgs/MoveArmToAction.h>
@@ -42,15 +43,17 @@ class ArmPlannerNode {
   void onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg);
   void onPickPlace(const shoring_msgs::PlanPickPlaceGoalConstPtr& goal);
   void onMoveTo(const shoring_msgs::MoveArmToGoalConstPtr& goal);
+  bool onCheckConfiguration(shoring_msgs::CheckArmConfiguration::Request& request,
+                            shoring_msgs::CheckArmConfiguration::Response& response);
 
   // A pose in `frame` ("" = the planning frame) in the planning frame, with tf at time `at`
   // (the time of the request): kTfLookupFailed or kInvalidInput (not finite).
   Status toPlanningFrame(const std::string& frame, const geometry_msgs::Pose& pose,
                          const ros::Time& at, Eigen::Isometry3d& out) const;
-  // The goal's boxes and the latest cloud's cells in the planning frame.
+  // The goal's boxes and (with_cloud) the latest cloud's cells in the planning frame.
   Status worldState(const std::vector<shoring_msgs::CollisionBox>& blocks,
                     const std::vector<shoring_msgs::CollisionBox>& obstacles, const ros::Time& at,
-                    WorldState& out) const;
+                    WorldState& out, bool with_cloud = true) const;
   // The given start, or where the arm is: a joint_states message no older than
   // ~joint_states_max_age_s, waiting up to ~joint_states_timeout_s for one.
   Status startConfiguration(const std::vector<double>& given, JointValues& start) const;
@@ -87,6 +90,7 @@ class ArmPlannerNode {
   std::unique_ptr<ControllerClient> controller_;
   std::unique_ptr<PickPlaceServer> pick_place_server_;
   std::unique_ptr<MoveServer> move_server_;
+  ros::ServiceServer check_server_;
 
   mutable std::mutex state_mutex_;
   mutable std::condition_variable joints_changed_;

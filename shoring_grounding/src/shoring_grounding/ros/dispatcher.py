@@ -1,12 +1,14 @@
 """dispatcher node: the shoring_msgs/GeometricCheck server of thesis 5.3.
 
 Each goal is turned into one geometric query by :mod:`shoring_grounding.dispatch`; this module
-only talks to the planners. Check (execute false): move_base's ``make_plan`` for moveTo (the
-placed blocks published on ``known_objects`` first) and the arm planner's ``pick_place``
-action (execute false, from the arm planner's named configurations) for grabFromHeap, putFirst
-and putParallel. Execute (execute true): a ``move_base`` action goal to the grounded pose, and
-``pick_place`` with execute true from the current joint_states with the block pose in the
-world frame. Parameters and interfaces: see the package README.
+only talks to the planners. Check (execute false): for moveTo move_base's ``make_plan`` (the
+placed blocks published on ``known_objects`` first), then the arm planner's
+``check_configuration`` (the arm in its travel configuration at the goal, with the block the
+state holds); the arm planner's ``pick_place`` action (execute false, from the arm planner's
+named configurations) for grabFromHeap, putFirst and putParallel. Execute (execute true): a
+``move_base`` action goal to the grounded pose, and ``pick_place`` with execute true from the
+current joint_states with the block pose in the world frame; a moveTo whose goal the arm check
+rejects is not driven. Parameters and interfaces: see the package README.
 """
 
 import math
@@ -36,6 +38,7 @@ from shoring_msgs.msg import (
     PlanPickPlaceAction,
     PlanPickPlaceGoal,
 )
+from shoring_msgs.srv import CheckArmConfiguration, CheckArmConfigurationRequest
 
 from ..dispatch import (
     PICK,
@@ -116,6 +119,11 @@ class DispatcherNode:
         self.move_base_name = str(params.get("move_base_action", "move_base"))
         self.move_to_name = str(params.get("move_arm_action", "arm_planner/move_to"))
         self.travel_configuration = str(params.get("arm_travel_configuration", "transport"))
+        # The arm planner's collision check of one configuration (a moveTo's goal); its server
+        # is shoring_arm's arm_planner ~check_configuration.
+        self.arm_check_name = str(
+            params.get("arm_check_service", "arm_planner/check_configuration")
+        )
         self.move_timeout_s = self._move_timeout_s(params)
         self.arm_execute_timeout_s = _positive(params, "arm_execute_timeout_s", 300.0)
         self.tf_timeout_s = _positive(params, "tf_timeout_s", 1.0)
@@ -154,6 +162,7 @@ class DispatcherNode:
         self.arm = actionlib.SimpleActionClient(self.pick_place_name, PlanPickPlaceAction)
         self.move_base = actionlib.SimpleActionClient(self.move_base_name, MoveBaseAction)
         self.move_arm = actionlib.SimpleActionClient(self.move_to_name, MoveArmToAction)
+        self.arm_check = rospy.ServiceProxy(self.arm_check_name, CheckArmConfiguration)
         self._status_seen_s = {}
         for name in (self.pick_place_name, self.move_base_name, self.move_to_name):
             rospy.Subscriber(f"{name}/status", GoalStatusArray, self._on_status, name, queue_size=1)
@@ -227,13 +236,17 @@ class DispatcherNode:
         if self.travel_configuration:
             clients[self.move_to_name] = self.move_arm
         deadline = time.monotonic() + timeout_s
+        services = [self.make_plan_name]
+        if self.travel_configuration:
+            services.append(self.arm_check_name)
         missing = []
         while not rospy.is_shutdown():
             missing = [name for name, client in clients.items() if not _server_seen(client)]
-            try:
-                rospy.wait_for_service(self.make_plan_name, timeout=0.05)
-            except rospy.ROSException:
-                missing.append(self.make_plan_name)
+            for service in services:
+                try:
+                    rospy.wait_for_service(service, timeout=0.05)
+                except rospy.ROSException:
+                    missing.append(service)
             if not missing or time.monotonic() >= deadline:
                 break
             time.sleep(0.1)
@@ -355,6 +368,10 @@ class DispatcherNode:
                 f"({self.make_plan_name} returned an empty plan; see move_base's log)",
                 0.0,
             )
+        # A path for the base, then the arm as it arrives there.
+        collision = self._arm_at_goal_collision(query)
+        if collision is not None:
+            return GeometricCheckResult(False, collision, 0.0)
         points = [(p.pose.position.x, p.pose.position.y) for p in plan.poses]
         return GeometricCheckResult(True, "", path_length_m(points))
 
@@ -402,6 +419,57 @@ class DispatcherNode:
                     f"(~status_timeout_s {self.status_timeout_s:g}; frozen or dead) while "
                     f"waiting up to {timeout_s:g} s (~{parameter}) for its result"
                 )
+
+    def _arm_at_goal_collision(self, query):
+        """None when the arm, in the configuration the base drives in (with the held block),
+        is free of the blocks and obstacles at the moveTo's goal; else the reason,
+        ``arm_in_collision_at_goal: ...``. The base's path alone misses it: a block held in
+        transport reaches beyond the footprint, into a tower beside a diagonal position.
+
+        With no ~arm_travel_configuration the arm stays as it is, which a state does not
+        say: nothing to check.
+        """
+        at_goal = query.arm_at_goal
+        if at_goal is None or not self.travel_configuration:
+            return None
+        request = CheckArmConfigurationRequest()
+        request.positions = self.named_configuration(self.travel_configuration)
+        request.holding = at_goal.held_block is not None
+        request.held_block_size_m = Vector3(*at_goal.block_size_m)
+        # In base_link: the poses are relative to the goal, where the robot is not yet.
+        request.world_blocks = [
+            CollisionBox(box.id, pose_stamped(self.base_frame, box.pose), Vector3(*box.size_m))
+            for box in at_goal.world_blocks
+        ]
+        request.obstacles = [
+            CollisionBox(box.id, pose_stamped(self.base_frame, box.pose), Vector3(*box.size_m))
+            for box in at_goal.obstacles
+        ]
+        try:
+            self.arm_check.wait_for_service(timeout=self.server_wait_s)
+        except rospy.ROSException:
+            raise PlannerUnavailable(
+                f"arm planner service {self.arm_check_name} is not available "
+                f"(waited {self.server_wait_s:g} s)"
+            ) from None
+        response = self._call_with_timeout(
+            lambda: self.arm_check(request),
+            self.arm_timeout_s,
+            f"arm planner service {self.arm_check_name}",
+            "arm_timeout_s",
+        )
+        if response.collision_free:
+            return None
+        if response.reason != "start_in_collision":
+            raise PlannerUnavailable(
+                f"arm planner service {self.arm_check_name} could not check the arm at "
+                f"{format_term(query.goal_atom)}: {response.reason}: {response.message}"
+            )
+        holding = f" holding {at_goal.held_block}" if at_goal.held_block else ""
+        return (
+            f"arm_in_collision_at_goal: at {format_term(query.goal_atom)} the arm in "
+            f"{self.travel_configuration!r}{holding}: {response.message}"
+        )
 
     # -- arm -----------------------------------------------------------------------------
 
@@ -559,6 +627,9 @@ class DispatcherNode:
         return None
 
     def _execute_navigation(self, query):
+        collision = self._arm_at_goal_collision(query)
+        if collision is not None:  # not driven: the arm would arrive in the tower
+            return GeometricCheckResult(False, collision, 0.0)
         stow_failure = self._stow_arm(query)
         if stow_failure is not None:
             return GeometricCheckResult(False, stow_failure, 0.0)
