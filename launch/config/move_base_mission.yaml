@@ -17,6 +17,12 @@ DWAPlannerROS:
   # fault; shoring_nav's gtest DiagonalTowerPosition).
   final_approach_distance: 0.7
   latch_xy_goal_tolerance: true
+  # The simulator runs several times faster than real time, so a command reaches the base
+  # 0.1-0.2 s of its time late. The turn to the goal's heading at 0.4-0.7 rad/s then overshot
+  # the 0.03 rad tolerance, back and forth, until the oscillation timeout (about one diagonal
+  # move in nine); it now brakes as a base 0.2 s late must (shoring_nav's gtest
+  # DiagonalTowerPosition.TheBaseArrivesWithItsCommandsDelayed, 0.1 and 0.2 s).
+  command_latency_s: 0.2
   # Backwards at up to 0.1 m/s: at a tower position the block is 0.1 m ahead of the base and a
   # turn on the spot would sweep the footprint's corners through it.
   min_vel_x: -0.1

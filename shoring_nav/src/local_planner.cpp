@@ -204,10 +204,18 @@ LocalPlanResult LocalPlanner::rotateToGoal(const Costmap2D& costmap, const Polyg
     return result;
   }
   const double error = normalizeAngle(plan_.back().yaw - pose.yaw);
-  const double brake = std::sqrt(2.0 * params_.acc_lim_theta * std::abs(error));
+  // The fastest turn that stops within `angle` when the base starts braking
+  // command_latency_s after the command: w * latency + w^2 / (2 acc) = angle.
+  const double acc = params_.acc_lim_theta, latency = params_.command_latency_s;
+  const auto stopsWithin = [&](double angle) {
+    return acc * (std::sqrt(latency * latency + 2.0 * angle / acc) - latency);
+  };
+  const double brake = stopsWithin(std::abs(error));
   double w = std::min({params_.max_vel_theta, brake,
                        std::abs(velocity.w) + params_.acc_lim_theta * params_.sim_period});
-  w = std::max(w, params_.min_vel_theta);
+  // No slower than min_vel_theta (a real base barely turns slower), unless a base turning
+  // that fast would overshoot the tolerance when it stops late.
+  w = std::max(w, std::min(params_.min_vel_theta, stopsWithin(params_.yaw_goal_tolerance)));
   w = std::copysign(std::min(w, params_.max_vel_theta), error);
   Pose2D next = pose;
   next.yaw += w * params_.sim_period * 4;

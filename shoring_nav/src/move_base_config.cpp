@@ -470,6 +470,7 @@ void readFinalApproach(ParamReader& r, LocalPlannerParams& l, const std::string&
       r.number(d + "final_approach_distance", l.final_approach_distance, 0.0, 10.0);
   l.final_approach_max_vel =
       r.number(d + "final_approach_max_vel", l.final_approach_max_vel, 0.01, 10.0);
+  l.command_latency_s = r.number(d + "command_latency_s", l.command_latency_s, 0.0, 1.0);
 }
 
 void readLocalPlanner(ParamReader& r, MoveBaseConfig& c) {

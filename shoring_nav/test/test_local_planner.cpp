@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <deque>
 
 #include "shoring_nav/diff_drive_sim.h"
 #include "shoring_nav/global_planner.h"
@@ -290,6 +291,7 @@ LocalPlannerParams missionController(bool final_approach) {
   l.min_vel_x = -0.1;
   l.latch_xy_goal_tolerance = final_approach;
   l.final_approach_distance = final_approach ? 0.7 : 0.0;
+  l.command_latency_s = final_approach ? 0.2 : 0.0;
   return l;
 }
 
@@ -748,54 +750,85 @@ Pose2D towerPosition(int n) {
   const double angle = (n - 1) * M_PI / 4;  // position 1 east of the tower, anticlockwise
   return {6.0 + std::cos(angle), 3.0 + std::sin(angle), normalizeAngle(angle + M_PI)};
 }
-}  // namespace
 
-TEST(DiagonalTowerPosition, TheBaseArrivesFacingTheTowerAtEveryDiagonalPosition) {
-  // Positions 2, 4, 6 and 8, with and without the obstacle fault's box on position 1. With the
-  // final approach no longer than the straight run (0.5 m), a base that passed the run's start
-  // a few centimetres out was left to the rollouts, which turned it onto position 2 sideways
-  // (from the heap position at y 4 with the box): there it cannot turn.
-  // From the heap positions (west, facing the heap) and from the far side (east).
+// One move onto tower position n; the base carries out each command delay_s late (the
+// latency of a real base, of the simulator's command topic), in whole controller cycles.
+struct DiagonalRun {
+  NavStatus status = NavStatus::kActive;
+  std::string message;
+  int collisions = 0;
+  std::vector<RecoveryBehavior> recoveries;
+  Pose2D end;
+  double seconds = 0.0;
+};
+
+DiagonalRun runDiagonal(const Pose2D& start, int n, bool box, double delay_s) {
+  DiagonalTower w(start, box);
+  EXPECT_FALSE(w.sim.inCollision());
+  Navigator nav(missionArrival(), w.global, w.local, w.planner, w.controller);
+  nav.setGoal(towerPosition(n), 0.0);
+  const int delay_cycles = int(std::lround(delay_s / kDt));
+  std::deque<Twist2D> pending(std::size_t(delay_cycles), Twist2D{});
+  DiagonalRun run;
+  double t = 0.0;
+  for (; t < 180.0 && run.status == NavStatus::kActive; t += kDt) {
+    const NavOutput out = senseAndStep(w.sim, w.global, w.local, nav, t);
+    run.status = out.status;
+    run.message = out.message;
+    if (std::getenv("NAV_DEBUG") && int(std::lround(t / kDt)) % 20 == 0) {
+      std::printf("n %d t %.1f state %s pose %.3f %.3f %.3f cmd %.2f %.2f %s\n", n, t,
+                  navStateName(nav.state()), w.sim.pose().x, w.sim.pose().y, w.sim.pose().yaw,
+                  out.cmd.v, out.cmd.w, out.message.c_str());
+    }
+    pending.push_back(out.cmd);
+    w.sim.setCommand(pending.front(), t);
+    pending.pop_front();
+    w.sim.step(t, kDt);
+    if (w.sim.inCollision()) ++run.collisions;
+  }
+  run.recoveries = nav.recoveriesRun();
+  run.end = w.sim.pose();
+  run.seconds = t;
+  return run;
+}
+
+// Positions 2, 4, 6 and 8, with and without the obstacle fault's box on position 1, from the
+// heap positions (west, facing the heap) and from the far side (east).
+void expectEveryDiagonalReached(double delay_s) {
   const Pose2D starts[] = {{2.34, 3.0, M_PI}, {2.34, 4.0, M_PI}, {8.5, 4.5, M_PI}};
   const char* only = std::getenv("DIAGONAL_ONLY");  // "start,n,box" to run one case
   for (int box = 0; box <= 1; ++box)
     for (int si = 0; si < 3; ++si) {
-      const Pose2D& start = starts[si];
       for (int n : {2, 4, 6, 8}) {
         if (only &&
             std::to_string(si) + "," + std::to_string(n) + "," + std::to_string(box) != only)
           continue;
         if (box && si == 2) continue;  // the box stands in the way east
-        DiagonalTower w(start, box);
-        ASSERT_FALSE(w.sim.inCollision());
-        Navigator nav(missionArrival(), w.global, w.local, w.planner, w.controller);
+        const DiagonalRun run = runDiagonal(starts[si], n, box, delay_s);
         const Pose2D goal = towerPosition(n);
-        nav.setGoal(goal, 0.0);
-        NavStatus status = NavStatus::kActive;
-        std::string message;
-        int collisions = 0;
-        for (double t = 0.0; t < 180.0 && status == NavStatus::kActive; t += kDt) {
-          const NavOutput out = senseAndStep(w.sim, w.global, w.local, nav, t);
-          status = out.status;
-          message = out.message;
-          if (std::getenv("NAV_DEBUG") && int(std::lround(t / kDt)) % 20 == 0) {
-            std::printf("n %d t %.1f state %s pose %.3f %.3f %.3f cmd %.2f %.2f %s\n", n, t,
-                        navStateName(nav.state()), w.sim.pose().x, w.sim.pose().y, w.sim.pose().yaw,
-                        out.cmd.v, out.cmd.w, out.message.c_str());
-          }
-          w.sim.setCommand(out.cmd, t);
-          w.sim.step(t, kDt);
-          if (w.sim.inCollision()) ++collisions;
-        }
         const std::string where = "position " + std::to_string(n) + " from start " +
-                                  std::to_string(si) + (box ? " with the box: " : ": ") + message;
-        EXPECT_EQ(status, NavStatus::kSucceeded) << where;
-        EXPECT_EQ(collisions, 0) << where;
-        EXPECT_TRUE(nav.recoveriesRun().empty()) << where;
-        EXPECT_LE(distance(w.sim.pose(), goal), kMissionXyTolerance + 1e-9) << where;
-        EXPECT_LE(std::abs(normalizeAngle(w.sim.pose().yaw - goal.yaw)),
-                  kMissionYawTolerance + 1e-9)
+                                  std::to_string(si) + (box ? " with the box" : "") +
+                                  ", command delay " + std::to_string(delay_s) +
+                                  " s: " + run.message;
+        EXPECT_EQ(run.status, NavStatus::kSucceeded) << where;
+        EXPECT_EQ(run.collisions, 0) << where;
+        EXPECT_TRUE(run.recoveries.empty()) << where;
+        EXPECT_LE(distance(run.end, goal), kMissionXyTolerance + 1e-9) << where;
+        EXPECT_LE(std::abs(normalizeAngle(run.end.yaw - goal.yaw)), kMissionYawTolerance + 1e-9)
             << where;
       }
     }
+}
+}  // namespace
+
+TEST(DiagonalTowerPosition, TheBaseArrivesFacingTheTowerAtEveryDiagonalPosition) {
+  // With the final approach no longer than the straight run (0.5 m), a base that passed the
+  // run's start a few centimetres out was left to the rollouts, which turned it onto position
+  // 2 sideways (from the heap position at y 4 with the box): there it cannot turn.
+  expectEveryDiagonalReached(0.0);
+}
+
+TEST(DiagonalTowerPosition, TheBaseArrivesWithItsCommandsDelayed) {
+  expectEveryDiagonalReached(0.1);
+  expectEveryDiagonalReached(0.2);
 }

@@ -51,6 +51,12 @@ struct LocalPlannerParams {
   // m; 0: off. Within this distance of the goal the pose controller drives (see above).
   double final_approach_distance = 0.0;
   double final_approach_max_vel = 0.25;  // m/s, forwards or backwards
+  // s; 0: none. How late the base may carry out a command (the command topic, a simulator
+  // running faster than real time): the turn on the spot to the goal's heading brakes this
+  // much earlier, and ends no faster than a base that stops this late can stop within
+  // yaw_goal_tolerance (below min_vel_theta if need be). A tolerance of 0.03 rad at the
+  // min_vel_theta of 0.4 rad/s was overshot with 0.1 s of latency, back and forth.
+  double command_latency_s = 0.0;
   bool latch_xy_goal_tolerance = false;
 };
 
