@@ -348,14 +348,8 @@ class DispatcherNode:
         start = pose_stamped(self.global_frame, query.start, rospy.Time.now())
         goal = pose_stamped(self.global_frame, query.goal, rospy.Time.now())
         self.nav_goal_pub.publish(goal)
-        try:
-            self.make_plan.wait_for_service(timeout=self.server_wait_s)
-        except rospy.ROSException:
-            raise PlannerUnavailable(
-                f"navigation service {self.make_plan_name} is not available "
-                f"(waited {self.server_wait_s:g} s)"
-            ) from None
-        plan = self._call_with_timeout(
+        plan = self._call_service(
+            self.make_plan,
             lambda: self.make_plan(start, goal, self.plan_tolerance_m).plan,
             self.make_plan_timeout_s,
             f"navigation service {self.make_plan_name}",
@@ -374,6 +368,17 @@ class DispatcherNode:
             return GeometricCheckResult(False, collision, 0.0)
         points = [(p.pose.position.x, p.pose.position.y) for p in plan.poses]
         return GeometricCheckResult(True, "", path_length_m(points))
+
+    def _call_service(self, proxy, call, timeout_s, what, parameter):
+        """``call()`` once ``proxy``'s service exists (within ~server_wait_s), answered within
+        ``timeout_s``; PlannerUnavailable naming ``what`` otherwise."""
+        try:
+            proxy.wait_for_service(timeout=self.server_wait_s)
+        except rospy.ROSException:
+            raise PlannerUnavailable(
+                f"{what} is not available (waited {self.server_wait_s:g} s)"
+            ) from None
+        return self._call_with_timeout(call, timeout_s, what, parameter)
 
     @staticmethod
     def _call_with_timeout(call, timeout_s, what, parameter):
@@ -445,14 +450,8 @@ class DispatcherNode:
             CollisionBox(box.id, pose_stamped(self.base_frame, box.pose), Vector3(*box.size_m))
             for box in at_goal.obstacles
         ]
-        try:
-            self.arm_check.wait_for_service(timeout=self.server_wait_s)
-        except rospy.ROSException:
-            raise PlannerUnavailable(
-                f"arm planner service {self.arm_check_name} is not available "
-                f"(waited {self.server_wait_s:g} s)"
-            ) from None
-        response = self._call_with_timeout(
+        response = self._call_service(
+            self.arm_check,
             lambda: self.arm_check(request),
             self.arm_timeout_s,
             f"arm planner service {self.arm_check_name}",
