@@ -4,7 +4,11 @@
 ~plan_topic (str), ~expect_found (bool), ~expect_length (int, -1 skip),
 ~expect_verifier (str, "" skip), ~expect_steps (int, -1 skip),
 ~expect_first_level_direction (int, -1 skip), ~forbidden (list of action strings),
-~expect_message_contains (str, "" skip), ~server_checked_param (str, "" skip).
+~expect_message_contains (str, "" skip), ~server_checked_param (str, "" skip),
+~server_checked_at_least (bool, false: the server's count equals the plan's checks; true: it
+is at least the plan's, as with pid, whose workers also search subtrees after the answer),
+~same_as_topic (str, "" skip): the plan published there (by another search) has the same
+actions, planning steps and geometric checks.
 """
 
 import threading
@@ -58,8 +62,20 @@ class PlannerNodeTest(unittest.TestCase):
             self.assertIn(fragment, plan.message)
         checked_param = rospy.get_param("~server_checked_param", "")
         if checked_param:
-            self.assertEqual(rospy.get_param(checked_param), plan.geometric_checks)
+            checked = rospy.get_param(checked_param)
+            if rospy.get_param("~server_checked_at_least", False):
+                self.assertGreaterEqual(checked, plan.geometric_checks)
+            else:
+                self.assertEqual(checked, plan.geometric_checks)
             self.assertGreaterEqual(plan.geometric_checks, plan.length)
+        other_topic = rospy.get_param("~same_as_topic", "")
+        if other_topic:
+            other = rospy.wait_for_message(other_topic, Plan, TIMEOUT_S)
+            self.assertTrue(other.found, other.message)
+            self.assertNotEqual(other.search, plan.search)
+            self.assertEqual(list(plan.action_strings), list(other.action_strings))
+            self.assertEqual(plan.planning_steps, other.planning_steps)
+            self.assertEqual(plan.geometric_checks, other.geometric_checks)
 
 
 if __name__ == "__main__":

@@ -3,7 +3,9 @@
 Parameters (private):
   ~problem_file (str)            problem YAML (see the package README); or
   ~problem (dict)                the same schema inline, e.g. loaded with rosparam
-  ~search (str, "dfs")           dfs | id | astar | gbfs | wastar
+  ~search (str, "dfs")           dfs | id | pid | astar | gbfs | wastar
+  ~workers (int, cores <= 8)     pid: forked processes, in [1, 64]; with a geometric check
+                                 server their checks are asked by this node, one at a time
   ~heuristic (str, "")           hadd | hff | hmax for astar, gbfs, wastar; "": the search's own
   ~weight (float, 2.0)           weight of wastar, finite and >= 1
   ~checks (str, "lazy")          astar, gbfs, wastar: lazy | eager geometric checking
@@ -54,6 +56,7 @@ from ..search import (
     Verdict,
     run_search,
 )
+from ..search.parallel_deepening import DEFAULT_WORKERS
 from ..search.wastar import DEFAULT_WEIGHT, check_weight
 from ..strips import DomainError
 from ..verifiers import CachingVerifier, make_verifier
@@ -131,11 +134,6 @@ class PlannerNode:
             raise PlannerConfigError(
                 f"~search: unknown search {self.search!r} ({', '.join(SEARCHES)})"
             )
-        if self.search == "pid":
-            raise PlannerConfigError(
-                "~search: pid runs its bounds in forked processes, which cannot share the "
-                "node's GeometricCheck client; use id"
-            )
         self.search_settings = self._search_settings(params)
         optimizations = _text(params, "optimizations", "length,toggle,action")
         try:
@@ -155,6 +153,7 @@ class PlannerNode:
         )
         self._lock = threading.Lock()
         self._check_client = None
+        self._forwarder = None
 
     def _search_settings(self, params):
         """The heuristic and weight the search takes; PlannerConfigError names a bad one."""
@@ -173,7 +172,10 @@ class PlannerNode:
             raise PlannerConfigError(
                 f"~checks: unknown check mode {checks!r} (choose from {', '.join(CHECK_MODES)})"
             )
-        settings = {"heuristic": heuristic, "weight": weight, "checks": checks}
+        if "workers" in params and "workers" not in SEARCH_SETTINGS[self.search]:
+            raise PlannerConfigError(f"~workers: applies to ~search pid, not {self.search}")
+        workers = _integer(params, "workers", DEFAULT_WORKERS, 1, 64)
+        settings = {"heuristic": heuristic, "weight": weight, "checks": checks, "workers": workers}
         takes = SEARCH_SETTINGS[self.search]
         return {key: value for key, value in settings.items() if key in takes}
 
@@ -194,6 +196,11 @@ class PlannerNode:
                 )
             verifier = self._check_client
             verifier.wait_for_server(self.server_wait_s)
+            if self.search == "pid":
+                raise ValueError(
+                    "~search pid with ~geometric_check_action: its forked workers cannot share "
+                    "the node's GeometricCheck client; use id, or an ~offline_verifier"
+                )
             if self.cache_checks:
                 rospy.loginfo("planner: candidate actions go to %s, each distinct one once", action)
                 return CachingVerifier(verifier), "geometric_check"
@@ -232,10 +239,18 @@ class PlannerNode:
             ",".join(self.options.names()) or "none",
             problem.length_bound,
         )
+        self._forwarder = None
         try:
             verifier, verifier_name = self._verifier(problem)
         except (GeometricCheckUnavailable, ValueError) as error:
             return self._publish_failure(str(error))
+        try:
+            return self._search(problem, verifier, verifier_name, rejected_actions)
+        finally:
+            if self._forwarder is not None:
+                self._forwarder.close()
+
+    def _search(self, problem, verifier, verifier_name, rejected_actions):
         if rejected_actions:
             rospy.loginfo(
                 "planner: rejected in every state for this plan: %s",
@@ -267,6 +282,13 @@ class PlannerNode:
             )
         except GeometricCheckUnavailable as error:
             return self._publish_failure(str(error))
+        except RuntimeError as error:
+            fault = self._forwarder and self._forwarder.fault
+            if isinstance(fault, GeometricCheckUnavailable):  # a worker's check: name the cause
+                return self._publish_failure(str(fault))
+            if self.search == "pid":  # a worker died or failed: the error names it
+                return self._publish_failure(str(error))
+            raise
         cache = verifier.verifier if isinstance(verifier, RejectingVerifier) else verifier
         calls = cache.calls if isinstance(cache, CachingVerifier) else None
         msg = result_to_plan_msg(result, verifier_name, rospy.Time.now(), calls)
@@ -285,6 +307,17 @@ class PlannerNode:
             )
         else:
             rospy.logwarn("planner: no plan (%s): %s", result.status, result.message)
+        parallel = result.extra.get("parallel")
+        if parallel:  # the counts above are id's; this is what the processes did
+            rospy.loginfo(
+                "planner: pid on %d workers: %d subtrees, %d steps of work, %d processes "
+                "started, %d stopped runs",
+                parallel["workers"],
+                parallel["subtrees"],
+                parallel["work_steps"],
+                parallel["processes_started"],
+                parallel["stopped_runs"],
+            )
         return msg
 
     def _progress(self, steps, checks, depth):

@@ -27,13 +27,14 @@ did); stopped runs report nothing.
 
 The processes are forked (POSIX), so the problem and the verifier are inherited, not
 pickled; a verifier that talks to a server from its process cannot be used (the planner
-node does not offer ``pid``). A ``CachingVerifier`` then caches per process. A verifier's
-own counters (the integer attributes its class names in ``COUNTERS``, such as a
-``CachingVerifier``'s ``calls`` and ``hits``, and those of the verifiers it wraps as
-``.verifier``) would count only the parent's checks: each worker sends what its runs added
-with their results, and the parent adds it to its verifier, so they count the checks of the
-whole search. A stopped worker's runs report nothing (``extra["parallel"]["stopped_runs"]``
-counts the messages of subtrees it had; 0: the counters are complete).
+node offers ``pid`` with its offline verifiers only). A ``CachingVerifier`` then caches per
+process. A verifier's own counters (the integer attributes its class names in ``COUNTERS``,
+such as a ``CachingVerifier``'s ``calls`` and ``hits``, and those of the verifiers it wraps
+as ``.verifier``) would count only the parent's checks: each worker sends what its runs
+added with their results, and the parent adds it to its verifier, so they count the checks
+of the whole search. A stopped worker's runs report nothing
+(``extra["parallel"]["stopped_runs"]`` counts the messages of subtrees it had; 0: the
+counters are complete).
 ``SearchLimits.max_steps`` caps each subtree's run.
 """
 
@@ -41,6 +42,7 @@ import dataclasses
 import multiprocessing
 import multiprocessing.connection
 import os
+import signal
 import time
 
 from shoring_common.terms import format_term
@@ -113,6 +115,10 @@ def _worker_loop(compiled, options, verifier, limits, connection):
     """Search the subtrees of each message in order, up to the first that is not exhausted,
     and send their results back in one message (a message costs a wake-up of the parent),
     with what the runs added to the verifier's counters."""
+    # The parent's handlers are inherited: rospy's would shut the node down from here on
+    # terminate() instead of ending the worker.
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
     while True:
         bound, nodes, max_seconds = connection.recv()
         began = time.perf_counter()
