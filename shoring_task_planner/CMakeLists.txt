@@ -32,5 +32,6 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/planner_plan_from_state.test)
   add_rostest(test/planner_reach.test)
   add_rostest(test/planner_check_client_race.test)
+  add_rostest(test/planner_pid_geometric_check.test)
   # --- end of rostest lines -------------------------------------------------------------
 endif()

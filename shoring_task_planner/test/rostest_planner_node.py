@@ -5,10 +5,11 @@
 ~expect_verifier (str, "" skip), ~expect_steps (int, -1 skip),
 ~expect_first_level_direction (int, -1 skip), ~forbidden (list of action strings),
 ~expect_message_contains (str, "" skip), ~server_checked_param (str, "" skip),
-~server_checked_at_least (bool, false: the server's count equals the plan's checks; true: it
-is at least the plan's, as with pid, whose workers also search subtrees after the answer),
+~server_checked_calls (bool, false: the server's count equals the plan's checks; true: it
+equals the plan's verifier calls, the checks that missed the cache),
 ~same_as_topic (str, "" skip): the plan published there (by another search) has the same
-actions, planning steps and geometric checks.
+actions, planning steps and geometric checks, and at most as many verifier calls (pid's
+workers also search subtrees after the answer).
 """
 
 import threading
@@ -63,8 +64,9 @@ class PlannerNodeTest(unittest.TestCase):
         checked_param = rospy.get_param("~server_checked_param", "")
         if checked_param:
             checked = rospy.get_param(checked_param)
-            if rospy.get_param("~server_checked_at_least", False):
-                self.assertGreaterEqual(checked, plan.geometric_checks)
+            if rospy.get_param("~server_checked_calls", False):
+                self.assertEqual(checked, plan.verifier_calls)
+                self.assertGreaterEqual(plan.verifier_calls, plan.length)
             else:
                 self.assertEqual(checked, plan.geometric_checks)
             self.assertGreaterEqual(plan.geometric_checks, plan.length)
@@ -76,6 +78,7 @@ class PlannerNodeTest(unittest.TestCase):
             self.assertEqual(list(plan.action_strings), list(other.action_strings))
             self.assertEqual(plan.planning_steps, other.planning_steps)
             self.assertEqual(plan.geometric_checks, other.geometric_checks)
+            self.assertGreaterEqual(plan.verifier_calls, other.verifier_calls)
 
 
 if __name__ == "__main__":

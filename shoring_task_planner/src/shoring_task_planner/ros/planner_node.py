@@ -45,6 +45,7 @@ from std_srvs.srv import Trigger, TriggerResponse
 from shoring_msgs.msg import Plan
 from shoring_msgs.srv import PlanFromState, PlanFromStateResponse
 
+from ..parent_checks import ParentAnsweredVerifier
 from ..problem_io import MAX_LENGTH_BOUND, ProblemFileError, load_problem, load_problem_text
 from ..search import (
     CHECK_MODES,
@@ -184,7 +185,9 @@ class PlannerNode:
         return cls(rospy.get_param("~", {}))
 
     def _verifier(self, problem):
-        """The verifier and its name: the ROS server if configured, else the offline rule."""
+        """The verifier and its name: the ROS server if configured, else the offline rule.
+        For pid, the checks of the forked workers come back to this process through a
+        ParentAnsweredVerifier (self._forwarder, closed when the plan is done)."""
         action = self.check_action
         if action:
             # One action client for the node's life: a client made anew for each plan (each
@@ -197,10 +200,9 @@ class PlannerNode:
             verifier = self._check_client
             verifier.wait_for_server(self.server_wait_s)
             if self.search == "pid":
-                raise ValueError(
-                    "~search pid with ~geometric_check_action: its forked workers cannot share "
-                    "the node's GeometricCheck client; use id, or an ~offline_verifier"
-                )
+                if self.cache_checks:  # one cache for all processes, in front of the server
+                    verifier = CachingVerifier(verifier)
+                verifier = self._forwarder = ParentAnsweredVerifier(verifier, problem.domain)
             if self.cache_checks:
                 rospy.loginfo("planner: candidate actions go to %s, each distinct one once", action)
                 return CachingVerifier(verifier), "geometric_check"
@@ -289,8 +291,7 @@ class PlannerNode:
             if self.search == "pid":  # a worker died or failed: the error names it
                 return self._publish_failure(str(error))
             raise
-        cache = verifier.verifier if isinstance(verifier, RejectingVerifier) else verifier
-        calls = cache.calls if isinstance(cache, CachingVerifier) else None
+        calls = _server_calls(verifier)
         msg = result_to_plan_msg(result, verifier_name, rospy.Time.now(), calls)
         self.plan_pub.publish(msg)
         if result.found:
@@ -350,6 +351,17 @@ class PlannerNode:
     def _on_replan(self, _request):
         msg = self.plan()
         return TriggerResponse(success=msg.found, message=msg.message or f"{msg.length} actions")
+
+
+def _server_calls(verifier):
+    """The checks that reached the verifier behind the caches: the calls of the innermost
+    CachingVerifier (pid's in the node, in front of the server), None without a cache."""
+    calls = None
+    while verifier is not None:
+        if isinstance(verifier, CachingVerifier):
+            calls = verifier.calls
+        verifier = getattr(verifier, "verifier", None)
+    return calls
 
 
 def _text(params, name, default):

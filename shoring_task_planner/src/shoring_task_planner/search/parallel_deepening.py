@@ -26,15 +26,16 @@ own. ``work_steps`` adds the finished runs of subtrees after it (work that ``id`
 did); stopped runs report nothing.
 
 The processes are forked (POSIX), so the problem and the verifier are inherited, not
-pickled; a verifier that talks to a server from its process cannot be used (the planner
-node offers ``pid`` with its offline verifiers only). A ``CachingVerifier`` then caches per
-process. A verifier's own counters (the integer attributes its class names in ``COUNTERS``,
-such as a ``CachingVerifier``'s ``calls`` and ``hits``, and those of the verifiers it wraps
-as ``.verifier``) would count only the parent's checks: each worker sends what its runs
-added with their results, and the parent adds it to its verifier, so they count the checks
-of the whole search. A stopped worker's runs report nothing
-(``extra["parallel"]["stopped_runs"]`` counts the messages of subtrees it had; 0: the
-counters are complete).
+pickled; a verifier that talks to a server from its process is wrapped in a
+``ParentAnsweredVerifier`` (``parent_checks``): each worker gets a pipe to it, opened before
+the fork, and a thread of the parent answers the workers' queries one at a time. A
+``CachingVerifier`` then caches per process. A verifier's own counters (the integer
+attributes its class names in ``COUNTERS``, such as a ``CachingVerifier``'s ``calls`` and
+``hits``, and those of the verifiers it wraps as ``.verifier``) would count only the
+parent's checks: each worker sends what its runs added with their results, and the parent
+adds it to its verifier, so they count the checks of the whole search. A stopped worker's
+runs report nothing (``extra["parallel"]["stopped_runs"]`` counts the messages of subtrees
+it had; 0: the counters are complete).
 ``SearchLimits.max_steps`` caps each subtree's run.
 """
 
@@ -111,7 +112,18 @@ def _add_counts(verifier, added):
         verifier, depth = getattr(verifier, "verifier", None), depth + 1
 
 
-def _worker_loop(compiled, options, verifier, limits, connection):
+def _open_channels(verifier):
+    """For each verifier in the chain whose worker copies are answered by the parent (it has
+    ``open_channel``, e.g. ``ParentAnsweredVerifier``): (verifier, worker's end, key)."""
+    channels = []
+    while verifier is not None:
+        if hasattr(verifier, "open_channel"):
+            channels.append((verifier, *verifier.open_channel()))
+        verifier = getattr(verifier, "verifier", None)
+    return channels
+
+
+def _worker_loop(compiled, options, verifier, limits, channels, connection):
     """Search the subtrees of each message in order, up to the first that is not exhausted,
     and send their results back in one message (a message costs a wake-up of the parent),
     with what the runs added to the verifier's counters."""
@@ -119,6 +131,8 @@ def _worker_loop(compiled, options, verifier, limits, connection):
     # terminate() instead of ending the worker.
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     signal.signal(signal.SIGINT, signal.SIG_DFL)
+    for owner, child_end, _key in channels:
+        owner.attach(child_end)
     while True:
         bound, nodes, max_seconds = connection.recv()
         began = time.perf_counter()
@@ -145,17 +159,22 @@ class _Worker:
         self.number = number
         parent_end, child_end = context.Pipe()
         self.connection = parent_end
+        self.channels = _open_channels(target_args[2])
         self.process = context.Process(
-            target=_worker_loop, args=(*target_args, child_end), daemon=True
+            target=_worker_loop, args=(*target_args, self.channels, child_end), daemon=True
         )
         self.process.start()
         child_end.close()
+        for _owner, worker_end, _key in self.channels:
+            worker_end.close()
         self.tasks = []  # (bound, first, end) of the subtrees sent to it, in its order
 
     def stop(self):
         """Terminate it; the number of messages it had not answered."""
         unanswered = len(self.tasks)
         self.tasks = []
+        for owner, _worker_end, key in self.channels:  # before it goes: drop its pending query
+            owner.close_channel(key)
         self.process.terminate()
         self.process.join()
         self.connection.close()
