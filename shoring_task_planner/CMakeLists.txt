@@ -8,6 +8,22 @@ catkin_python_setup()
 
 catkin_package()
 
+# shoring_lmcut: LM-cut as a Python extension module (src_cpp/lmcut_module.cpp, the Python C
+# API only), put beside the workspace's Python packages. heuristics.py falls back to its Python
+# LM-cut, the reference, when the module is not built (package README, "Beyond the thesis").
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(PYTHON_EXECUTABLE)
+  set(Python3_EXECUTABLE "${PYTHON_EXECUTABLE}")
+endif()
+find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+Python3_add_library(shoring_lmcut MODULE src_cpp/lmcut_module.cpp)
+# The Python C API's type and module structs are filled field by field.
+target_compile_options(shoring_lmcut PRIVATE -Wall -Wextra -Wno-missing-field-initializers -O2)
+set_target_properties(shoring_lmcut PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY "${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_PYTHON_DESTINATION}")
+install(TARGETS shoring_lmcut LIBRARY DESTINATION "${CATKIN_GLOBAL_PYTHON_DESTINATION}")
+
 catkin_install_python(
   PROGRAMS
     scripts/plan

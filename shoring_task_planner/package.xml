@@ -11,6 +11,8 @@
   <license>BSD</license>
 
   <buildtool_depend>catkin</buildtool_depend>
+  <!-- The LM-cut extension module (src_cpp/) is built against Python's headers. -->
+  <build_depend>python3-dev</build_depend>
 
   <exec_depend>actionlib</exec_depend>
   <exec_depend>python3-yaml</exec_depend>

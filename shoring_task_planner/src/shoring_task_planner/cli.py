@@ -17,6 +17,7 @@ from .pddl_import import PddlError, load_pddl
 from .problem_io import ProblemFileError, load_problem
 from .search import (
     CHECK_MODES,
+    EVALUATION_MODES,
     HEURISTICS,
     SEARCH_SETTINGS,
     SEARCHES,
@@ -100,6 +101,12 @@ def build_parser():
         "plans again around a rejected one; eager checks every action the search follows",
     )
     parser.add_argument(
+        "--evaluation",
+        choices=EVALUATION_MODES,
+        help="astar: eager (default) computes h of every successor, deferred only of those "
+        "popped (both optimal)",
+    )
+    parser.add_argument(
         "--weight", type=weight_type, metavar="W", help="weight of wastar, >= 1 (default: 2)"
     )
     parser.add_argument(
@@ -173,6 +180,8 @@ def result_to_dict(problem, result, verifier_name, verifier_calls=None):
         "expansions": result.expansions,
         "heuristic": result.extra.get("heuristic"),
         "checks": result.extra.get("checks"),
+        "evaluation": result.extra.get("evaluation"),
+        "evaluations": result.extra.get("evaluations"),
         "plans": result.extra.get("plans"),
         "parallel": result.extra.get("parallel"),
         "iterations": [
@@ -251,6 +260,7 @@ def main(argv=None):
         ("weight", args.weight),
         ("checks", args.checks),
         ("workers", args.workers),
+        ("evaluation", args.evaluation),
     ):
         if value is not None and flag not in SEARCH_SETTINGS[args.search]:
             takes = [name for name, keys in SEARCH_SETTINGS.items() if flag in keys]
@@ -289,6 +299,7 @@ def main(argv=None):
             weight=args.weight,
             checks=args.checks,
             workers=args.workers,
+            evaluation=args.evaluation,
         )
     except ValueError as error:  # e.g. a goal the ground task cannot express
         print(f"plan: {error}", file=sys.stderr)

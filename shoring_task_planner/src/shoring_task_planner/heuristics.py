@@ -28,6 +28,11 @@ import math
 
 from .int_task import _bits
 
+try:  # the compiled LM-cut (src_cpp/, built by catkin); without it the Python one is used
+    import shoring_lmcut
+except ImportError:
+    shoring_lmcut = None
+
 HEURISTICS = ("hadd", "hff", "hmax", "lmcut", "blind", "trips")
 ADMISSIBLE = ("hmax", "lmcut", "blind", "trips")
 
@@ -210,7 +215,8 @@ def make_heuristic(name, task):
     if name == "trips":
         return Trips(task)
     if hasattr(task, "goal_masks"):  # an int_task.IntTask
-        return {"hadd": IntHAdd, "hff": IntHFF, "hmax": IntHMax, "lmcut": LMCut}[name](task)
+        lmcut = LMCut if shoring_lmcut is None else CompiledLMCut
+        return {"hadd": IntHAdd, "hff": IntHFF, "hmax": IntHMax, "lmcut": lmcut}[name](task)
     if name == "lmcut":
         raise ValueError("lmcut needs the int task (int_task.IntTask)")
     return {"hadd": HAdd, "hff": HFF, "hmax": HMax}[name](task)
@@ -461,6 +467,22 @@ class LMCut(_IntRelaxation):
             pre.append((f,))
             add.append((node,))
             base_cost.append(0)
+        self._index(pre, add, base_cost)
+
+    @classmethod
+    def from_tables(cls, n_facts, pre, add, cost):
+        """LM-cut of a relaxed task given as tables (hand-made tasks in the tests): nodes
+        ``0 .. n_facts - 1`` are facts, ``n_facts`` the goal, ``n_facts + 1`` the start
+        (the precondition of an operator without one); ``pre[i]``, ``add[i]``: operator i's
+        nodes, ``cost[i]`` its cost. A state is an int over the facts' bits."""
+        self = cls.__new__(cls)
+        self.goal_unreachable = self.collapse = False
+        self.n_facts = n_facts
+        self.goal_node, self.start_node, self.n_nodes = n_facts, n_facts + 1, n_facts + 2
+        self._index([tuple(p) for p in pre], [tuple(a) for a in add], list(cost))
+        return self
+
+    def _index(self, pre, add, base_cost):
         self.pre, self.add, self.base_cost = tuple(pre), tuple(add), base_cost
         self.n_pre = [len(p) for p in pre]
         node_ops = [[] for _ in range(self.n_nodes)]
@@ -472,6 +494,10 @@ class LMCut(_IntRelaxation):
                 achievers[node].append(op_index)
         self.node_ops = tuple(tuple(ops) for ops in node_ops)
         self.achievers = tuple(tuple(ops) for ops in achievers)
+        self._finish()
+
+    def _finish(self):
+        """Called once the tables are built (the compiled variant loads them)."""
 
     def __call__(self, state):
         if self.goal_unreachable:
@@ -576,6 +602,33 @@ class LMCut(_IntRelaxation):
                             value[e] = reached
                             push(heap, (reached, e))
         return total
+
+
+class CompiledLMCut(LMCut):
+    """:class:`LMCut` evaluated by the extension module ``shoring_lmcut`` (src_cpp/), which
+    follows the Python code step by step, ties included, so the values are the same
+    (test_lmcut_compiled.py); this class builds the tables and collapses twins, the module
+    evaluates without allocating. ImportError when the module is not built."""
+
+    def _finish(self):
+        if shoring_lmcut is None:
+            raise ImportError("the module shoring_lmcut is not built (catkin build this package)")
+        self.core = shoring_lmcut.LMCut(
+            self.n_nodes,
+            self.n_facts,
+            self.goal_node,
+            self.start_node,
+            self.pre,
+            self.add,
+            self.base_cost,
+        )
+        self.n_bytes = (self.n_facts + 7) // 8
+
+    def __call__(self, state):
+        if self.goal_unreachable:
+            return math.inf
+        state, left_out = self._reduced(state)
+        return self.core(state.to_bytes(self.n_bytes, "little"), left_out)
 
 
 class Blind:

@@ -3,13 +3,14 @@
 ``dfs`` and ``id`` are the thesis's searches (their counts are the thesis's tables), ``pid``
 runs the bounds of ``id`` in parallel processes (``workers=``);
 ``astar``, ``gbfs`` and ``wastar`` search the ground task with a heuristic
-(``heuristic=``, ``checks=`` lazy or eager; ``wastar`` also ``weight=``).
+(``heuristic=``, ``checks=`` lazy or eager; ``wastar`` also ``weight=``, ``astar`` also
+``evaluation=`` eager or deferred).
 :func:`run_search` passes each search only the settings it takes.
 """
 
 from ..heuristics import HEURISTICS
 from .astar import astar
-from .best_first import CHECK_MODES
+from .best_first import CHECK_MODES, EVALUATION_MODES
 from .common import (
     OPTIMIZATIONS,
     CompiledProblem,
@@ -39,7 +40,7 @@ SEARCH_SETTINGS = {
     "dfs": (),
     "id": (),
     "pid": ("workers",),
-    "astar": ("heuristic", "checks"),
+    "astar": ("heuristic", "checks", "evaluation"),
     "gbfs": ("heuristic", "checks"),
     "wastar": ("heuristic", "weight", "checks"),
 }
@@ -57,6 +58,7 @@ def run_search(
     weight=None,
     checks=None,
     workers=None,
+    evaluation=None,
 ):
     """Run ``SEARCHES[name]``; ``heuristic``/``weight`` None means the search's default.
 
@@ -64,7 +66,13 @@ def run_search(
     """
     if name not in SEARCHES:
         raise ValueError(f"unknown search {name!r} (choose from {', '.join(SEARCHES)})")
-    settings = {"heuristic": heuristic, "weight": weight, "checks": checks, "workers": workers}
+    settings = {
+        "heuristic": heuristic,
+        "weight": weight,
+        "checks": checks,
+        "workers": workers,
+        "evaluation": evaluation,
+    }
     given = {key: value for key, value in settings.items() if value is not None}
     for key in given:
         if key not in SEARCH_SETTINGS[name]:
@@ -83,6 +91,7 @@ def run_search(
 
 __all__ = [
     "CHECK_MODES",
+    "EVALUATION_MODES",
     "HEURISTICS",
     "OPTIMIZATIONS",
     "SEARCHES",

@@ -1,4 +1,10 @@
-"""A*: best-first on ``g + h``; with an admissible heuristic (``hmax``) its plans are optimal."""
+"""A*: best-first on ``g + h``; with an admissible heuristic (``hmax``) its plans are optimal.
+
+``evaluation``: ``eager`` (the default) computes h of every successor when it is generated,
+``deferred`` when it is popped (``best_first.py`` says why its plans are optimal too). Deferring
+saves about 1 % of LM-cut's evaluations on towers and IPC Logistics (nearly every new successor
+has an f within the optimal cost, so it is popped anyway), so it is not the default.
+"""
 
 from .best_first import best_first
 from .common import SearchLimits, SearchOptions
@@ -15,6 +21,7 @@ def astar(
     progress=None,
     heuristic=DEFAULT_HEURISTIC,
     checks="lazy",
+    evaluation="eager",
 ):
     return best_first(
         problem,
@@ -28,4 +35,5 @@ def astar(
         search_name="astar",
         reopen=True,
         checks=checks,
+        evaluation=evaluation,
     )

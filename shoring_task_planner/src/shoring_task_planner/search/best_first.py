@@ -27,6 +27,17 @@ Geometric checks: every action that the search would add to its open list
 goes to the verifier once, on the state before it; a rejected action is not
 followed. A plan found is a sequence of checked actions.
 
+Evaluation (A* only, ``evaluation``): ``eager`` computes h of every successor as it is
+generated; ``deferred`` queues a successor with ``f = g + max(0, h(parent) - 1)`` and computes
+its own h only when it is popped (then it is queued again if its f rose). Admissible: every
+action costs 1 and an admissible h(parent) is at most h*(parent) <= 1 + h*(child), so
+``h(parent) - 1`` is a lower bound of h*(child); a popped node's h is the larger of its own and
+that bound (pathmax). Every queued key is therefore at most the cost of the cheapest plan
+through the node, which is what A*'s proof of optimality needs (with reopening, as here, for a
+heuristic that is not consistent). A goal is taken when popped, before its h is computed (its
+bound is 0, so its key is its cost). Successors whose f lies above the optimal cost are then
+never evaluated; the expansions are those of eager A* up to ties.
+
 The thesis's optimizations: ``length`` bounds the plan to ``length_bound + 1``
 actions as the thesis does; ``toggle`` and ``action`` are pruning rules for a
 search without duplicate detection and are not used (the result's options say
@@ -43,6 +54,7 @@ from ..int_task import IntTask
 from .common import Clock, SearchOptions, SearchResult, Stop
 
 CHECK_MODES = ("lazy", "eager")
+EVALUATION_MODES = ("eager", "deferred")
 
 
 def _feasible(verdict):
@@ -71,15 +83,22 @@ def best_first(
     reopen,
     checks="lazy",
     task=None,
+    evaluation="eager",
 ):
     """Run one best-first search; ``priority(g, h)`` is the first key of a node.
 
     ``checks``: ``eager`` asks the verifier about every action the search would follow;
     ``lazy`` plans without asking, then checks the actions of the plan in order and plans
     again around the first rejected one, until every action of a plan is accepted.
+    ``evaluation``: ``eager`` or ``deferred`` (see the module text; the caller makes sure
+    ``priority`` is A*'s).
     """
     if checks not in CHECK_MODES:
         raise ValueError(f"unknown check mode {checks!r} (choose from {', '.join(CHECK_MODES)})")
+    if evaluation not in EVALUATION_MODES:
+        raise ValueError(
+            f"unknown evaluation {evaluation!r} (choose from {', '.join(EVALUATION_MODES)})"
+        )
     began = time.perf_counter()
     bound = problem.length_bound if length_bound is None else length_bound
     if not options.length:
@@ -115,6 +134,7 @@ def best_first(
             return op.name not in checked or verdicts.known(state, op) is not False
 
     search = _Search(task, h_function, priority, reopen, bound, heuristic, limits, clock, counts)
+    search.deferred = evaluation == "deferred"
     status, message, plan = "exhausted", "", ()
     try:
         while True:
@@ -147,6 +167,7 @@ def best_first(
         extra={
             "heuristic": heuristic,
             "checks": checks,
+            "evaluation": evaluation,
             "plans": counts["plans"],
             "generated": counts["generated"],
             "evaluations": counts["evaluations"],
@@ -245,6 +266,7 @@ class _Search:
         # bound stays admissible in every later search.
         self.learn = self.admissible and priority(0, 1) == 1 and priority(1, 0) == 1
         self.learned = {}
+        self.deferred = False
 
     def evaluate(self, state):
         h = self.h_cache.get(state)
@@ -268,13 +290,27 @@ class _Search:
         g_of = {start: 0}
         parent = {start: None}
         closed = set()
+        deferred, h_cache, learned = self.deferred, self.h_cache, self.learned
         h0 = self.evaluate(start)
-        open_list = [] if h0 == math.inf else [(priority(0, h0), h0, next(order), start)]
+        # An entry: (key, h, order, state, g, evaluated); h is an estimate while not evaluated.
+        open_list = [] if h0 == math.inf else [(priority(0, h0), h0, next(order), start, 0, True)]
         while open_list:
-            _, h, _, state = heapq.heappop(open_list)
+            key, h, _, state, g_entry, evaluated = heapq.heappop(open_list)
             if state in closed:
                 continue
             g = g_of[state]
+            if deferred:
+                if g_entry != g:
+                    continue  # a cheaper path to the state was queued after this entry
+                if not evaluated and not task.goal_reached(state):
+                    h = max(self.evaluate(state), h)  # its own h, or the parent's bound
+                    if h == math.inf:
+                        continue
+                    if admissible and max_length is not None and g + h > max_length:
+                        continue
+                    if priority(g, h) > key:
+                        heapq.heappush(open_list, (priority(g, h), h, next(order), state, g, True))
+                        continue
             if task.goal_reached(state):
                 if self.learn:
                     learned = self.learned
@@ -292,6 +328,7 @@ class _Search:
                     "runaway",
                     f"plan length reached {self.limits.max_depth} (the --max-depth limit)",
                 )
+            bound_h = h - 1 if h > 1 else 0  # deferred: h(parent) - 1 <= h*(successor)
             for op in task.expansion_ops(state):
                 successor = canonical(op.apply(state))
                 counts["generated"] += 1
@@ -299,7 +336,12 @@ class _Search:
                     continue
                 if g_of.get(successor, math.inf) <= g + 1:
                     continue
-                h_successor = self.evaluate(successor)
+                if not deferred:
+                    h_successor, known = self.evaluate(successor), True
+                elif successor in h_cache:  # evaluated before: its h costs nothing
+                    h_successor, known = max(self.evaluate(successor), bound_h), True
+                else:
+                    h_successor, known = max(bound_h, learned.get(successor, 0)), False
                 if h_successor == math.inf:
                     continue
                 if admissible and max_length is not None and g + 1 + h_successor > max_length:
@@ -309,10 +351,8 @@ class _Search:
                 closed.discard(successor)
                 g_of[successor] = g + 1
                 parent[successor] = (state, op)
-                heapq.heappush(
-                    open_list,
-                    (priority(g + 1, h_successor), h_successor, next(order), successor),
-                )
+                key = priority(g + 1, h_successor)
+                heapq.heappush(open_list, (key, h_successor, next(order), successor, g + 1, known))
         return "exhausted", _Plan()
 
     @staticmethod
