@@ -4,7 +4,7 @@
 // The Python class builds the relaxed task (nodes, operators with their preconditions, effects
 // and costs) once; this module keeps it in flat arrays and evaluates a state without allocating.
 // It is a step-by-step copy of the Python reference, down to its tie-breaking, so that both
-// give the same value on every state (test_lmcut_compiled.py):
+// give the same value on every state (test_lmcut.py):
 //   - hmax from the state with one supporter per operator: nodes leave a binary heap in the
 //     order (value, node), an operator's supporter is the precondition that met it last;
 //   - per round: the goal zone backwards from the goal over operators of cost 0, the cut

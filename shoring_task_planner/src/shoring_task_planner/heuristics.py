@@ -12,7 +12,8 @@ alternatives; it is reached with its cheapest alternative.
 - ``hff``: the number of operators of a relaxed plan extracted from the
   ``hadd`` best supporters (Hoffmann and Nebel's FF heuristic).
 - ``lmcut``: Helmert and Domshlak's landmark-cut heuristic (int task only); admissible
-  and at least ``hmax``.
+  and at least ``hmax``; evaluated by the C++ module ``shoring_lmcut`` when it is built
+  (:class:`CompiledLMCut`), by :class:`LMCut`, the reference, otherwise.
 - ``blind``: 0 in a goal state, else 1; admissible, and costs nothing to evaluate.
 - ``trips`` (shoring only, int task): the robot's trips to the heap, one block at a time;
   admissible, and exact on a tower no check turns down (see :class:`Trips`).
@@ -607,7 +608,7 @@ class LMCut(_IntRelaxation):
 class CompiledLMCut(LMCut):
     """:class:`LMCut` evaluated by the extension module ``shoring_lmcut`` (src_cpp/), which
     follows the Python code step by step, ties included, so the values are the same
-    (test_lmcut_compiled.py); this class builds the tables and collapses twins, the module
+    (test_lmcut.py); this class builds the tables and collapses twins, the module
     evaluates without allocating. ImportError when the module is not built."""
 
     def _finish(self):
