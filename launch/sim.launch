@@ -61,8 +61,10 @@
     <!-- /clock goes to every node (11 here): 20 Hz, one tick per cycle of move_base's 20 Hz
          controller timer (the fastest timer of the mission; world_model's block frames run at
          10 Hz, the costmaps' publishers at 1-2 Hz; the other nodes wait on messages, or in
-         wall time). The stamps are whole 50 ms, so each tick is exactly one timer period. -->
-    <arg name="clock_rate_hz" value="20.0" />
+         wall time). The stamps are whole 50 ms, so each tick is exactly one timer period.
+         With drivers:=can the simulator's default (every physics step) stays: the CAN
+         drivers' timers run on ROS time (the base driver publishes at 50 Hz). -->
+    <arg name="clock_rate_hz" value="$(eval '20.0' if drivers == 'direct' else '')" />
   </include>
 
   <!-- navigation: shoring_nav's own parameter files -->
