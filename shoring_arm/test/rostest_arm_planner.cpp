@@ -426,15 +426,15 @@ TEST(Parameters, AreCheckedAndNamed) {
   EXPECT_DOUBLE_EQ(p::number(nh, "timeout_s", 1.0, 0.0, 5.0), 3.0);
   EXPECT_NE(parameterError([&] {
               p::number(nh, "timeout_s", 1.0, 0.0, 2.0);
-            }).find("~timeout_s is 3, not a finite number in [0, 2]"),
+            }).find("checked/timeout_s is 3: give a finite number in [0, 2]"),
             std::string::npos);
   nh.setParam("nan_s", std::numeric_limits<double>::quiet_NaN());
-  EXPECT_NE(parameterError([&] { p::number(nh, "nan_s", 1.0, 0.0, 2.0); }).find("~nan_s"),
+  EXPECT_NE(parameterError([&] { p::number(nh, "nan_s", 1.0, 0.0, 2.0); }).find("checked/nan_s is nan"),
             std::string::npos);
   nh.setParam("word_s", std::string("soon"));
   EXPECT_NE(parameterError([&] {
               p::number(nh, "word_s", 1.0, 0.0, 2.0);
-            }).find("~word_s must be a number"),
+            }).find("checked/word_s must be a number"),
             std::string::npos);
   nh.setParam("empty", std::string(""));
   EXPECT_NE(parameterError([&] { p::text(nh, "empty", "x"); }).find("~empty is empty"),
