@@ -332,3 +332,48 @@ def test_a_moving_laser_gives_the_ranges_of_every_ray_cast():
     assert jumps > 0  # ranges that grew past the first cast: cast again over the whole range
     assert 541 * scans < w.scan_rays_cast - cast < 1.2 * 541 * scans
     w.close()
+
+
+def test_a_moving_laser_gives_the_ranges_of_every_ray_cast_on_boxes_blocks_and_the_arm():
+    """Bullet meets boxes (obstacles, blocks, arm links) with a convex cast, not the mesh walk
+    of the walls: backing and turning in the open room with a crate, two blocks at the laser's
+    height and the arm going down through its plane, the short casts give the full cast's
+    ranges to rounding."""
+    text = (
+        f"map: {package_path('maps', 'willow-full.yaml')}\n"
+        f"world: {package_path('scenarios', 'test_room_world.yaml')}\n"
+        "robot_start: {x: 22.3, y: 11.0, yaw: 3.141592653589793}\n"
+        "obstacles:\n"
+        "  - {name: crate, x: 21.0, y: 10.3, yaw: 0.3, size_m: [0.3, 0.3, 0.5]}\n"
+        "  - {name: stand, x: 21.1, y: 11.7, yaw: 0.0, size_m: [0.3, 0.7, 0.15]}\n"
+    )
+    w = SimWorld(load_scenario_text(text, package_path("scenarios", "boxes.yaml")), URDF)
+    for k, name in enumerate(("c", "d")):  # on the stand: 0.15-0.25 m, the laser is at 0.2 m
+        w.client.resetBasePositionAndOrientation(
+            w.blocks[name], [21.0 + 0.2 * k, 11.7, 0.201], [0, 0, 0, 1]
+        )
+    for _ in range(100):
+        w.step()
+    assert all(abs(w.block_matrix(n)[2, 3] - 0.2) < 1e-3 for n in ("c", "d"))
+    points = [
+        TrajectoryPoint(tool_down(0.8, 0.0, z), [], 2.0 + 0.6 * k)
+        for k, z in enumerate((0.35, 0.25, 0.15, 0.08, 0.15, 0.25, 0.35))
+    ]
+    run = w.start_trajectory(TrajectoryGoal(list(w.arm_limits), points))
+    seen = {}
+    for k in range(150):  # 6 s at 25 Hz: backing at 0.2 m/s, turning one way and back
+        for _ in range(8):
+            w.command_velocity(-0.2, 0.3 if k < 75 else -0.3)
+            w.step()
+        ranges = w.scan()
+        assert same_ranges(ranges, w.scan_all_rays()), f"scan {k} at {w.time_s:.2f} s"
+        m = w.laser_matrix()
+        _, bodies = w._cast(m[:3, 3], w._laser_local @ m[:3, :3].T, 0.05, 20.0)
+        for body in bodies:
+            seen[body] = seen.get(body, 0) + 1
+    assert run.phase == run.SUCCEEDED, run.message
+    assert w.base.pose[0] > 23.0  # it moved
+    crate = w.obstacles["crate"][0]
+    for body in (crate, w.blocks["c"], w.blocks["d"], w.robot):  # each was in the scans
+        assert seen.get(body, 0) >= 20, (body, seen)
+    w.close()
