@@ -71,14 +71,16 @@ CollisionWorld ArmPlanner::world(const WorldState& state, bool with_held) const 
   scene.block_clearance_m = config_.pick_place.block_clearance_m;
   CollisionWorld world = buildWorld(arm_, scene);
   if (with_held) {
-    if (const auto block = held()) {
-      Box in_tool = planner_.clearedBox(*block);
-      in_tool.pose = planner_.nominalGraspInTool();
-      world.attachBox(in_tool);
-      world.setGripperOpening(std::min(block->size_m.x(), arm_.model->maxGripperOpeningM()));
-    }
+    if (const auto block = held()) attachHeld(world, *block);
   }
   return world;
+}
+
+void ArmPlanner::attachHeld(CollisionWorld& world, const Box& block) const {
+  Box in_tool = planner_.clearedBox(block);
+  in_tool.pose = planner_.nominalGraspInTool();
+  world.attachBox(in_tool);
+  world.setGripperOpening(std::min(block.size_m.x(), arm_.model->maxGripperOpeningM()));
 }
 
 PickPlaceResult ArmPlanner::pick(const WorldState& state, const JointValues& start,
@@ -118,12 +120,7 @@ PickPlaceResult ArmPlanner::place(const WorldState& state, const JointValues& st
   PickPlaceResult result;
   try {
     CollisionWorld world = this->world(state, false);
-    if (in_gripper) {  // the block in the gripper is the one placed
-      Box in_tool = planner_.clearedBox(block);
-      in_tool.pose = planner_.nominalGraspInTool();
-      world.attachBox(in_tool);
-      world.setGripperOpening(std::min(block.size_m.x(), arm_.model->maxGripperOpeningM()));
-    }
+    if (in_gripper) attachHeld(world, block);  // the block in the gripper is the one placed
     std::lock_guard<std::mutex> lock(planning_mutex_);
     result = planner_.planPlace(world, start, block);
   } catch (const InputError& error) {
@@ -168,10 +165,7 @@ Status ArmPlanner::checkConfiguration(const WorldState& state, const JointValues
       if (!held.size_m.allFinite() || !(held.size_m.minCoeff() > 0.0)) {
         return {Failure::kInvalidInput, "the held block needs three finite sizes > 0"};
       }
-      Box in_tool = planner_.clearedBox(held);
-      in_tool.pose = planner_.nominalGraspInTool();
-      world.attachBox(in_tool);
-      world.setGripperOpening(std::min(held.size_m.x(), arm_.model->maxGripperOpeningM()));
+      attachHeld(world, held);
     }
     contact = world.firstContact(q);
   } catch (const InputError& error) {

@@ -82,6 +82,10 @@ class ArmPlanner {
   CollisionWorld world(const WorldState& state, bool with_held) const;
 
  private:
+  // Attaches `block` to the tool at the nominal grasp (cleared as the planner clears blocks)
+  // and opens the fingers to its width, as the gripper holds it.
+  void attachHeld(CollisionWorld& world, const Box& block) const;
+
   Arm arm_;
   ArmPlannerConfig config_;
   PickPlacePlanner planner_;
