@@ -8,6 +8,7 @@ import pytest
 from conftest import problem_path
 from test_parallel_deepening import assert_same_as_id, no_hang  # noqa: F401 - a fixture
 
+from shoring_task_planner import parent_checks
 from shoring_task_planner.domains.shoring import ThesisPlacementRule
 from shoring_task_planner.parent_checks import ParentAnsweredVerifier
 from shoring_task_planner.problem_io import load_problem
@@ -168,3 +169,99 @@ def test_only_the_owner_opens_channels():
     forwarder.attach(child_end)
     with pytest.raises(RuntimeError, match="only the process"):
         forwarder.open_channel()
+
+
+class HeldEnd:
+    """A parent end whose recv() waits for ``release`` (``fail``: then raises TypeError, as a
+    recv() whose connection is closed under it does); ``closed_in_recv`` is set when close()
+    comes while a recv() is under way."""
+
+    def __init__(self, end, fail=False):
+        self.end = end
+        self.fail = fail
+        self.reading = threading.Event()
+        self.release = threading.Event()
+        self.in_recv = False
+        self.closed_in_recv = False
+
+    def fileno(self):
+        return self.end.fileno()
+
+    def recv(self):
+        self.in_recv = True
+        self.reading.set()
+        try:
+            assert self.release.wait(30)
+            if self.fail:
+                raise TypeError("'NoneType' object cannot be interpreted as an integer")
+            return self.end.recv()
+        finally:
+            self.in_recv = False
+
+    def send(self, message):
+        self.end.send(message)
+
+    def close(self):
+        self.closed_in_recv |= self.in_recv
+        self.end.close()
+
+
+def _held_pipes(monkeypatch, **held):
+    made, real_pipe = [], multiprocessing.Pipe
+
+    def pipe():
+        parent_end, child_end = real_pipe()
+        made.append(HeldEnd(parent_end, **held))
+        return made[-1], child_end
+
+    monkeypatch.setattr(parent_checks.multiprocessing, "Pipe", pipe)
+    return made
+
+
+def test_a_channel_closed_while_its_query_is_read_is_closed_after_the_read(monkeypatch):
+    problem = load_problem(problem_path("shoring_table6_1_variant4.yaml"))
+    state = problem.initial_state()
+    made = _held_pipes(monkeypatch)
+    forwarder = ParentAnsweredVerifier(lambda state, action: Verdict(True), problem.domain)
+    child_end, key = forwarder.open_channel()
+    try:
+        child_end.send((state.table, ("a",)))
+        assert made[0].reading.wait(30)
+        forwarder.close_channel(key)  # the worker is stopped while its query is read
+        made[0].release.set()
+        with pytest.raises(EOFError):  # closed once read, and no answer
+            child_end.recv()
+        assert not made[0].closed_in_recv
+        assert forwarder.dropped == 1 and forwarder.answered == 0
+        made.clear()
+        monkeypatch.undo()
+        other_end, _key = forwarder.open_channel()  # the thread answers the next worker
+        other_end.send((state.table, ("b",)))
+        assert other_end.recv() == ("verdict", Verdict(True))
+    finally:
+        for end in made:
+            end.release.set()
+        forwarder.close()
+
+
+def test_a_failed_read_closes_that_channel_and_the_thread_goes_on(monkeypatch, caplog):
+    problem = load_problem(problem_path("shoring_table6_1_variant4.yaml"))
+    state = problem.initial_state()
+    made = _held_pipes(monkeypatch, fail=True)
+    forwarder = ParentAnsweredVerifier(lambda state, action: Verdict(True), problem.domain)
+    child_end, _key = forwarder.open_channel()
+    try:
+        child_end.send((state.table, ("a",)))
+        made[0].release.set()
+        # its worker sees its pipe closed (reset: its query was not read) and exits
+        with pytest.raises((EOFError, ConnectionResetError)):
+            child_end.recv()
+        monkeypatch.undo()
+        other_end, _key = forwarder.open_channel()
+        other_end.send((state.table, ("b",)))
+        assert other_end.recv() == ("verdict", Verdict(True))
+    finally:
+        made[0].release.set()
+        forwarder.close()
+    assert "answering a worker's query failed" in caplog.text
+    assert "TypeError" in caplog.text

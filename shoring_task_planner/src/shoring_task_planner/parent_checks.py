@@ -17,6 +17,7 @@ kept as :attr:`ParentAnsweredVerifier.fault` so that the caller can report the o
 ROS-free.
 """
 
+import logging
 import multiprocessing
 import multiprocessing.connection
 import os
@@ -24,6 +25,7 @@ import threading
 
 from .strips import State
 
+LOG = logging.getLogger(__name__)
 POLL_S = 0.2  # how often the answering thread looks for new channels and for close()
 
 
@@ -45,7 +47,9 @@ class ParentAnsweredVerifier:
         self.dropped = 0  # queries of stopped workers not answered
         self._owner = os.getpid()
         self._ask_lock = threading.Lock()  # one check at a time: the parent's and the thread's
-        self._lock = threading.Lock()  # guards _channels and _thread
+        self._lock = threading.Lock()  # guards _channels, _thread, _reading and _unread
+        self._reading = None  # the parent end the answering thread is reading from
+        self._unread = False  # _reading was closed meanwhile: the thread closes it after recv
         self._channels = []  # parent ends of the open channels
         self._thread = None
         self._stopping = False
@@ -101,7 +105,7 @@ class ParentAnsweredVerifier:
         with self._lock:
             if key in self._channels:
                 self._channels.remove(key)
-                key.close()
+                self._close_end(key)
 
     def close(self):
         """Close every channel and end the answering thread."""
@@ -109,10 +113,19 @@ class ParentAnsweredVerifier:
             channels, self._channels = self._channels, []
             self._stopping = True
             thread = self._thread
-        for end in channels:
-            end.close()
+            for end in channels:
+                self._close_end(end)
         if thread is not None and thread is not threading.current_thread():
             thread.join()
+
+    def _close_end(self, end):
+        # Under _lock. An end being read is closed by the answering thread once its recv()
+        # returns: closed under it, recv() fails, and its descriptor, reused by the next
+        # worker's pipe, could swallow that worker's query.
+        if end is self._reading:
+            self._unread = True
+        else:
+            end.close()
 
     def _open(self, end):
         with self._lock:
@@ -132,16 +145,27 @@ class ParentAnsweredVerifier:
             except (OSError, ValueError):  # a channel closed meanwhile
                 continue
             for end in ready:
-                self._answer(end)
+                try:
+                    self._answer(end)
+                except Exception:  # noqa: BLE001 - the thread must go on answering the others
+                    LOG.exception("parent checks: answering a worker's query failed")
+                    self.close_channel(end)  # its worker sees its pipe closed and exits
 
     def _answer(self, end):
-        if not self._open(end):
-            return
+        with self._lock:
+            if end not in self._channels:
+                return
+            self._reading, self._unread = end, False
         try:
             table, action = end.recv()
         except (EOFError, OSError):  # the worker is gone
             self.close_channel(end)
             return
+        finally:
+            with self._lock:
+                if self._unread:
+                    end.close()
+                self._reading, self._unread = None, False
         if not self._open(end):  # stopped while the query was read
             self.dropped += 1
             return
