@@ -6,6 +6,8 @@ import multiprocessing
 import os
 import random
 import signal
+import sys
+import threading
 import time
 import zlib
 
@@ -314,3 +316,48 @@ def test_a_worker_that_raises_is_named_in_the_error(no_hang):
         parallel_iterative_deepening(
             problem, SearchOptions.parse("none"), TrapVerifier(fail), workers=2, subtrees=2
         )
+
+
+def test_pid_adds_worker_counts_without_losing_the_threads():
+    """The parent adds its workers' counts while the answering thread of a
+    ParentAnsweredVerifier counts in the cache behind it: no increment of either is lost, and
+    a counter a worker did not change is not written at all."""
+    from shoring_task_planner.search.parallel_deepening import _add_counts
+
+    class Frozen:
+        COUNTERS = ("untouched",)
+
+        def __init__(self, verifier):
+            self.verifier = verifier
+            self.untouched = 0
+
+        def add_counts(self, added):
+            raise AssertionError(f"added {added} though the workers added nothing")
+
+    class Accepting:
+        def query_key(self, state, action):
+            return action
+
+        def __call__(self, state, action):
+            return True
+
+    cache = CachingVerifier(Accepting())
+    chain = Frozen(cache)
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(1e-6)  # switch threads as often as the interpreter can
+    per_thread, threads = 20000, 2
+    try:
+        counters = [
+            threading.Thread(target=lambda t=t: [cache(None, (t, i)) for i in range(per_thread)])
+            for t in range(threads)
+        ]
+        for thread in counters:
+            thread.start()
+        for _ in range(per_thread):
+            _add_counts(chain, {(0, "untouched"): 0, (1, "calls"): 1, (1, "hits"): 0})
+        for thread in counters:
+            thread.join()
+    finally:
+        sys.setswitchinterval(interval)
+    assert cache.calls == (threads + 1) * per_thread
+    assert cache.hits == 0

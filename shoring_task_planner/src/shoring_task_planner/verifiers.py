@@ -40,6 +40,13 @@ def make_verifier(name, problem):
     raise ValueError(f"unknown verifier {name!r} (choose from {SPEC_HELP})")
 
 
+def verifier_chain(verifier):
+    """``verifier`` and the verifiers it wraps as ``.verifier``, outermost first."""
+    while verifier is not None:
+        yield verifier
+        verifier = getattr(verifier, "verifier", None)
+
+
 def _thesis_place_reason(rule):
     def place_reason(position, level, direction, slot, others):
         del level, others  # the rule looks at the position and the slot only
@@ -106,7 +113,9 @@ class CachingVerifier:
     the same put over the same tower) is keyed by that instead, so one answer serves
     every pair that needs the same geometry. Counts: ``calls`` reached the wrapped
     verifier, ``hits`` were answered from memory (``COUNTERS``: pid adds its workers' to
-    them). Exceptions are not kept. Thread-safe.
+    them through ``add_counts``, under the lock, as the answering thread of a
+    ``ParentAnsweredVerifier`` may be counting meanwhile). Exceptions are not kept.
+    Thread-safe.
     """
 
     COUNTERS = ("calls", "hits")
@@ -138,3 +147,9 @@ class CachingVerifier:
             self._verdicts[key] = verdict
             self.calls += 1
         return verdict
+
+    def add_counts(self, added):
+        """Add ``added`` ({counter name: difference}) to the counters."""
+        with self._lock:
+            for name, delta in added.items():
+                setattr(self, name, getattr(self, name) + delta)

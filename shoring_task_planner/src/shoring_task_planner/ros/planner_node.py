@@ -60,7 +60,7 @@ from ..search import (
 from ..search.parallel_deepening import DEFAULT_WORKERS
 from ..search.wastar import DEFAULT_WEIGHT, check_weight
 from ..strips import DomainError
-from ..verifiers import CachingVerifier, make_verifier
+from ..verifiers import CachingVerifier, make_verifier, verifier_chain
 from .geometric_check import GeometricCheckUnavailable, GeometricCheckVerifier
 from .plan_message import result_to_plan_msg
 
@@ -114,6 +114,12 @@ class RejectingVerifier:
         if self.verifier is None:
             return Verdict(True)
         return self.verifier(state, action)
+
+    def add_counts(self, added):
+        """Add ``added`` ({counter name: difference}) to the counters (pid's parent only calls
+        it from the thread that searches, the one that counts)."""
+        for name, delta in added.items():
+            setattr(self, name, getattr(self, name) + delta)
 
 
 class PlannerNode:
@@ -356,12 +362,8 @@ class PlannerNode:
 def _server_calls(verifier):
     """The checks that reached the verifier behind the caches: the calls of the innermost
     CachingVerifier (pid's in the node, in front of the server), None without a cache."""
-    calls = None
-    while verifier is not None:
-        if isinstance(verifier, CachingVerifier):
-            calls = verifier.calls
-        verifier = getattr(verifier, "verifier", None)
-    return calls
+    caches = [v for v in verifier_chain(verifier) if isinstance(v, CachingVerifier)]
+    return caches[-1].calls if caches else None
 
 
 def _text(params, name, default):

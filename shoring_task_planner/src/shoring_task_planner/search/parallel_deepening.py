@@ -93,34 +93,40 @@ class _Bound:
     ended: float = 0.0
 
 
+def _chain(verifier):
+    # Imported here: verifiers imports the domains, which import this package.
+    from ..verifiers import verifier_chain
+
+    return verifier_chain(verifier)
+
+
 def _verifier_counts(verifier):
     """The counters of ``verifier`` and of the verifiers it wraps: {(depth, name): value}."""
-    counts, depth = {}, 0
-    while verifier is not None:
-        for name in getattr(type(verifier), "COUNTERS", ()):
-            counts[(depth, name)] = getattr(verifier, name)
-        verifier, depth = getattr(verifier, "verifier", None), depth + 1
-    return counts
+    return {
+        (depth, name): getattr(link, name)
+        for depth, link in enumerate(_chain(verifier))
+        for name in getattr(type(link), "COUNTERS", ())
+    }
 
 
 def _add_counts(verifier, added):
-    """Add a worker's ``_verifier_counts`` differences to the parent's verifier."""
-    depth = 0
-    while verifier is not None:
-        for name in getattr(type(verifier), "COUNTERS", ()):
-            setattr(verifier, name, getattr(verifier, name) + added.get((depth, name), 0))
-        verifier, depth = getattr(verifier, "verifier", None), depth + 1
+    """Add a worker's ``_verifier_counts`` differences to the parent's verifier, through each
+    verifier's ``add_counts`` (which takes the lock it counts under); nothing where a worker
+    added nothing, such as behind a ``ParentAnsweredVerifier``, whose counts the parent's
+    answering thread keeps."""
+    for depth, link in enumerate(_chain(verifier)):
+        deltas = {name: added.get((depth, name), 0) for name in getattr(type(link), "COUNTERS", ())}
+        deltas = {name: delta for name, delta in deltas.items() if delta}
+        if deltas:
+            link.add_counts(deltas)
 
 
 def _open_channels(verifier):
     """For each verifier in the chain whose worker copies are answered by the parent (it has
     ``open_channel``, e.g. ``ParentAnsweredVerifier``): (verifier, worker's end, key)."""
-    channels = []
-    while verifier is not None:
-        if hasattr(verifier, "open_channel"):
-            channels.append((verifier, *verifier.open_channel()))
-        verifier = getattr(verifier, "verifier", None)
-    return channels
+    return [
+        (link, *link.open_channel()) for link in _chain(verifier) if hasattr(link, "open_channel")
+    ]
 
 
 def _worker_loop(compiled, options, verifier, limits, channels, connection):
