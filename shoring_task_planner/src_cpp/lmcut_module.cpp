@@ -2,7 +2,11 @@
 // extension module (Python C API, no other dependency).
 //
 // The Python class builds the relaxed task (nodes, operators with their preconditions, effects
-// and costs) once; this module keeps it in flat arrays and evaluates a state without allocating.
+// and costs) once; this module keeps it in flat arrays. Once warmed up (its work vectors have
+// grown to the task's largest state) the core evaluates a state without allocating; the call
+// still reads the state's bytes and the left-out list the Python wrapper builds for it.
+// Values are 32-bit: init refuses costs that add up to more than kMaxCostSum, so that no h_max
+// value, nor a value plus an operator's cost, overflows.
 // It is a step-by-step copy of the Python reference, down to its tie-breaking, so that both
 // give the same value on every state (test_lmcut.py):
 //   - hmax from the state with one supporter per operator: nodes leave a binary heap in the
@@ -21,13 +25,19 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <exception>
 #include <functional>
+#include <memory>
+#include <new>
 #include <queue>
 #include <vector>
 
 namespace {
 
 constexpr int kUnreached = INT32_MAX;
+// An h_max value is at most the sum of all costs (its supporters form a tree of distinct
+// operators) and a relaxed value adds one cost more: both stay below kUnreached.
+constexpr long long kMaxCostSum = INT32_MAX / 2 - 1;
 
 // A relaxed task in compressed rows: row i of a table is items[begin[i] .. begin[i + 1]).
 struct Rows {
@@ -268,7 +278,7 @@ bool read_table(PyObject *table, const char *what, int limit, Rows &rows, Py_ssi
   return true;
 }
 
-int LMCut_init(LMCutObject *self, PyObject *args, PyObject *kwargs) {
+int LMCut_init_checked(LMCutObject *self, PyObject *args, PyObject *kwargs) {
   static const char *keywords[] = {"n_nodes", "n_facts", "goal_node", "start_node",
                                    "pre",     "add",     "cost",      nullptr};
   int n_nodes, n_facts, goal_node, start_node;
@@ -285,7 +295,7 @@ int LMCut_init(LMCutObject *self, PyObject *args, PyObject *kwargs) {
                  n_nodes, n_facts, goal_node, start_node);
     return -1;
   }
-  auto core = new LMCutCore();
+  auto core = std::make_unique<LMCutCore>();
   core->n_nodes = n_nodes;
   core->n_facts = n_facts;
   core->goal_node = goal_node;
@@ -293,15 +303,14 @@ int LMCut_init(LMCutObject *self, PyObject *args, PyObject *kwargs) {
   Py_ssize_t n_pre = 0, n_add = 0;
   if (!read_table(pre, "precondition", n_nodes, core->pre, n_pre) ||
       !read_table(add, "effect", n_nodes, core->add, n_add)) {
-    delete core;
     return -1;
   }
   PyObject *fast = PySequence_Fast(cost, "cost must be a sequence of ints");
   if (!fast) {
-    delete core;
     return -1;
   }
   const Py_ssize_t n_cost = PySequence_Fast_GET_SIZE(fast);
+  long long cost_sum = 0;
   bool ok = n_pre == n_add && n_pre == n_cost && n_pre <= INT32_MAX;
   if (!ok) {
     PyErr_Format(PyExc_ValueError, "pre, add and cost differ in length: %zd, %zd, %zd", n_pre,
@@ -319,19 +328,37 @@ int LMCut_init(LMCutObject *self, PyObject *args, PyObject *kwargs) {
       ok = false;
     } else {
       core->base_cost.push_back(static_cast<int>(value));
+      cost_sum += value;
     }
+  }
+  if (ok && cost_sum > kMaxCostSum) {
+    PyErr_Format(PyExc_ValueError,
+                 "the operators' costs add up to %lld, above %lld: h_max values are 32-bit",
+                 cost_sum, kMaxCostSum);
+    ok = false;
   }
   Py_DECREF(fast);
   if (!ok) {
-    delete core;
     return -1;
   }
   core->n_ops = static_cast<int>(n_pre);
   core->finish();
-  delete self->core;
-  self->core = core;
   if (!self->left_out) self->left_out = new std::vector<int>();
+  delete self->core;
+  self->core = core.release();
   return 0;
+}
+
+// No C++ exception crosses the C API (it would terminate the interpreter).
+int LMCut_init(LMCutObject *self, PyObject *args, PyObject *kwargs) {
+  try {
+    return LMCut_init_checked(self, args, kwargs);
+  } catch (const std::bad_alloc &) {
+    PyErr_NoMemory();
+  } catch (const std::exception &error) {
+    PyErr_Format(PyExc_RuntimeError, "LMCut: %s", error.what());
+  }
+  return -1;
 }
 
 void LMCut_dealloc(LMCutObject *self) {
@@ -341,7 +368,7 @@ void LMCut_dealloc(LMCutObject *self) {
 }
 
 // h(state_bytes, left_out): the LM-cut value (an int), or inf when the goal is unreachable.
-PyObject *LMCut_call(LMCutObject *self, PyObject *args, PyObject *kwargs) {
+PyObject *LMCut_call_checked(LMCutObject *self, PyObject *args, PyObject *kwargs) {
   if (!self->core) {
     PyErr_SetString(PyExc_RuntimeError, "LMCut is not initialised");
     return nullptr;
@@ -389,10 +416,27 @@ PyObject *LMCut_call(LMCutObject *self, PyObject *args, PyObject *kwargs) {
     }
     Py_DECREF(fast);
   }
-  const long h = self->core->evaluate(bits, state.len, left);
+  long h;
+  try {
+    h = self->core->evaluate(bits, state.len, left);
+  } catch (...) {
+    PyBuffer_Release(&state);
+    throw;
+  }
   PyBuffer_Release(&state);
   if (h < 0) return PyFloat_FromDouble(Py_HUGE_VAL);
   return PyLong_FromLong(h);
+}
+
+PyObject *LMCut_call(LMCutObject *self, PyObject *args, PyObject *kwargs) {
+  try {
+    return LMCut_call_checked(self, args, kwargs);
+  } catch (const std::bad_alloc &) {
+    return PyErr_NoMemory();
+  } catch (const std::exception &error) {
+    PyErr_Format(PyExc_RuntimeError, "LMCut: %s", error.what());
+  }
+  return nullptr;
 }
 
 PyTypeObject LMCutType = {PyVarObject_HEAD_INIT(nullptr, 0)};

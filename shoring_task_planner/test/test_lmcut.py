@@ -111,6 +111,13 @@ def test_the_compiled_module_refuses_bad_tables_naming_the_problem(compiled):
         core(5, 3, 3, 4, [()], [(3,)], [1])
     with pytest.raises(ValueError, match="bad sizes"):
         core(5, 3, 1, 4, [(0,)], [(3,)], [1])
+    # 1074 operators of the highest cost add up past 2^30: h_max values could overflow 32 bits
+    many = 1074
+    with pytest.raises(ValueError, match=r"costs add up to 1074000000, above \d+: .*32-bit"):
+        core(5, 3, 3, 4, [(0,)] * many, [(3,)] * many, [1000000] * many)
+    assert core(5, 3, 3, 4, [(0,)] * 1073, [(3,)] * 1073, [1000000] * 1073)(bytes([1]), ()) == (
+        1000000
+    )
     h = core(5, 3, 3, 4, [(0,)], [(3,)], [1])
     assert h(bytes([1]), ()) == 1
     with pytest.raises(ValueError, match="beyond the task's 3 facts"):

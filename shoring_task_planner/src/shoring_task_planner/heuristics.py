@@ -608,8 +608,10 @@ class LMCut(_IntRelaxation):
 class CompiledLMCut(LMCut):
     """:class:`LMCut` evaluated by the extension module ``shoring_lmcut`` (src_cpp/), which
     follows the Python code step by step, ties included, so the values are the same
-    (test_lmcut.py); this class builds the tables and collapses twins, the module
-    evaluates without allocating. ImportError when the module is not built."""
+    (test_lmcut.py); this class builds the tables and collapses twins and, per call, the
+    state's bytes; the module's core allocates nothing once warmed up. ImportError when the
+    module is not built; ValueError when the costs add up to more than its 32-bit values
+    hold."""
 
     def _finish(self):
         if shoring_lmcut is None:
