@@ -115,12 +115,6 @@ class RejectingVerifier:
             return Verdict(True)
         return self.verifier(state, action)
 
-    def add_counts(self, added):
-        """Add ``added`` ({counter name: difference}) to the counters (pid's parent only calls
-        it from the thread that searches, the one that counts)."""
-        for name, delta in added.items():
-            setattr(self, name, getattr(self, name) + delta)
-
 
 class PlannerNode:
     def __init__(self, params):

@@ -33,7 +33,9 @@ the fork, and a thread of the parent answers the workers' queries one at a time.
 attributes its class names in ``COUNTERS``, such as a ``CachingVerifier``'s ``calls`` and
 ``hits``, and those of the verifiers it wraps as ``.verifier``) would count only the
 parent's checks: each worker sends what its runs added with their results, and the parent
-adds it to its verifier, so they count the checks of the whole search. A stopped worker's
+adds it to its verifier (through ``add_counts({name: difference})`` when the verifier has
+one: a verifier that other threads count in adds under its lock), so they count the checks
+of the whole search. A stopped worker's
 runs report nothing (``extra["parallel"]["stopped_runs"]`` counts the messages of subtrees
 it had; 0: the counters are complete).
 ``SearchLimits.max_steps`` caps each subtree's run.
@@ -110,15 +112,18 @@ def _verifier_counts(verifier):
 
 
 def _add_counts(verifier, added):
-    """Add a worker's ``_verifier_counts`` differences to the parent's verifier, through each
-    verifier's ``add_counts`` (which takes the lock it counts under); nothing where a worker
-    added nothing, such as behind a ``ParentAnsweredVerifier``, whose counts the parent's
-    answering thread keeps."""
+    """Add a worker's ``_verifier_counts`` differences to the parent's verifier, through its
+    ``add_counts`` where it has one (a verifier counted by several threads takes its lock
+    there); nothing where a worker added nothing, such as behind a
+    ``ParentAnsweredVerifier``, whose counts the parent's answering thread keeps."""
     for depth, link in enumerate(_chain(verifier)):
         deltas = {name: added.get((depth, name), 0) for name in getattr(type(link), "COUNTERS", ())}
         deltas = {name: delta for name, delta in deltas.items() if delta}
-        if deltas:
+        if deltas and hasattr(link, "add_counts"):
             link.add_counts(deltas)
+        else:
+            for name, delta in deltas.items():
+                setattr(link, name, getattr(link, name) + delta)
 
 
 def _open_channels(verifier):
