@@ -156,16 +156,23 @@ class ParentAnsweredVerifier:
             if end not in self._channels:
                 return
             self._reading, self._unread = end, False
+        query = None
         try:
-            table, action = end.recv()
+            query = end.recv()
         except (EOFError, OSError):  # the worker is gone
-            self.close_channel(end)
-            return
+            pass
         finally:
             with self._lock:
-                if self._unread:
+                closed, self._reading, self._unread = self._unread, None, False
+                if closed:  # stopped while its query was read: closed now, the query dropped
+                    self.dropped += query is not None
                     end.close()
-                self._reading, self._unread = None, False
+        if closed:
+            return
+        if query is None:
+            self.close_channel(end)
+            return
+        table, action = query
         if not self._open(end):  # stopped while the query was read
             self.dropped += 1
             return
