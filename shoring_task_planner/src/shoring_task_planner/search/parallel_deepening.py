@@ -33,7 +33,9 @@ the fork, and a thread of the parent answers the workers' queries one at a time.
 attributes its class names in ``COUNTERS``, such as a ``CachingVerifier``'s ``calls`` and
 ``hits``, and those of the verifiers it wraps as ``.verifier``) would count only the
 parent's checks: each worker sends what its runs added with their results, and the parent
-adds it to its verifier, so they count the checks of the whole search. A stopped worker's
+adds it to its verifier (through ``add_counts({name: difference})`` when the verifier has
+one: a verifier that other threads count in adds under its lock), so they count the checks
+of the whole search. A stopped worker's
 runs report nothing (``extra["parallel"]["stopped_runs"]`` counts the messages of subtrees
 it had; 0: the counters are complete).
 ``SearchLimits.max_steps`` caps each subtree's run.
@@ -93,34 +95,43 @@ class _Bound:
     ended: float = 0.0
 
 
+def _chain(verifier):
+    # Imported here: verifiers imports the domains, which import this package.
+    from ..verifiers import verifier_chain
+
+    return verifier_chain(verifier)
+
+
 def _verifier_counts(verifier):
     """The counters of ``verifier`` and of the verifiers it wraps: {(depth, name): value}."""
-    counts, depth = {}, 0
-    while verifier is not None:
-        for name in getattr(type(verifier), "COUNTERS", ()):
-            counts[(depth, name)] = getattr(verifier, name)
-        verifier, depth = getattr(verifier, "verifier", None), depth + 1
-    return counts
+    return {
+        (depth, name): getattr(link, name)
+        for depth, link in enumerate(_chain(verifier))
+        for name in getattr(type(link), "COUNTERS", ())
+    }
 
 
 def _add_counts(verifier, added):
-    """Add a worker's ``_verifier_counts`` differences to the parent's verifier."""
-    depth = 0
-    while verifier is not None:
-        for name in getattr(type(verifier), "COUNTERS", ()):
-            setattr(verifier, name, getattr(verifier, name) + added.get((depth, name), 0))
-        verifier, depth = getattr(verifier, "verifier", None), depth + 1
+    """Add a worker's ``_verifier_counts`` differences to the parent's verifier, through its
+    ``add_counts`` where it has one (a verifier counted by several threads takes its lock
+    there); nothing where a worker added nothing, such as behind a
+    ``ParentAnsweredVerifier``, whose counts the parent's answering thread keeps."""
+    for depth, link in enumerate(_chain(verifier)):
+        deltas = {name: added.get((depth, name), 0) for name in getattr(type(link), "COUNTERS", ())}
+        deltas = {name: delta for name, delta in deltas.items() if delta}
+        if deltas and hasattr(link, "add_counts"):
+            link.add_counts(deltas)
+        else:
+            for name, delta in deltas.items():
+                setattr(link, name, getattr(link, name) + delta)
 
 
 def _open_channels(verifier):
     """For each verifier in the chain whose worker copies are answered by the parent (it has
     ``open_channel``, e.g. ``ParentAnsweredVerifier``): (verifier, worker's end, key)."""
-    channels = []
-    while verifier is not None:
-        if hasattr(verifier, "open_channel"):
-            channels.append((verifier, *verifier.open_channel()))
-        verifier = getattr(verifier, "verifier", None)
-    return channels
+    return [
+        (link, *link.open_channel()) for link in _chain(verifier) if hasattr(link, "open_channel")
+    ]
 
 
 def _worker_loop(compiled, options, verifier, limits, channels, connection):
