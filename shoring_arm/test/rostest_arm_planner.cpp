@@ -429,8 +429,9 @@ TEST(Parameters, AreCheckedAndNamed) {
             }).find("checked/timeout_s is 3: give a finite number in [0, 2]"),
             std::string::npos);
   nh.setParam("nan_s", std::numeric_limits<double>::quiet_NaN());
-  EXPECT_NE(parameterError([&] { p::number(nh, "nan_s", 1.0, 0.0, 2.0); }).find("checked/nan_s is nan"),
-            std::string::npos);
+  EXPECT_NE(
+      parameterError([&] { p::number(nh, "nan_s", 1.0, 0.0, 2.0); }).find("checked/nan_s is nan"),
+      std::string::npos);
   nh.setParam("word_s", std::string("soon"));
   EXPECT_NE(parameterError([&] {
               p::number(nh, "word_s", 1.0, 0.0, 2.0);
